@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(brhpo VERSION 0.1.0 LANGUAGES CXX C)
+
+# ---- Options (prefix BRHPO_) -------------------------------------------------------------
+option(BRHPO_NATIVE "Tune for this CPU (-march=native); OFF for portable binaries" ON)
+option(BRHPO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BRHPO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BRHPO_BUILD_BENCH "Build the benchmarks into 'brhpo bench'" ON)
+option(BRHPO_WERROR "Treat warnings in our own targets as errors" ON)
+option(BRHPO_WITH_RENDER "Build the OSMesa/OpenCV renderer" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(BRHPO_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(BRHPO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- Dependencies (the single list of packages is scripts/install-deps.sh) ----------------
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings for our own targets only (third-party headers are included as SYSTEM).
+function(brhpo_target_defaults target)
+  # -Wno-restrict: GCC 12 false positives on std::string concatenation (GCC bug 105651).
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+  if(BRHPO_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# ---- Modules (dependency direction: see design.md) -----------------------------------------
+add_subdirectory(common)
+add_subdirectory(robots)
+add_subdirectory(worlds)
+add_subdirectory(sim)
+add_subdirectory(agent)
+if(BRHPO_WITH_RENDER)
+  add_subdirectory(render)
+endif()
+add_subdirectory(bench)
+add_subdirectory(app)
+
+if(BRHPO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

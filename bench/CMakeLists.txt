@@ -1,0 +1,26 @@
+# Benchmarks, compiled into `brhpo bench NAME`. They print rates and ratios; they are not tests.
+set(BRHPO_BENCH_SOURCES bench.cc)
+if(BRHPO_BUILD_BENCH)
+  list(APPEND BRHPO_BENCH_SOURCES
+    bench_envs.cc
+    bench_physics.cc
+    bench_sac.cc
+    bench_train.cc
+  )
+  if(BRHPO_WITH_RENDER)
+    list(APPEND BRHPO_BENCH_SOURCES bench_render.cc)
+  endif()
+endif()
+add_library(brhpo_bench STATIC ${BRHPO_BENCH_SOURCES})
+target_include_directories(brhpo_bench PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(brhpo_bench PUBLIC brhpo_common
+  PRIVATE brhpo_robots brhpo_worlds brhpo_physics brhpo_tasks brhpo_sac brhpo_agent
+          nlohmann_json::nlohmann_json Threads::Threads)
+if(BRHPO_BUILD_BENCH)
+  target_compile_definitions(brhpo_bench PRIVATE BRHPO_HAVE_BENCHMARKS)
+endif()
+if(BRHPO_WITH_RENDER)
+  target_link_libraries(brhpo_bench PRIVATE brhpo_render)
+  target_compile_definitions(brhpo_bench PRIVATE BRHPO_WITH_RENDER)
+endif()
+brhpo_target_defaults(brhpo_bench)

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The README's two commands:
+#   bash quickstart.sh demo   installs what is missing, builds, trains BrHPO on the default
+#                             demo world and renders what the agent did
+#   bash quickstart.sh test   the same set-up, then the whole test suite
+# BUILD_DIR (default build) and JOBS (default: all cores) may be set in the environment.
+set -euo pipefail
+cd "$(dirname "$0")"
+mode=${1:-}
+build=${BUILD_DIR:-build}
+jobs=${JOBS:-$(nproc)}
+case "$mode" in
+  demo | test) ;;
+  *) echo "usage: bash quickstart.sh demo|test" >&2; exit 2 ;;
+esac
+
+bash scripts/install-deps.sh
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j "$jobs"
+
+if [[ "$mode" == test ]]; then
+  ctest --test-dir "$build" --output-on-failure --no-tests=error -j "$jobs"
+  exit
+fi
+
+# The main job: BrHPO on PointMaze (learns in minutes on two cores), then a video of it.
+out=runs/demo
+rm -rf "$out"
+"$build/app/brhpo" train --world PointMaze --steps 60000 --seed 1 --out "$out"
+"$build/app/brhpo" render "$out" --episodes 1 -o "$out/pointmaze.mp4"
+echo "demo: run directory $out (eval.csv, checkpoints, pointmaze.mp4, pointmaze.png)"

@@ -1,0 +1,109 @@
+// RobotModel: a validated robot description, loaded from URDF, as plain immutable data.
+//
+// This is the contract between robots/ (which builds it from files and knows nothing of
+// Bullet) and sim/ (which builds a btMultiBody from it). Frames follow URDF: a joint's origin
+// is the child link frame expressed in the parent link frame; inertial, visual and collision
+// origins are expressed in their link frame. SI units, z up.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace brhpo {
+
+// A triangle mesh loaded through assimp, scale applied, in the geometry's own frame.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3d> normals;  // per vertex; may be empty
+  std::vector<uint32_t> indices;         // 3 per triangle
+  std::string source;                    // resolved file path
+};
+
+enum class GeometryType { kBox, kSphere, kCylinder, kCapsule, kMesh };
+
+struct Geometry {
+  GeometryType type = GeometryType::kBox;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box: full extents (URDF <box size>), m
+  double radius = 0.0;                             // sphere, cylinder, capsule, m
+  double length = 0.0;   // cylinder: full length; capsule: cylindrical part only; along z, m
+  std::string mesh_uri;  // as written in the file
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+  std::shared_ptr<const TriangleMesh> mesh;  // kMesh: loaded and scaled
+};
+
+struct Visual {
+  std::string name;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // link from visual
+  Geometry geometry;
+  std::string material;
+  Eigen::Vector4d rgba{0.7, 0.7, 0.7, 1.0};
+};
+
+struct Collision {
+  std::string name;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // link from collision
+  Geometry geometry;
+};
+
+struct Inertial {
+  double mass = 0.0;                                         // kg, > 0
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // link from centre-of-mass frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();         // about the COM, in that frame, kg m^2
+};
+
+struct Link {
+  std::string name;
+  std::optional<Inertial> inertial;  // absent: massless (only valid behind fixed joints)
+  std::vector<Visual> visuals;
+  std::vector<Collision> collisions;
+  int parent_joint = -1;  // index into RobotModel::joints; -1 for the root
+  std::vector<int> child_joints;
+};
+
+enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed, kFloating };
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::kFixed;
+  int parent_link = -1;  // index into RobotModel::links
+  int child_link = -1;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // parent link from child link
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();           // unit, in the child (joint) frame
+  bool limited = false;           // revolute and prismatic with <limit lower upper>
+  double lower = 0.0;             // rad or m
+  double upper = 0.0;             // rad or m
+  double effort = 0.0;            // N m or N; 0 = not actuated
+  double velocity = 0.0;          // rad/s or m/s; 0 = unlimited
+  double damping = 0.0;           // N m s/rad or N s/m
+  double friction = 0.0;          // N m or N
+  double armature = 0.0;          // rotor inertia, kg m^2 or kg (see robots/README.md)
+  double initial_position = 0.0;  // rad or m, the pose at reset
+};
+
+// One actuated degree of freedom: a torque (or force) motor on a joint.
+struct Actuator {
+  std::string name;
+  int joint = -1;       // index into RobotModel::joints
+  double effort = 0.0;  // |command| limit, N m or N (the action box is [-effort, effort])
+};
+
+struct RobotModel {
+  std::string name;
+  std::string source_file;  // the URDF path it was loaded from
+  std::vector<Link> links;  // links[root_link] is the root
+  std::vector<Joint> joints;
+  std::vector<Actuator> actuators;  // in action order
+  int root_link = 0;
+  bool floating_base = false;         // true: the root moves freely (6 DOF)
+  std::vector<std::string> warnings;  // unsupported tags met while loading
+
+  int FindLink(const std::string& name) const;   // -1 if absent
+  int FindJoint(const std::string& name) const;  // -1 if absent
+  double TotalMass() const;
+};
+
+}  // namespace brhpo

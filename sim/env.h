@@ -1,0 +1,80 @@
+// The goal-conditioned environment contract (design.md, "The environment contract").
+//
+// No Bullet types here: the agent and the renderer see environments only through this header
+// (target brhpo_env_api). Sizes are fixed for an environment's lifetime, and Step/Reset write
+// into caller-owned results so that a training loop allocates nothing per step once the
+// result vectors have their size.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "common/rng.h"
+#include "sim/scene.h"
+
+namespace brhpo {
+
+// An axis-aligned box [low, high] in R^n.
+struct BoxSpace {
+  Eigen::VectorXf low;   // (n)
+  Eigen::VectorXf high;  // (n)
+  int dim() const { return static_cast<int>(low.size()); }
+};
+
+// Which goals Reset draws: the task's training distribution or its evaluation goals.
+enum class GoalMode { kTrain, kEval };
+
+struct ResetResult {
+  Eigen::VectorXf observation;    // (observation_dim)
+  Eigen::VectorXf achieved_goal;  // psi(s), (goal_dim)
+  Eigen::VectorXf desired_goal;   // the task goal g-hat, (goal_dim)
+};
+
+struct StepResult {
+  Eigen::VectorXf observation;    // (observation_dim), always finite
+  Eigen::VectorXf achieved_goal;  // psi(s'), (goal_dim), always finite
+  float reward = 0.0f;            // task reward (dense -distance or sparse 0/-1)
+  float distance = 0.0f;          // distance from achieved to desired goal, task units
+  bool success = false;           // distance <= success radius at this step
+  bool terminated = false;        // a real termination (stops bootstrapping)
+  bool truncated = false;         // time limit reached (bootstraps)
+  bool physics_failed = false;    // state went non-finite or left the world; episode over
+};
+
+class GoalEnv {
+ public:
+  virtual ~GoalEnv() = default;
+
+  virtual std::string name() const = 0;
+  virtual int observation_dim() const = 0;
+  virtual int action_dim() const = 0;
+  virtual int goal_dim() const = 0;
+  // Actions outside this box are clipped by Step.
+  virtual const BoxSpace& action_space() const = 0;
+  // The high level's relative-subgoal box, as declared by the world.
+  virtual const BoxSpace& subgoal_space() const = 0;
+  // Episode length in control steps (Step sets truncated on the last one).
+  virtual int max_episode_steps() const = 0;
+  // Success radius in goal units.
+  virtual float success_radius() const = 0;
+  // Control period, seconds.
+  virtual double control_period() const = 0;
+
+  // Starts an episode. All randomness (start noise, goal, noise stream) comes from rng, so
+  // the same rng state gives the same episode bit for bit on the same build.
+  virtual void Reset(Rng& rng, GoalMode mode, ResetResult* out) = 0;
+
+  // Advances one control step. Throws brhpo::Error if the action has the wrong size or a
+  // non-finite entry; clips it to action_space() otherwise. Never returns non-finite numbers:
+  // bad physics sets physics_failed and terminated instead.
+  virtual void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) = 0;
+
+  // The task reward the environment would give for an achieved goal against the desired goal.
+  virtual float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& achieved,
+                           const Eigen::Ref<const Eigen::VectorXf>& desired) const = 0;
+
+  // A snapshot of every visual for rendering (shapes and world poses, plain data).
+  virtual Scene Snapshot() const = 0;
+};
+
+}  // namespace brhpo

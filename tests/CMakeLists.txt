@@ -1,0 +1,35 @@
+# GoogleTest through CTest. One folder per module, mirroring the source tree.
+# Labels: unit (fast, every run), smoke (short end-to-end runs, seconds), lint (format, deps).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# brhpo_add_test(NAME SOURCES a.cc b.cc LIBS lib... [LABEL unit|smoke] [TIMEOUT s])
+# Tests run from the repository root; BRHPO_SOURCE_DIR names it in code.
+function(brhpo_add_test name)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE BRHPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  brhpo_target_defaults(${name})
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+    DISCOVERY_MODE PRE_TEST)
+endfunction()
+
+add_subdirectory(common)
+add_subdirectory(deps)
+add_subdirectory(robots)
+add_subdirectory(worlds)
+add_subdirectory(sim)
+add_subdirectory(agent)
+if(BRHPO_WITH_RENDER)
+  add_subdirectory(render)
+endif()
+add_subdirectory(app)

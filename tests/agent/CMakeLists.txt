@@ -1,1 +1,2 @@
-# Tests of agent/ (see tests/CMakeLists.txt for brhpo_add_test).
+add_subdirectory(sac)
+add_subdirectory(brhpo)

@@ -1,1 +1,2 @@
-# Tests of sim/ (see tests/CMakeLists.txt for brhpo_add_test).
+add_subdirectory(physics)
+add_subdirectory(tasks)

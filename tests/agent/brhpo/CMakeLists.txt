@@ -1,0 +1,1 @@
+# Tests of agent/brhpo/ (see tests/CMakeLists.txt for brhpo_add_test).

@@ -34,8 +34,11 @@ find_package(Threads REQUIRED)
 
 # Warnings for our own targets only (third-party headers are included as SYSTEM).
 function(brhpo_target_defaults target)
-  # -Wno-restrict: GCC 12 false positives on std::string concatenation (GCC bug 105651).
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+  # GCC 12 false positives: -Wrestrict on std::string concatenation (GCC bug 105651);
+  # -Warray-bounds, -Wstringop-overflow and -Wmaybe-uninitialized inside Eigen's AVX-512 code for
+  # small fixed-size vectors. The sanitizer build (BRHPO_SANITIZE) covers what these would catch.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-restrict
+    -Wno-array-bounds -Wno-stringop-overflow -Wno-maybe-uninitialized)
   if(BRHPO_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

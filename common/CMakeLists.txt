@@ -1,8 +1,11 @@
-# common: the error type with a location, the seeded RNG, the logger. No dependencies.
+# common: the error type with a location, the seeded RNG, the logger, atomic files, trajectories.
 add_library(brhpo_common STATIC
+  atomic_file.cc
   error.cc
   log.cc
   rng.cc
+  trajectory.cc
 )
 target_include_directories(brhpo_common PUBLIC ${PROJECT_SOURCE_DIR})
 brhpo_target_defaults(brhpo_common)
+target_link_libraries(brhpo_common PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

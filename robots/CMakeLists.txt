@@ -1,5 +1,18 @@
-# robots: URDF -> RobotModel (urdfdom, assimp). Knows nothing of Bullet, OpenGL or the agent.
-# Placeholder target until the loader lands (issue 3).
-add_library(brhpo_robots INTERFACE)
-target_include_directories(brhpo_robots INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(brhpo_robots INTERFACE brhpo_common Eigen3::Eigen)
+# robots: URDF -> RobotModel (tinyxml2 for the XML with line numbers, assimp for meshes,
+# urdfdom's model types for the cross-check). Knows nothing of Bullet, OpenGL or the agent.
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(assimp REQUIRED)
+
+add_library(brhpo_robots STATIC
+  loader/mesh_loader.cc
+  loader/package_resolver.cc
+  loader/robot_model.cc
+  loader/simulation_check.cc
+  loader/urdf_loader.cc
+)
+target_include_directories(brhpo_robots PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(brhpo_robots
+  PUBLIC brhpo_common Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2 assimp::assimp)
+brhpo_target_defaults(brhpo_robots)

@@ -100,10 +100,18 @@ struct RobotModel {
   int root_link = 0;
   bool floating_base = false;         // true: the root moves freely (6 DOF)
   std::vector<std::string> warnings;  // unsupported tags met while loading
+  // World from root link at reset (<brhpo:initial_base xyz rpy>, robots/README.md); identity
+  // when the file does not say. For a fixed base this is where the root is welded to the world.
+  Eigen::Isometry3d initial_base_pose = Eigen::Isometry3d::Identity();
 
   int FindLink(const std::string& name) const;   // -1 if absent
   int FindJoint(const std::string& name) const;  // -1 if absent
-  double TotalMass() const;
+  double TotalMass() const;                      // sum of all inertial masses, kg
+
+  // Indices of the joints that are not fixed, in model (file) order.
+  std::vector<int> MovableJoints() const;
+  // Links welded to `link` through fixed joints (including `link`), in model order.
+  std::vector<int> WeldedGroup(int link) const;
 };
 
 }  // namespace brhpo

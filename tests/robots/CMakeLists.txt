@@ -1,1 +1,2 @@
 # Tests of robots/ (see tests/CMakeLists.txt for brhpo_add_test).
+brhpo_add_test(robots_models_test SOURCES models_test.cc LIBS brhpo_robots)

@@ -1,0 +1,22 @@
+// Triangle meshes from files (OBJ, STL, DAE and whatever else assimp reads), for URDF <mesh>.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "common/error.h"
+#include "robots/loader/robot_model.h"
+
+namespace brhpo {
+
+// Loads every mesh of the file at `path` into one triangle mesh, node transforms (and a DAE
+// file's unit and up axis) applied, then multiplied component-wise by `scale`. Vertices are
+// indexed (identical vertices joined) and faces triangulated. Throws brhpo::Error at `where`
+// (with the path in the message) if the file is missing, assimp cannot read it, or it holds no
+// triangle.
+std::shared_ptr<const TriangleMesh> LoadTriangleMesh(const std::string& path,
+                                                     const Eigen::Vector3d& scale,
+                                                     const Location& where);
+
+}  // namespace brhpo

@@ -1,0 +1,764 @@
+#include "robots/loader/urdf_loader.h"
+
+#include <tinyxml2.h>
+
+#include <Eigen/Eigenvalues>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "common/error.h"
+#include "common/log.h"
+#include "robots/loader/mesh_loader.h"
+#include "robots/loader/package_resolver.h"
+
+namespace brhpo {
+namespace {
+
+using tinyxml2::XMLElement;
+
+constexpr char kNs[] = "brhpo:";  // prefix of our own elements and attributes
+
+bool StartsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+std::string FormatNumber(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+// Parses one floating-point number, allowing surrounding blanks.
+std::optional<double> ParseNumber(std::string_view text) {
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) {
+    text.remove_prefix(1);
+  }
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) {
+    text.remove_suffix(1);
+  }
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) return std::nullopt;
+  return value;
+}
+
+std::vector<std::string> SplitBlanks(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  std::string word;
+  while (in >> word) out.push_back(word);
+  return out;
+}
+
+// A human description of a tinyxml2 error.
+std::string XmlErrorText(tinyxml2::XMLError id) {
+  using namespace tinyxml2;
+  switch (id) {
+    case XML_ERROR_FILE_NOT_FOUND:
+      return "file not found";
+    case XML_ERROR_FILE_COULD_NOT_BE_OPENED:
+      return "file could not be opened";
+    case XML_ERROR_FILE_READ_ERROR:
+      return "file could not be read";
+    case XML_ERROR_PARSING_ELEMENT:
+      return "cannot parse an element";
+    case XML_ERROR_PARSING_ATTRIBUTE:
+      return "cannot parse an attribute";
+    case XML_ERROR_PARSING_TEXT:
+      return "cannot parse text";
+    case XML_ERROR_PARSING_CDATA:
+      return "cannot parse CDATA";
+    case XML_ERROR_PARSING_COMMENT:
+      return "cannot parse a comment";
+    case XML_ERROR_PARSING_DECLARATION:
+      return "cannot parse a declaration";
+    case XML_ERROR_PARSING_UNKNOWN:
+      return "cannot parse an unknown construct";
+    case XML_ERROR_EMPTY_DOCUMENT:
+      return "the document is empty";
+    case XML_ERROR_MISMATCHED_ELEMENT:
+      return "closing tag does not match the open element";
+    case XML_ERROR_PARSING:
+      return "parse error";
+    case XML_ELEMENT_DEPTH_EXCEEDED:
+      return "elements nested too deep";
+    default:
+      return "parse error";
+  }
+}
+
+Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// One kind of ignored element, reported once.
+struct Ignored {
+  std::string what;  // e.g. "<gazebo>" or "<joint> <mimic>"
+  int first_line = 0;
+  int count = 0;
+};
+
+class UrdfReader {
+ public:
+  UrdfReader(std::string file, const LoadOptions& options)
+      : file_(std::move(file)),
+        options_(options),
+        resolver_(std::filesystem::path(file_).parent_path().string(), options.package_path,
+                  options.use_ros_package_path) {}
+
+  RobotModel Read(const std::string& xml);
+
+ private:
+  // ---- locations and errors --------------------------------------------------------------
+  Location At(const XMLElement* e, const std::string& field) const {
+    return Location{file_, e != nullptr ? e->GetLineNum() : 0, 0, field};
+  }
+  [[noreturn]] void Fail(const XMLElement* e, const std::string& field,
+                         const std::string& message) const {
+    throw Error(At(e, field), message);
+  }
+  // An element we do not support: a warning (once per kind) or, in strict mode, an error.
+  void Unsupported(const XMLElement* e, const std::string& field, const std::string& kind);
+
+  // ---- attributes ---------------------------------------------------------------------------
+  std::string Attr(const XMLElement* e, const char* name, const std::string& field) const;
+  double Number(const XMLElement* e, const char* name, const std::string& field,
+                std::optional<double> fallback = std::nullopt) const;
+  Eigen::VectorXd Numbers(const XMLElement* e, const char* name, int count,
+                          const std::string& field, const Eigen::VectorXd& fallback) const;
+  Eigen::Isometry3d Origin(const XMLElement* parent, const std::string& field) const;
+  Eigen::Isometry3d Pose(const XMLElement* e, const std::string& field) const;
+  // Our own attributes on a standard element: only `allowed` may appear.
+  void CheckOwnAttributes(const XMLElement* e, const std::string& field,
+                          const std::vector<std::string>& allowed) const;
+
+  // ---- elements -----------------------------------------------------------------------------
+  void ReadMaterial(const XMLElement* e, const std::string& field, bool top_level,
+                    Eigen::Vector4d* rgba, std::string* name);
+  Link ReadLink(const XMLElement* e);
+  Inertial ReadInertial(const XMLElement* e, const std::string& field);
+  Geometry ReadGeometry(const XMLElement* parent, const std::string& field);
+  Joint ReadJoint(const XMLElement* e, const RobotModel& model);
+  void ReadActuators(const XMLElement* e, RobotModel& model);
+  void BuildTree(RobotModel& model, const std::vector<const XMLElement*>& link_elements,
+                 const std::vector<const XMLElement*>& joint_elements);
+
+  std::string file_;
+  LoadOptions options_;
+  PackageResolver resolver_;
+  std::map<std::string, std::optional<Eigen::Vector4d>> materials_;  // name -> colour
+  std::vector<Ignored> ignored_;
+  std::map<std::string, std::shared_ptr<const TriangleMesh>> mesh_cache_;
+};
+
+void UrdfReader::Unsupported(const XMLElement* e, const std::string& field,
+                             const std::string& kind) {
+  if (options_.strict) Fail(e, field, "unsupported element (strict mode)");
+  for (Ignored& ig : ignored_) {
+    if (ig.what == kind) {
+      ++ig.count;
+      return;
+    }
+  }
+  ignored_.push_back(Ignored{kind, e->GetLineNum(), 1});
+}
+
+std::string UrdfReader::Attr(const XMLElement* e, const char* name,
+                             const std::string& field) const {
+  const char* value = e->Attribute(name);
+  if (value == nullptr) Fail(e, field, std::string("missing attribute '") + name + "'");
+  return value;
+}
+
+double UrdfReader::Number(const XMLElement* e, const char* name, const std::string& field,
+                          std::optional<double> fallback) const {
+  const char* text = e->Attribute(name);
+  if (text == nullptr) {
+    if (fallback) return *fallback;
+    Fail(e, field, std::string("missing attribute '") + name + "'");
+  }
+  const std::optional<double> value = ParseNumber(text);
+  if (!value || !std::isfinite(*value)) {
+    Fail(e, field, std::string("attribute '") + name + "' = '" + text + "' is not a finite number");
+  }
+  return *value;
+}
+
+Eigen::VectorXd UrdfReader::Numbers(const XMLElement* e, const char* name, int count,
+                                    const std::string& field,
+                                    const Eigen::VectorXd& fallback) const {
+  const char* text = e->Attribute(name);
+  if (text == nullptr) {
+    if (fallback.size() == count) return fallback;
+    Fail(e, field, std::string("missing attribute '") + name + "'");
+  }
+  const std::vector<std::string> words = SplitBlanks(text);
+  Eigen::VectorXd out(count);
+  bool ok = static_cast<int>(words.size()) == count;
+  for (int i = 0; ok && i < count; ++i) {
+    const std::optional<double> v = ParseNumber(words[i]);
+    ok = v.has_value() && std::isfinite(*v);
+    if (ok) out[i] = *v;
+  }
+  if (!ok) {
+    Fail(e, field,
+         std::string("attribute '") + name + "' = '" + text + "' needs " + std::to_string(count) +
+             " finite numbers");
+  }
+  return out;
+}
+
+Eigen::Isometry3d UrdfReader::Pose(const XMLElement* e, const std::string& field) const {
+  const Eigen::Vector3d xyz = Numbers(e, "xyz", 3, field, Eigen::Vector3d::Zero());
+  const Eigen::Vector3d rpy = Numbers(e, "rpy", 3, field, Eigen::Vector3d::Zero());
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = RotationFromRpy(rpy);
+  pose.translation() = xyz;
+  return pose;
+}
+
+Eigen::Isometry3d UrdfReader::Origin(const XMLElement* parent, const std::string& field) const {
+  const XMLElement* origin = parent->FirstChildElement("origin");
+  if (origin == nullptr) return Eigen::Isometry3d::Identity();
+  if (origin->NextSiblingElement("origin") != nullptr) {
+    Fail(origin->NextSiblingElement("origin"), field + " <origin>", "more than one <origin>");
+  }
+  return Pose(origin, field + " <origin>");
+}
+
+void UrdfReader::CheckOwnAttributes(const XMLElement* e, const std::string& field,
+                                    const std::vector<std::string>& allowed) const {
+  for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a != nullptr; a = a->Next()) {
+    const std::string name = a->Name();
+    if (!StartsWith(name, kNs)) continue;
+    bool known = false;
+    for (const std::string& ok : allowed) known = known || ok == name;
+    if (!known) {
+      std::string list;
+      for (const std::string& ok : allowed) list += (list.empty() ? "" : ", ") + ok;
+      Fail(e, field,
+           "unknown attribute '" + name + "'" +
+               (list.empty() ? std::string(" (none of ours belongs here)")
+                             : " (known: " + list + ")"));
+    }
+  }
+}
+
+void UrdfReader::ReadMaterial(const XMLElement* e, const std::string& field, bool top_level,
+                              Eigen::Vector4d* rgba, std::string* name_out) {
+  const char* name_attr = e->Attribute("name");
+  const std::string name = name_attr != nullptr ? name_attr : "";
+  if (top_level && name.empty()) Fail(e, field, "missing attribute 'name'");
+  std::optional<Eigen::Vector4d> colour;
+  for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
+    const std::string tag = c->Name();
+    if (tag == "color") {
+      const Eigen::Vector4d v = Numbers(c, "rgba", 4, field + " <color>", Eigen::VectorXd());
+      if ((v.array() < 0.0).any() || (v.array() > 1.0).any()) {
+        Fail(c, field + " <color>", "rgba components must lie in [0, 1]");
+      }
+      colour = v;
+    } else if (tag == "texture") {
+      Unsupported(c, field + " <texture>", "<material> <texture>");
+    } else {
+      Unsupported(c, field + " <" + tag + ">", "<material> <" + tag + ">");
+    }
+  }
+  if (top_level) {
+    if (materials_.count(name) != 0) Fail(e, field, "material " + Quote(name) + " defined twice");
+    materials_[name] = colour;
+    return;
+  }
+  // A material inside a visual: its own colour, or a reference to a named one.
+  if (!colour) {
+    if (name.empty()) Fail(e, field, "a <material> needs a name or a <color>");
+    const auto it = materials_.find(name);
+    if (it == materials_.end()) {
+      Fail(e, field,
+           "material " + Quote(name) + " is not defined (no top-level <material name=" +
+               Quote(name) + "> and no <color> here)");
+    }
+    colour = it->second;
+  } else if (!name.empty() && materials_.count(name) == 0) {
+    materials_[name] = colour;  // as urdfdom: a named colour becomes available to later visuals
+  }
+  if (colour) *rgba = *colour;
+  *name_out = name;
+}
+
+Inertial UrdfReader::ReadInertial(const XMLElement* e, const std::string& field) {
+  Inertial inertial;
+  inertial.origin = Origin(e, field);
+  const XMLElement* mass = e->FirstChildElement("mass");
+  if (mass == nullptr) Fail(e, field, "missing <mass>");
+  inertial.mass = Number(mass, "value", field + " <mass>");
+  if (!(inertial.mass > 0.0)) {
+    Fail(mass, field + " <mass>", "mass must be > 0, got " + FormatNumber(inertial.mass));
+  }
+  const XMLElement* inertia = e->FirstChildElement("inertia");
+  if (inertia == nullptr) Fail(e, field, "missing <inertia>");
+  const std::string f = field + " <inertia>";
+  const double ixx = Number(inertia, "ixx", f), ixy = Number(inertia, "ixy", f),
+               ixz = Number(inertia, "ixz", f), iyy = Number(inertia, "iyy", f),
+               iyz = Number(inertia, "iyz", f), izz = Number(inertia, "izz", f);
+  inertial.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+  const Eigen::Vector3d eig =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertial.inertia, Eigen::EigenvaluesOnly)
+          .eigenvalues();
+  if (!(eig.minCoeff() > 0.0)) {
+    Fail(inertia, f,
+         "inertia is not positive definite (eigenvalues " + FormatNumber(eig[0]) + ", " +
+             FormatNumber(eig[1]) + ", " + FormatNumber(eig[2]) + ")");
+  }
+  for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
+    const std::string tag = c->Name();
+    if (tag != "origin" && tag != "mass" && tag != "inertia") {
+      Unsupported(c, field + " <" + tag + ">", "<inertial> <" + tag + ">");
+    }
+  }
+  return inertial;
+}
+
+Geometry UrdfReader::ReadGeometry(const XMLElement* parent, const std::string& field) {
+  const XMLElement* g = parent->FirstChildElement("geometry");
+  if (g == nullptr) Fail(parent, field, "missing <geometry>");
+  if (g->NextSiblingElement("geometry") != nullptr) {
+    Fail(g->NextSiblingElement("geometry"), field, "more than one <geometry>");
+  }
+  const XMLElement* shape = g->FirstChildElement();
+  if (shape == nullptr) Fail(g, field + " <geometry>", "no shape inside <geometry>");
+  if (shape->NextSiblingElement() != nullptr) {
+    Fail(shape->NextSiblingElement(), field + " <geometry>", "more than one shape; one expected");
+  }
+  const std::string tag = shape->Name();
+  const std::string f = field + " <" + tag + ">";
+  Geometry geometry;
+  auto positive = [&](const char* attr, double v) {
+    if (!(v > 0.0)) {
+      Fail(shape, f, std::string(attr) + " must be > 0, got " + FormatNumber(v));
+    }
+  };
+  if (tag == "box") {
+    geometry.type = GeometryType::kBox;
+    geometry.size = Numbers(shape, "size", 3, f, Eigen::VectorXd());
+    if (!(geometry.size.minCoeff() > 0.0)) Fail(shape, f, "size components must be > 0");
+  } else if (tag == "sphere") {
+    geometry.type = GeometryType::kSphere;
+    geometry.radius = Number(shape, "radius", f);
+    positive("radius", geometry.radius);
+  } else if (tag == "cylinder" || tag == "capsule") {
+    geometry.type = tag == "cylinder" ? GeometryType::kCylinder : GeometryType::kCapsule;
+    geometry.radius = Number(shape, "radius", f);
+    geometry.length = Number(shape, "length", f);
+    positive("radius", geometry.radius);
+    if (tag == "cylinder") {
+      positive("length", geometry.length);
+    } else if (geometry.length < 0.0) {
+      Fail(shape, f, "length must be >= 0, got " + FormatNumber(geometry.length));
+    }
+  } else if (tag == "mesh") {
+    geometry.type = GeometryType::kMesh;
+    geometry.mesh_uri = Attr(shape, "filename", f);
+    geometry.mesh_scale = Numbers(shape, "scale", 3, f, Eigen::Vector3d::Ones());
+    if ((geometry.mesh_scale.array() == 0.0).any()) {
+      Fail(shape, f, "scale components must be non-zero");
+    }
+    if (options_.load_meshes) {
+      const std::string path = resolver_.Resolve(geometry.mesh_uri, At(shape, f));
+      std::ostringstream key;
+      key << path << '|' << geometry.mesh_scale.transpose();
+      auto& cached = mesh_cache_[key.str()];
+      if (cached == nullptr) cached = LoadTriangleMesh(path, geometry.mesh_scale, At(shape, f));
+      geometry.mesh = cached;
+    }
+  } else {
+    Fail(shape, field + " <geometry>",
+         "unknown geometry <" + tag + "> (expected box, sphere, cylinder, capsule or mesh)");
+  }
+  return geometry;
+}
+
+Link UrdfReader::ReadLink(const XMLElement* e) {
+  Link link;
+  link.name = Attr(e, "name", "<link>");
+  const std::string field = "link " + Quote(link.name);
+  for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
+    const std::string tag = c->Name();
+    if (tag == "inertial") {
+      if (link.inertial) Fail(c, field + " <inertial>", "more than one <inertial>");
+      link.inertial = ReadInertial(c, field + " <inertial>");
+    } else if (tag == "visual" || tag == "collision") {
+      const std::string f = field + " <" + tag + ">";
+      const char* name = c->Attribute("name");
+      const Eigen::Isometry3d origin = Origin(c, f);
+      Geometry geometry = ReadGeometry(c, f);
+      if (tag == "visual") {
+        Visual v;
+        v.name = name != nullptr ? name : "";
+        v.origin = origin;
+        v.geometry = std::move(geometry);
+        if (const XMLElement* m = c->FirstChildElement("material")) {
+          ReadMaterial(m, f + " <material>", false, &v.rgba, &v.material);
+        }
+        link.visuals.push_back(std::move(v));
+      } else {
+        Collision col;
+        col.name = name != nullptr ? name : "";
+        col.origin = origin;
+        col.geometry = std::move(geometry);
+        link.collisions.push_back(std::move(col));
+      }
+      for (const XMLElement* k = c->FirstChildElement(); k != nullptr;
+           k = k->NextSiblingElement()) {
+        const std::string kt = k->Name();
+        const bool known =
+            kt == "origin" || kt == "geometry" || (tag == "visual" && kt == "material");
+        if (!known) Unsupported(k, f + " <" + kt + ">", "<" + tag + "> <" + kt + ">");
+      }
+    } else {
+      Unsupported(c, field + " <" + tag + ">", "<link> <" + tag + ">");
+    }
+  }
+  return link;
+}
+
+Joint UrdfReader::ReadJoint(const XMLElement* e, const RobotModel& model) {
+  Joint joint;
+  joint.name = Attr(e, "name", "<joint>");
+  const std::string field = "joint " + Quote(joint.name);
+  CheckOwnAttributes(e, field, {"brhpo:initial_position"});
+  const std::string type = Attr(e, "type", field);
+  if (type == "revolute") {
+    joint.type = JointType::kRevolute;
+  } else if (type == "continuous") {
+    joint.type = JointType::kContinuous;
+  } else if (type == "prismatic") {
+    joint.type = JointType::kPrismatic;
+  } else if (type == "fixed") {
+    joint.type = JointType::kFixed;
+  } else if (type == "floating") {
+    joint.type = JointType::kFloating;
+  } else if (type == "planar") {
+    Fail(e, field,
+         "joint type 'planar' is not supported (supported: revolute, continuous, prismatic, "
+         "fixed, floating)");
+  } else {
+    Fail(e, field,
+         "unknown joint type " + Quote(type) +
+             " (expected revolute, continuous, prismatic, fixed or floating)");
+  }
+  const bool moving_1dof = joint.type == JointType::kRevolute ||
+                           joint.type == JointType::kContinuous ||
+                           joint.type == JointType::kPrismatic;
+  joint.origin = Origin(e, field);
+
+  // Parent and child links.
+  for (const char* role : {"parent", "child"}) {
+    const XMLElement* r = e->FirstChildElement(role);
+    if (r == nullptr) Fail(e, field, std::string("missing <") + role + ">");
+    const std::string f = field + " <" + role + ">";
+    const std::string link = Attr(r, "link", f);
+    const int index = model.FindLink(link);
+    if (index < 0) Fail(r, f, "link " + Quote(link) + " does not exist");
+    (std::string(role) == "parent" ? joint.parent_link : joint.child_link) = index;
+  }
+  if (joint.parent_link == joint.child_link) {
+    Fail(
+        e, field,
+        "joints form a cycle: " + Quote(model.links[joint.child_link].name) + " is its own parent");
+  }
+
+  // Axis, in the joint frame.
+  if (const XMLElement* a = e->FirstChildElement("axis"); a != nullptr && moving_1dof) {
+    const Eigen::Vector3d axis = Numbers(a, "xyz", 3, field + " <axis>", Eigen::VectorXd());
+    if (!(axis.norm() > 1e-12)) Fail(a, field + " <axis>", "axis must not be zero");
+    joint.axis = axis.normalized();
+  }
+
+  // Limits.
+  const XMLElement* limit = e->FirstChildElement("limit");
+  if (limit == nullptr &&
+      (joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic)) {
+    Fail(e, field, "a " + type + " joint needs <limit lower upper effort velocity>");
+  }
+  if (limit != nullptr && moving_1dof) {
+    const std::string f = field + " <limit>";
+    joint.effort = Number(limit, "effort", f);
+    joint.velocity = Number(limit, "velocity", f);
+    if (joint.effort < 0.0)
+      Fail(limit, f, "effort must be >= 0, got " + FormatNumber(joint.effort));
+    if (joint.velocity < 0.0) {
+      Fail(limit, f, "velocity must be >= 0, got " + FormatNumber(joint.velocity));
+    }
+    if (joint.type != JointType::kContinuous) {
+      joint.limited = true;
+      joint.lower = Number(limit, "lower", f, 0.0);
+      joint.upper = Number(limit, "upper", f, 0.0);
+      if (joint.lower > joint.upper) {
+        Fail(limit, f,
+             "lower limit " + FormatNumber(joint.lower) + " is above upper limit " +
+                 FormatNumber(joint.upper));
+      }
+    }
+  }
+
+  // Dynamics, with our armature.
+  if (const XMLElement* d = e->FirstChildElement("dynamics"); d != nullptr && moving_1dof) {
+    const std::string f = field + " <dynamics>";
+    CheckOwnAttributes(d, f, {"brhpo:armature"});
+    joint.damping = Number(d, "damping", f, 0.0);
+    joint.friction = Number(d, "friction", f, 0.0);
+    joint.armature = Number(d, "brhpo:armature", f, 0.0);
+    if (joint.damping < 0.0) Fail(d, f, "damping must be >= 0, got " + FormatNumber(joint.damping));
+    if (joint.friction < 0.0) {
+      Fail(d, f, "friction must be >= 0, got " + FormatNumber(joint.friction));
+    }
+    if (joint.armature < 0.0) {
+      Fail(d, f, "brhpo:armature must be >= 0, got " + FormatNumber(joint.armature));
+    }
+  }
+  joint.initial_position = Number(e, "brhpo:initial_position", field, 0.0);
+
+  // Everything else is reported.
+  for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
+    const std::string tag = c->Name();
+    if (tag == "origin" || tag == "parent" || tag == "child" || tag == "axis" || tag == "limit" ||
+        tag == "dynamics") {
+      continue;
+    }
+    Unsupported(c, field + " <" + tag + ">", "<joint> <" + tag + ">");
+  }
+  return joint;
+}
+
+void UrdfReader::BuildTree(RobotModel& model, const std::vector<const XMLElement*>& link_elements,
+                           const std::vector<const XMLElement*>& joint_elements) {
+  const int n = static_cast<int>(model.links.size());
+  // Cycles: walking up the parent joints from any link must end at a root.
+  for (int start = 0; start < n; ++start) {
+    std::vector<int> path;
+    std::vector<bool> seen(n, false);
+    int l = start;
+    while (l >= 0 && !seen[l]) {
+      seen[l] = true;
+      path.push_back(l);
+      const int j = model.links[l].parent_joint;
+      l = j >= 0 ? model.joints[j].parent_link : -1;
+    }
+    if (l < 0) continue;
+    // `l` is on a cycle: list it parent -> child, starting and ending at l.
+    std::vector<int> up;  // l, parent(l), parent(parent(l)), ... until back at l
+    int cur = l;
+    do {
+      up.push_back(cur);
+      cur = model.joints[model.links[cur].parent_joint].parent_link;
+    } while (cur != l);
+    std::string text = Quote(model.links[l].name);
+    for (auto it = up.rbegin(); it != up.rend(); ++it) {
+      text += " -> " + Quote(model.links[*it].name);
+    }
+    const int closing = model.links[l].parent_joint;
+    Fail(joint_elements[closing], "joint " + Quote(model.joints[closing].name),
+         "joints form a cycle: " + text);
+  }
+  // Exactly one root.
+  int root = -1;
+  for (int l = 0; l < n; ++l) {
+    if (model.links[l].parent_joint >= 0) continue;
+    if (root >= 0) {
+      Fail(link_elements[l], "link " + Quote(model.links[l].name),
+           "a second root: links " + Quote(model.links[root].name) + " (line " +
+               std::to_string(link_elements[root]->GetLineNum()) + ") and " +
+               Quote(model.links[l].name) +
+               " both have no parent joint; a URDF tree has exactly one root");
+    }
+    root = l;
+  }
+  model.root_link = root;
+}
+
+void UrdfReader::ReadActuators(const XMLElement* e, RobotModel& model) {
+  const std::string field = "<brhpo:actuators>";
+  for (const XMLElement* a = e->FirstChildElement(); a != nullptr; a = a->NextSiblingElement()) {
+    const std::string tag = a->Name();
+    if (tag != "brhpo:actuator") {
+      Fail(a, field, "unexpected <" + tag + "> (only <brhpo:actuator joint=...> belongs here)");
+    }
+    const std::string f = "<brhpo:actuator>";
+    const std::string joint_name = Attr(a, "joint", f);
+    const int j = model.FindJoint(joint_name);
+    if (j < 0) Fail(a, f, "joint " + Quote(joint_name) + " does not exist");
+    const Joint& joint = model.joints[j];
+    if (joint.type == JointType::kFixed || joint.type == JointType::kFloating) {
+      Fail(a, f,
+           "joint " + Quote(joint_name) +
+               " is not revolute, continuous or prismatic and cannot carry a motor");
+    }
+    if (!(joint.effort > 0.0)) {
+      Fail(a, f,
+           "joint " + Quote(joint_name) +
+               " has no effort limit (<limit effort> > 0 is the motor's limit)");
+    }
+    for (const Actuator& other : model.actuators) {
+      if (other.joint == j) Fail(a, f, "joint " + Quote(joint_name) + " is actuated twice");
+    }
+    const char* name = a->Attribute("name");
+    model.actuators.push_back(Actuator{name != nullptr ? name : joint_name, j, joint.effort});
+  }
+  if (model.actuators.empty()) Fail(e, field, "no <brhpo:actuator> inside");
+}
+
+RobotModel UrdfReader::Read(const std::string& xml) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    throw Error(Location{file_, doc.ErrorLineNum(), 0, ""},
+                "malformed XML: " + XmlErrorText(doc.ErrorID()));
+  }
+  const XMLElement* robot = doc.RootElement();
+  if (robot == nullptr) throw Error(Location{file_, 0, 0, ""}, "malformed XML: no root element");
+  if (std::string(robot->Name()) != "robot") {
+    Fail(robot, "<" + std::string(robot->Name()) + ">", "the root element must be <robot>");
+  }
+  RobotModel model;
+  model.name = Attr(robot, "name", "<robot>");
+  model.source_file = file_;
+
+  // Top-level materials first: visuals may refer to materials defined after them.
+  for (const XMLElement* e = robot->FirstChildElement("material"); e != nullptr;
+       e = e->NextSiblingElement("material")) {
+    Eigen::Vector4d unused;
+    std::string unused_name;
+    ReadMaterial(e, "material " + Quote(e->Attribute("name") ? e->Attribute("name") : ""), true,
+                 &unused, &unused_name);
+  }
+
+  // Links, then joints (which name links), then our own elements.
+  std::vector<const XMLElement*> link_elements, joint_elements;
+  const XMLElement* actuators = nullptr;
+  const XMLElement* initial_base = nullptr;
+  for (const XMLElement* e = robot->FirstChildElement(); e != nullptr;
+       e = e->NextSiblingElement()) {
+    const std::string tag = e->Name();
+    if (tag == "link") {
+      Link link = ReadLink(e);
+      if (const int other = model.FindLink(link.name); other >= 0) {
+        Fail(e, "link " + Quote(link.name),
+             "duplicate link name (first at line " +
+                 std::to_string(link_elements[other]->GetLineNum()) + ")");
+      }
+      model.links.push_back(std::move(link));
+      link_elements.push_back(e);
+    } else if (tag == "joint") {
+      joint_elements.push_back(e);
+    } else if (tag == "material") {
+      continue;
+    } else if (tag == "brhpo:actuators" || tag == "brhpo:initial_base") {
+      const XMLElement*& slot = tag == "brhpo:actuators" ? actuators : initial_base;
+      if (slot != nullptr) {
+        Fail(e, "<" + tag + ">",
+             "appears twice (first at line " + std::to_string(slot->GetLineNum()) + ")");
+      }
+      slot = e;
+    } else if (StartsWith(tag, kNs)) {
+      Fail(e, "<" + tag + ">",
+           "unknown element of the brhpo namespace (known: <brhpo:actuators>, "
+           "<brhpo:initial_base>)");
+    } else {
+      Unsupported(e, "<" + tag + ">", "<" + tag + ">");
+    }
+  }
+  if (model.links.empty()) Fail(robot, "<robot>", "no <link>");
+
+  for (const XMLElement* e : joint_elements) {
+    Joint joint = ReadJoint(e, model);
+    const std::string field = "joint " + Quote(joint.name);
+    if (const int other = model.FindJoint(joint.name); other >= 0) {
+      Fail(e, field,
+           "duplicate joint name (first at line " +
+               std::to_string(joint_elements[other]->GetLineNum()) + ")");
+    }
+    Link& child = model.links[joint.child_link];
+    if (child.parent_joint >= 0) {
+      Fail(e->FirstChildElement("child"), field + " <child>",
+           "link " + Quote(child.name) + " already has parent joint " +
+               Quote(model.joints[child.parent_joint].name) + " (line " +
+               std::to_string(joint_elements[child.parent_joint]->GetLineNum()) +
+               "); a link has at most one parent");
+    }
+    const int index = static_cast<int>(model.joints.size());
+    child.parent_joint = index;
+    model.links[joint.parent_link].child_joints.push_back(index);
+    model.joints.push_back(std::move(joint));
+  }
+  BuildTree(model, link_elements, joint_elements);
+
+  // Base: ROS convention (a root named "world" is the fixed world) unless told otherwise.
+  switch (options_.base) {
+    case LoadOptions::Base::kAuto:
+      model.floating_base = model.links[model.root_link].name != "world";
+      break;
+    case LoadOptions::Base::kFloating:
+      model.floating_base = true;
+      break;
+    case LoadOptions::Base::kFixed:
+      model.floating_base = false;
+      break;
+  }
+  if (initial_base != nullptr) {
+    CheckOwnAttributes(initial_base, "<brhpo:initial_base>", {});
+    model.initial_base_pose = Pose(initial_base, "<brhpo:initial_base>");
+  }
+
+  // Actuators: as listed, or every moving joint with an effort limit, in joint order.
+  if (actuators != nullptr) {
+    ReadActuators(actuators, model);
+  } else {
+    for (int j : model.MovableJoints()) {
+      const Joint& joint = model.joints[j];
+      if (joint.type != JointType::kFloating && joint.effort > 0.0) {
+        model.actuators.push_back(Actuator{joint.name, j, joint.effort});
+      }
+    }
+  }
+
+  // One warning per kind of ignored element.
+  for (const Ignored& ig : ignored_) {
+    std::string w = file_ + ":" + std::to_string(ig.first_line) + ": warning: " + ig.what +
+                    " is not supported and was ignored";
+    if (ig.count > 1) w += " (" + std::to_string(ig.count) + " such elements)";
+    if (options_.log_warnings) LogWarn(w);
+    model.warnings.push_back(std::move(w));
+  }
+  return model;
+}
+
+}  // namespace
+
+RobotModel LoadRobotFromString(const std::string& xml, const std::string& source_name,
+                               const LoadOptions& options) {
+  return UrdfReader(source_name, options).Read(xml);
+}
+
+RobotModel LoadRobot(const std::string& path, const LoadOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(Location{path, 0, 0, ""}, "file not found");
+  if (std::filesystem::is_directory(path, ec)) {
+    throw Error(Location{path, 0, 0, ""}, "is a directory, not a URDF file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(Location{path, 0, 0, ""}, "cannot open the file for reading");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return LoadRobotFromString(buffer.str(), path, options);
+}
+
+}  // namespace brhpo

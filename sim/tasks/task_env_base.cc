@@ -1,0 +1,147 @@
+#include "sim/tasks/task_env_base.h"
+
+#include <cmath>
+#include <utility>
+
+#include "common/error.h"
+#include "worlds/loader/world_geometry.h"
+
+namespace brhpo::tasks {
+
+namespace {
+
+bool AllFinite(const Eigen::VectorXf& v) { return v.allFinite(); }
+
+}  // namespace
+
+TaskEnvBase::TaskEnvBase(WorldSpec spec, const EnvOptions& options)
+    : spec_(std::move(spec)), noise_sigma_(spec_.noise_sigma), record_poses_(options.record_poses) {
+  if (options.noise_sigma.has_value()) {
+    const double sigma = *options.noise_sigma;
+    if (!std::isfinite(sigma) || sigma < 0.0) {
+      throw Error(Location{"", 0, 0, "noise_sigma"},
+                  "must be a finite number >= 0, got " + std::to_string(sigma));
+    }
+    noise_sigma_ = sigma;
+  }
+}
+
+void TaskEnvBase::Init(BoxSpace action_space, int observation_dim) {
+  action_space_ = std::move(action_space);
+  observation_dim_ = observation_dim;
+  subgoal_space_.low = spec_.subgoal_low.cast<float>();
+  subgoal_space_.high = spec_.subgoal_high.cast<float>();
+  const int gd = spec_.goal_dim;
+  goal_ = Eigen::VectorXf::Zero(gd);
+  action_ = Eigen::VectorXf::Zero(action_space_.dim());
+  observation_ = Eigen::VectorXf::Zero(observation_dim);
+  new_observation_ = Eigen::VectorXf::Zero(observation_dim);
+  achieved_ = Eigen::VectorXf::Zero(gd);
+  new_achieved_ = Eigen::VectorXf::Zero(gd);
+  const Scene scene = Snapshot();
+  visual_names_.clear();
+  for (const SceneVisual& v : scene.visuals) visual_names_.push_back(v.name);
+  if (record_poses_) visual_poses_ = Eigen::VectorXf::Zero(7 * scene.visuals.size());
+}
+
+float TaskEnvBase::TaskDistance(const Eigen::VectorXf& achieved,
+                                const Eigen::VectorXf& goal) const {
+  return (achieved - goal).norm();
+}
+
+float TaskEnvBase::TaskReward(const Eigen::Ref<const Eigen::VectorXf>& achieved,
+                              const Eigen::Ref<const Eigen::VectorXf>& desired) const {
+  if (achieved.size() != spec_.goal_dim || desired.size() != spec_.goal_dim) {
+    throw Error(name() + ": TaskReward needs goals of size " + std::to_string(spec_.goal_dim) +
+                ", got " + std::to_string(achieved.size()) + " and " +
+                std::to_string(desired.size()));
+  }
+  const float d = (achieved - desired).norm();
+  if (spec_.reward == RewardKind::kDense) return -d;
+  return d <= success_radius() ? 0.0f : -1.0f;
+}
+
+void TaskEnvBase::Reset(Rng& rng, GoalMode mode, ResetResult* out) {
+  // The goal first, then the physics' start noise, then the per-step noise stream.
+  Eigen::VectorXd goal;
+  if (mode == GoalMode::kTrain) {
+    goal = SampleTrainingGoal(spec_, rng);
+  } else if (spec_.eval_goals.pick == EvalPick::kCycle) {
+    goal = EvalGoal(spec_, eval_episode_++);
+  } else {
+    goal = EvalGoal(spec_, rng);
+  }
+  goal_ = goal.cast<float>();
+  ResetPhysics(rng, goal_);
+  noise_rng_ = Rng(rng.Split());
+  steps_ = 0;
+  running_ = true;
+
+  Observe(&observation_, &achieved_);
+  if (!AllFinite(observation_) || !AllFinite(achieved_)) {
+    throw Error(name() + ": the physics produced a non-finite state at reset");
+  }
+  out->observation = observation_;
+  out->achieved_goal = achieved_;
+  out->desired_goal = goal_;
+  if (record_poses_) WriteVisualPoses(&visual_poses_);
+}
+
+void TaskEnvBase::Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) {
+  // Refuse what is not an action; clip what is.
+  if (action.size() != action_space_.dim()) {
+    throw Error(name() + ": action has " + std::to_string(action.size()) + " entries, expected " +
+                std::to_string(action_space_.dim()));
+  }
+  for (int i = 0; i < action.size(); ++i) {
+    if (!std::isfinite(action[i])) {
+      throw Error(name() + ": action[" + std::to_string(i) + "] is not finite (" +
+                  std::to_string(action[i]) + "); refusing to step the physics");
+    }
+  }
+  if (!running_) {
+    throw Error(name() +
+                ": Step called without a running episode (call Reset first; an episode ends "
+                "when terminated or truncated is set)");
+  }
+  action_ = action.cwiseMax(action_space_.low).cwiseMin(action_space_.high);
+
+  // Physics, then the noise of the stochastic variant.
+  bool ok = AdvancePhysics(action_);
+  if (ok && noise_sigma_ > 0.0) {
+    Eigen::Vector3d n;
+    for (int i = 0; i < 3; ++i) n[i] = noise_rng_.Normal(0.0, noise_sigma_);
+    if (spec_.kind == WorldKind::kMaze) n[2] = 0.0;
+    ApplyNoise(n);
+  }
+  ++steps_;
+  if (ok) {
+    Observe(&new_observation_, &new_achieved_);
+    ok = AllFinite(new_observation_) && AllFinite(new_achieved_);
+  }
+  if (ok) {
+    observation_ = new_observation_;
+    achieved_ = new_achieved_;
+  }
+  FillResult(out, !ok);
+  if (record_poses_ && ok) WriteVisualPoses(&visual_poses_);
+}
+
+void TaskEnvBase::FillResult(StepResult* out, bool physics_failed) {
+  // On failure the last good observation is returned, so nothing non-finite leaves the env.
+  out->observation = observation_;
+  out->achieved_goal = achieved_;
+  out->distance = TaskDistance(achieved_, goal_);
+  out->success = out->distance <= success_radius();
+  if (spec_.reward == RewardKind::kDense) {
+    out->reward = -out->distance;
+  } else {
+    out->reward = out->success ? 0.0f : -1.0f;
+  }
+  out->physics_failed = physics_failed;
+  out->terminated = physics_failed;
+  out->truncated = !physics_failed && steps_ >= spec_.episode_steps;
+  if (out->terminated || out->truncated) running_ = false;
+}
+
+}  // namespace brhpo::tasks

@@ -3,6 +3,7 @@
 #include <tinyxml2.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -620,8 +621,21 @@ void UrdfReader::ReadActuators(const XMLElement* e, RobotModel& model) {
 RobotModel UrdfReader::Read(const std::string& xml) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    throw Error(Location{file_, doc.ErrorLineNum(), 0, ""},
-                "malformed XML: " + XmlErrorText(doc.ErrorID()));
+    // tinyxml2 names the element it was reading at the end of ErrorStr().
+    const std::string detail = doc.ErrorStr() != nullptr ? doc.ErrorStr() : "";
+    const size_t at = detail.find("XMLElement name=");
+    const std::string element = at == std::string::npos ? "" : detail.substr(at + 16);
+    std::string what = XmlErrorText(doc.ErrorID());
+    if (!element.empty()) {
+      if (doc.ErrorID() == tinyxml2::XML_ERROR_MISMATCHED_ELEMENT) {
+        what = "<" + element + "> opened on this line has no matching end tag";
+      } else if (doc.ErrorID() == tinyxml2::XML_ERROR_PARSING_ATTRIBUTE) {
+        what = "cannot parse an attribute of <" + element + ">";
+      } else {
+        what += " (in <" + element + ">)";
+      }
+    }
+    throw Error(Location{file_, doc.ErrorLineNum(), 0, ""}, "malformed XML: " + what);
   }
   const XMLElement* robot = doc.RootElement();
   if (robot == nullptr) throw Error(Location{file_, 0, 0, ""}, "malformed XML: no root element");
@@ -730,7 +744,9 @@ RobotModel UrdfReader::Read(const std::string& xml) {
     }
   }
 
-  // One warning per kind of ignored element.
+  // One warning per kind of ignored element, in the order of their first lines.
+  std::stable_sort(ignored_.begin(), ignored_.end(),
+                   [](const Ignored& a, const Ignored& b) { return a.first_line < b.first_line; });
   for (const Ignored& ig : ignored_) {
     std::string w = file_ + ":" + std::to_string(ig.first_line) + ": warning: " + ig.what +
                     " is not supported and was ignored";

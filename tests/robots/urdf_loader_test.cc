@@ -1,0 +1,612 @@
+// LoadRobot: what it accepts, and the exact message of every refusal (file, line, element).
+#include "robots/loader/urdf_loader.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.h"
+#include "robots/loader/simulation_check.h"
+
+namespace brhpo {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh folder per test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("brhpo_robots_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+  std::string Write(const std::string& rel, const std::string& text) const {
+    const fs::path p = path_ / rel;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+
+ private:
+  fs::path path_;
+};
+
+// Loads `xml` as "t.urdf" and returns the error text, or "" when it loads.
+std::string LoadError(const std::string& xml, const LoadOptions& options = {}) {
+  try {
+    LoadRobotFromString(xml, "t.urdf", options);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Two links with mass; the joint is spliced in.
+std::string TwoLinks(const std::string& joint) {
+  return R"(<robot name="r">
+  <link name="a"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+)" + joint +
+         "</robot>\n";
+}
+
+constexpr char kInertial[] =
+    R"(<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)";
+
+// ---- the refusals, each with its exact message ----------------------------------------------
+
+TEST(UrdfLoaderErrorTest, MalformedXml) {
+  EXPECT_EQ(LoadError("<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n"),
+            "t.urdf:2: error: malformed XML: <link> opened on this line has no matching end tag");
+  EXPECT_EQ(LoadError("<robot name=\"r\">\n  <link name=a/>\n</robot>\n"),
+            "t.urdf:2: error: malformed XML: cannot parse an attribute of <link>");
+  EXPECT_EQ(LoadError("<robot name=\"r\">\n  <link name=\"a\">\n"),
+            "t.urdf:2: error: malformed XML: parse error");
+  EXPECT_EQ(LoadError(""), "t.urdf: error: malformed XML: the document is empty");
+  EXPECT_EQ(LoadError("<robt name=\"r\"/>"),
+            "t.urdf:1: error: <robt>: the root element must be <robot>");
+}
+
+TEST(UrdfLoaderErrorTest, UnknownJointType) {
+  EXPECT_EQ(LoadError(TwoLinks(
+                R"(  <joint name="j" type="hinge"><parent link="a"/><child link="b"/></joint>
+)")),
+            "t.urdf:4: error: joint 'j': unknown joint type 'hinge' (expected revolute, "
+            "continuous, prismatic, fixed or floating)");
+  EXPECT_EQ(LoadError(TwoLinks(
+                R"(  <joint name="j" type="planar"><parent link="a"/><child link="b"/></joint>
+)")),
+            "t.urdf:4: error: joint 'j': joint type 'planar' is not supported (supported: "
+            "revolute, continuous, prismatic, fixed, floating)");
+  EXPECT_EQ(LoadError(TwoLinks(R"(  <joint name="j"><parent link="a"/><child link="b"/></joint>
+)")),
+            "t.urdf:4: error: joint 'j': missing attribute 'type'");
+}
+
+TEST(UrdfLoaderErrorTest, JointNamingAMissingLink) {
+  EXPECT_EQ(LoadError(TwoLinks(R"(  <joint name="j" type="fixed">
+    <parent link="a"/>
+    <child link="c"/>
+  </joint>
+)")),
+            "t.urdf:6: error: joint 'j' <child>: link 'c' does not exist");
+  EXPECT_EQ(LoadError(TwoLinks(R"(  <joint name="j" type="fixed"><child link="b"/></joint>
+)")),
+            "t.urdf:4: error: joint 'j': missing <parent>");
+}
+
+TEST(UrdfLoaderErrorTest, CycleAndTwoRoots) {
+  const std::string three = R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <link name="c"/>
+  <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="bc" type="fixed"><parent link="b"/><child link="c"/></joint>
+)";
+  EXPECT_EQ(LoadError(three +
+                      R"(  <joint name="ca" type="fixed"><parent link="c"/><child link="a"/></joint>
+</robot>)"),
+            "t.urdf:7: error: joint 'ca': joints form a cycle: 'a' -> 'b' -> 'c' -> 'a'");
+  EXPECT_EQ(LoadError(TwoLinks(
+                R"(  <joint name="aa" type="fixed"><parent link="a"/><child link="a"/></joint>
+)")),
+            "t.urdf:4: error: joint 'aa': joints form a cycle: 'a' is its own parent");
+  EXPECT_EQ(LoadError(TwoLinks("")),
+            "t.urdf:3: error: link 'b': a second root: links 'a' (line 2) and 'b' both have no "
+            "parent joint; a URDF tree has exactly one root");
+  EXPECT_EQ(LoadError(three +
+                      R"(  <joint name="ac" type="fixed"><parent link="a"/><child link="c"/></joint>
+</robot>)"),
+            "t.urdf:7: error: joint 'ac' <child>: link 'c' already has parent joint 'bc' (line 6); "
+            "a link has at most one parent");
+}
+
+TEST(UrdfLoaderErrorTest, NonPositiveMass) {
+  EXPECT_EQ(LoadError(R"(<robot name="r">
+  <link name="a">
+    <inertial>
+      <mass value="0"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
+    </inertial>
+  </link>
+</robot>)"),
+            "t.urdf:4: error: link 'a' <inertial> <mass>: mass must be > 0, got 0");
+  EXPECT_EQ(LoadError(R"(<robot name="r">
+  <link name="a"><inertial><mass value="-2.5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+</robot>)"),
+            "t.urdf:2: error: link 'a' <inertial> <mass>: mass must be > 0, got -2.5");
+  EXPECT_EQ(LoadError(R"(<robot name="r">
+  <link name="a"><inertial><mass value="heavy"/></inertial></link>
+</robot>)"),
+            "t.urdf:2: error: link 'a' <inertial> <mass>: attribute 'value' = 'heavy' is not a "
+            "finite number");
+}
+
+TEST(UrdfLoaderErrorTest, InertiaNotPositiveDefinite) {
+  EXPECT_EQ(LoadError(R"(<robot name="r">
+  <link name="a">
+    <inertial>
+      <mass value="1"/>
+      <inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/>
+    </inertial>
+  </link>
+</robot>)"),
+            "t.urdf:5: error: link 'a' <inertial> <inertia>: inertia is not positive definite "
+            "(eigenvalues -1, 1, 3)");
+  EXPECT_EQ(LoadError(R"(<robot name="r">
+  <link name="a"><inertial><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+</robot>)"),
+            "t.urdf:2: error: link 'a' <inertial> <inertia>: inertia is not positive definite "
+            "(eigenvalues 0, 0, 0)");
+  EXPECT_EQ(LoadError(R"(<robot name="r">
+  <link name="a"><inertial><mass value="1"/><inertia ixx="1" ixy="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+</robot>)"),
+            "t.urdf:2: error: link 'a' <inertial> <inertia>: missing attribute 'ixz'");
+}
+
+TEST(UrdfLoaderErrorTest, LowerLimitAboveUpper) {
+  EXPECT_EQ(LoadError(TwoLinks(R"(  <joint name="j" type="revolute">
+    <parent link="a"/><child link="b"/>
+    <limit lower="1" upper="-0.5" effort="3" velocity="1"/>
+  </joint>
+)")),
+            "t.urdf:6: error: joint 'j' <limit>: lower limit 1 is above upper limit -0.5");
+  EXPECT_EQ(LoadError(TwoLinks(
+                R"(  <joint name="j" type="prismatic"><parent link="a"/><child link="b"/></joint>
+)")),
+            "t.urdf:4: error: joint 'j': a prismatic joint needs <limit lower upper effort "
+            "velocity>");
+  EXPECT_EQ(
+      LoadError(TwoLinks(R"(  <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+    <limit lower="0" upper="1" velocity="1"/></joint>
+)")),
+      "t.urdf:5: error: joint 'j' <limit>: missing attribute 'effort'");
+  EXPECT_EQ(
+      LoadError(TwoLinks(R"(  <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+    <limit lower="0" upper="1" effort="1" velocity="1"/><axis xyz="0 0 0"/></joint>
+)")),
+      "t.urdf:5: error: joint 'j' <axis>: axis must not be zero");
+  EXPECT_EQ(
+      LoadError(TwoLinks(R"(  <joint name="j" type="continuous"><parent link="a"/><child link="b"/>
+    <dynamics damping="-1"/></joint>
+)")),
+      "t.urdf:5: error: joint 'j' <dynamics>: damping must be >= 0, got -1");
+  EXPECT_EQ(
+      LoadError(TwoLinks(R"(  <joint name="j" type="continuous"><parent link="a"/><child link="b"/>
+    <dynamics damping="1" brhpo:armture="1"/></joint>
+)")),
+      "t.urdf:5: error: joint 'j' <dynamics>: unknown attribute 'brhpo:armture' (known: "
+      "brhpo:armature)");
+}
+
+TEST(UrdfLoaderErrorTest, GeometryAndMaterial) {
+  auto link = [](const std::string& inner) {
+    return "<robot name=\"r\">\n  <link name=\"a\">\n    <visual>" + inner +
+           "</visual>\n  </link>\n</robot>\n";
+  };
+  EXPECT_EQ(LoadError(link("<geometry><cone radius=\"1\"/></geometry>")),
+            "t.urdf:3: error: link 'a' <visual> <geometry>: unknown geometry <cone> (expected "
+            "box, sphere, cylinder, capsule or mesh)");
+  EXPECT_EQ(LoadError(link("<geometry><box size=\"1 2\"/></geometry>")),
+            "t.urdf:3: error: link 'a' <visual> <box>: attribute 'size' = '1 2' needs 3 finite "
+            "numbers");
+  EXPECT_EQ(LoadError(link("<geometry><sphere radius=\"0\"/></geometry>")),
+            "t.urdf:3: error: link 'a' <visual> <sphere>: radius must be > 0, got 0");
+  EXPECT_EQ(LoadError(link("")), "t.urdf:3: error: link 'a' <visual>: missing <geometry>");
+  EXPECT_EQ(LoadError(link("<geometry><sphere radius=\"1\"/></geometry><material name=\"red\"/>")),
+            "t.urdf:3: error: link 'a' <visual> <material>: material 'red' is not defined (no "
+            "top-level <material name='red'> and no <color> here)");
+}
+
+TEST(UrdfLoaderErrorTest, MeshMissingOrUnreadable) {
+  TempDir dir;
+  dir.Write("meshes/broken.dae", "<?xml version=\"1.0\"?>\n<COLLADA><bad>");
+  dir.Write("meshes/words.obj", "this is not a mesh\n");
+  const std::string urdf = dir.Write("r.urdf", R"(<robot name="r">
+  <link name="a">
+    <visual><geometry><mesh filename="meshes/nothere.obj"/></geometry></visual>
+  </link>
+</robot>)");
+  try {
+    LoadRobot(urdf);
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), urdf + ":3: error: link 'a' <visual> <mesh>: mesh file '" +
+                                         (dir.path() / "meshes/nothere.obj").string() +
+                                         "' does not exist");
+  }
+  // assimp refuses the file: our prefix, then assimp's own reason.
+  const std::string broken = dir.Write("g.urdf", R"(<robot name="r">
+  <link name="a">
+    <collision><geometry><mesh filename="meshes/broken.dae"/></geometry></collision>
+  </link>
+</robot>)");
+  try {
+    LoadRobot(broken);
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    const std::string prefix = broken +
+                               ":3: error: link 'a' <collision> <mesh>: cannot read mesh '" +
+                               (dir.path() / "meshes/broken.dae").string() + "': ";
+    EXPECT_EQ(std::string(e.what()).substr(0, prefix.size()), prefix) << e.what();
+    EXPECT_GT(std::string(e.what()).size(), prefix.size()) << "assimp gave no reason";
+  }
+  // assimp reads the file but finds no surface in it.
+  const std::string words = dir.Write("w.urdf", R"(<robot name="r">
+  <link name="a"><visual><geometry><mesh filename="meshes/words.obj"/></geometry></visual></link>
+</robot>)");
+  try {
+    LoadRobot(words);
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), words + ":2: error: link 'a' <visual> <mesh>: mesh '" +
+                                         (dir.path() / "meshes/words.obj").string() +
+                                         "' holds no triangles");
+  }
+  const std::string package = dir.Write("p.urdf", R"(<robot name="r">
+  <link name="a">
+    <visual><geometry><mesh filename="package://no_such_pkg/m.stl"/></geometry></visual>
+  </link>
+</robot>)");
+  LoadOptions options;
+  options.use_ros_package_path = false;
+  try {
+    LoadRobot(package, options);
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              package +
+                  ":3: error: link 'a' <visual> <mesh>: package 'no_such_pkg' of "
+                  "'package://no_such_pkg/m.stl' not found (searched --package-path, "
+                  "ROS_PACKAGE_PATH and the folders above the URDF)");
+  }
+  EXPECT_EQ(LoadError(R"(<robot name="r">
+  <link name="a"><visual><geometry><mesh filename="http://example.org/m.stl"/></geometry></visual></link>
+</robot>)"),
+            "t.urdf:2: error: link 'a' <visual> <mesh>: unsupported URI scheme 'http://' in "
+            "'http://example.org/m.stl' (use a relative path, an absolute path, file:// or "
+            "package://)");
+}
+
+TEST(UrdfLoaderErrorTest, FileProblems) {
+  try {
+    LoadRobot("/nonexistent/robot.urdf");
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/robot.urdf: error: file not found");
+  }
+}
+
+TEST(UrdfLoaderErrorTest, DuplicateNamesAndOwnElements) {
+  EXPECT_EQ(LoadError(R"(<robot name="r">
+  <link name="a"/>
+  <link name="a"/>
+</robot>)"),
+            "t.urdf:3: error: link 'a': duplicate link name (first at line 2)");
+  EXPECT_EQ(LoadError(TwoLinks(
+                R"(  <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <brhpo:actuators><brhpo:actuator joint="j"/></brhpo:actuators>
+)")),
+            "t.urdf:5: error: <brhpo:actuator>: joint 'j' is not revolute, continuous or "
+            "prismatic and cannot carry a motor");
+  EXPECT_EQ(LoadError(TwoLinks(
+                R"(  <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint>
+  <brhpo:actuators><brhpo:actuator joint="j"/></brhpo:actuators>
+)")),
+            "t.urdf:5: error: <brhpo:actuator>: joint 'j' has no effort limit (<limit effort> > 0 "
+            "is the motor's limit)");
+  EXPECT_EQ(LoadError(TwoLinks(R"(  <brhpo:motors/>
+)")),
+            "t.urdf:4: error: <brhpo:motors>: unknown element of the brhpo namespace (known: "
+            "<brhpo:actuators>, <brhpo:initial_base>)");
+}
+
+// ---- unsupported elements: one warning per kind, or errors in strict mode -----------------
+
+TEST(UrdfLoaderWarningTest, UnsupportedTagsAreWarnedOnceAndStrictModeRefusesThem) {
+  const std::string xml = TwoLinks(R"(  <joint name="j" type="continuous">
+    <parent link="a"/><child link="b"/>
+    <mimic joint="k"/>
+  </joint>
+  <gazebo reference="a"><material>Gazebo/Red</material></gazebo>
+  <gazebo reference="b"/>
+  <transmission name="t"/>
+  <gazebo/>
+)");
+  LoadOptions quiet;
+  quiet.log_warnings = false;
+  const RobotModel model = LoadRobotFromString(xml, "t.urdf", quiet);
+  EXPECT_EQ(model.warnings,
+            (std::vector<std::string>{
+                "t.urdf:6: warning: <joint> <mimic> is not supported and was ignored",
+                "t.urdf:8: warning: <gazebo> is not supported and was ignored (3 such elements)",
+                "t.urdf:10: warning: <transmission> is not supported and was ignored"}));
+  LoadOptions strict;
+  strict.strict = true;
+  EXPECT_EQ(LoadError(xml, strict), "t.urdf:8: error: <gazebo>: unsupported element (strict mode)");
+}
+
+// ---- what loads -----------------------------------------------------------------------------
+
+TEST(UrdfLoaderTest, AllGeometriesJointsAndMaterials) {
+  const std::string xml = std::string(R"(<robot name="demo" xmlns:brhpo="urn:brhpo:urdf">
+  <material name="red"><color rgba="1 0 0 1"/></material>
+  <link name="world"/>
+  <link name="base">)") + kInertial +
+                          R"(
+    <visual name="v"><origin xyz="1 2 3" rpy="0 0 1.5707963267948966"/>
+      <geometry><box size="0.1 0.2 0.3"/></geometry><material name="red"/></visual>
+    <visual><geometry><cylinder radius="0.1" length="0.5"/></geometry>
+      <material name="green"><color rgba="0 1 0 0.5"/></material></visual>
+    <collision><geometry><capsule radius="0.05" length="0.3"/></geometry></collision>
+    <collision><geometry><sphere radius="0.2"/></geometry></collision>
+  </link>
+  <link name="l1">)" + kInertial +
+                          R"(</link>
+  <link name="l2">)" + kInertial +
+                          R"(</link>
+  <link name="l3">)" + kInertial +
+                          R"(</link>
+  <link name="l4">)" + kInertial +
+                          R"(</link>
+  <joint name="weld" type="fixed"><parent link="world"/><child link="base"/>
+    <origin xyz="0 -0.6 0"/></joint>
+  <joint name="rev" type="revolute" brhpo:initial_position="0.25"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 2"/><limit lower="-1" upper="1" effort="5" velocity="2"/>
+    <dynamics damping="0.5" friction="0.1" brhpo:armature="0.04"/></joint>
+  <joint name="cont" type="continuous"><parent link="l1"/><child link="l2"/>
+    <limit effort="3" velocity="0"/></joint>
+  <joint name="pri" type="prismatic"><parent link="l2"/><child link="l3"/>
+    <limit lower="-0.1" upper="0.2" effort="0" velocity="1"/></joint>
+  <joint name="free" type="floating"><parent link="l3"/><child link="l4"/></joint>
+</robot>)";
+  const RobotModel m = LoadRobotFromString(xml, "demo.urdf");
+  EXPECT_TRUE(m.warnings.empty());
+  EXPECT_FALSE(m.floating_base);  // the root is "world"
+  EXPECT_EQ(m.links[m.root_link].name, "world");
+  EXPECT_DOUBLE_EQ(m.TotalMass(), 5.0);
+  const Link& base = m.links[m.FindLink("base")];
+  ASSERT_EQ(base.visuals.size(), 2u);
+  EXPECT_EQ(base.visuals[0].name, "v");
+  EXPECT_EQ(base.visuals[0].geometry.type, GeometryType::kBox);
+  EXPECT_TRUE(base.visuals[0].geometry.size.isApprox(Eigen::Vector3d(0.1, 0.2, 0.3)));
+  EXPECT_TRUE(base.visuals[0].origin.translation().isApprox(Eigen::Vector3d(1, 2, 3)));
+  // rpy yaw 90 deg: x goes to y.
+  EXPECT_TRUE((base.visuals[0].origin.linear() * Eigen::Vector3d::UnitX())
+                  .isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_EQ(base.visuals[0].material, "red");
+  EXPECT_TRUE(base.visuals[0].rgba.isApprox(Eigen::Vector4d(1, 0, 0, 1)));
+  EXPECT_EQ(base.visuals[1].geometry.type, GeometryType::kCylinder);
+  EXPECT_TRUE(base.visuals[1].rgba.isApprox(Eigen::Vector4d(0, 1, 0, 0.5)));
+  ASSERT_EQ(base.collisions.size(), 2u);
+  EXPECT_EQ(base.collisions[0].geometry.type, GeometryType::kCapsule);
+  EXPECT_DOUBLE_EQ(base.collisions[0].geometry.length, 0.3);
+  EXPECT_EQ(base.collisions[1].geometry.type, GeometryType::kSphere);
+
+  const Joint& weld = m.joints[m.FindJoint("weld")];
+  EXPECT_EQ(weld.type, JointType::kFixed);
+  EXPECT_TRUE(weld.origin.translation().isApprox(Eigen::Vector3d(0, -0.6, 0)));
+  const Joint& rev = m.joints[m.FindJoint("rev")];
+  EXPECT_EQ(rev.type, JointType::kRevolute);
+  EXPECT_TRUE(rev.axis.isApprox(Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(rev.limited);
+  EXPECT_EQ(rev.lower, -1.0);
+  EXPECT_EQ(rev.upper, 1.0);
+  EXPECT_EQ(rev.effort, 5.0);
+  EXPECT_EQ(rev.velocity, 2.0);
+  EXPECT_EQ(rev.damping, 0.5);
+  EXPECT_EQ(rev.friction, 0.1);
+  EXPECT_EQ(rev.armature, 0.04);
+  EXPECT_EQ(rev.initial_position, 0.25);
+  const Joint& cont = m.joints[m.FindJoint("cont")];
+  EXPECT_EQ(cont.type, JointType::kContinuous);
+  EXPECT_FALSE(cont.limited);
+  EXPECT_TRUE(cont.axis.isApprox(Eigen::Vector3d::UnitX()));  // URDF default axis
+  const Joint& pri = m.joints[m.FindJoint("pri")];
+  EXPECT_EQ(pri.type, JointType::kPrismatic);
+  EXPECT_EQ(pri.lower, -0.1);
+  EXPECT_EQ(m.joints[m.FindJoint("free")].type, JointType::kFloating);
+  // Without <brhpo:actuators>: every moving joint with effort > 0, in joint order.
+  ASSERT_EQ(m.actuators.size(), 2u);
+  EXPECT_EQ(m.actuators[0].name, "rev");
+  EXPECT_EQ(m.actuators[0].effort, 5.0);
+  EXPECT_EQ(m.actuators[1].name, "cont");
+  // A floating joint inside the tree cannot be simulated.
+  const SimulationCheck check = CheckSimulation(m);
+  EXPECT_FALSE(check.ok);
+  EXPECT_EQ(check.reasons,
+            (std::vector<std::string>{"joint 'free' is floating: only a floating root is supported "
+                                      "(remove the joint and its parent)"}));
+  EXPECT_EQ(m.FindLink("nothere"), -1);
+  EXPECT_EQ(m.FindJoint("nothere"), -1);
+}
+
+TEST(UrdfLoaderTest, BaseOptionOverridesTheWorldConvention) {
+  const std::string xml =
+      TwoLinks(R"(  <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>
+)");
+  EXPECT_TRUE(LoadRobotFromString(xml, "t.urdf").floating_base);
+  LoadOptions fixed;
+  fixed.base = LoadOptions::Base::kFixed;
+  EXPECT_FALSE(LoadRobotFromString(xml, "t.urdf", fixed).floating_base);
+}
+
+TEST(UrdfLoaderTest, MasslessLinkBehindAMovingJointCannotBeSimulated) {
+  const std::string xml = std::string(R"(<robot name="r">
+  <link name="a">)") + kInertial +
+                          R"(</link>
+  <link name="b"/>
+  <link name="c"/>
+  <link name="d"/>
+  <link name="e">)" + kInertial +
+                          R"(</link>
+  <joint name="hinge" type="continuous"><parent link="a"/><child link="b"/></joint>
+  <joint name="weld" type="fixed"><parent link="b"/><child link="c"/></joint>
+  <joint name="frame" type="fixed"><parent link="a"/><child link="d"/></joint>
+  <joint name="hinge2" type="continuous"><parent link="d"/><child link="e"/></joint>
+</robot>)";
+  const RobotModel m = LoadRobotFromString(xml, "t.urdf");  // valid data ...
+  const SimulationCheck check = CheckSimulation(m);         // ... but not simulatable
+  EXPECT_FALSE(check.ok);
+  EXPECT_EQ(check.reasons, (std::vector<std::string>{
+                               "link 'b' moves behind joint 'hinge' but it and the links welded "
+                               "to it ('b', 'c') have no <inertial>"}));
+  try {
+    RequireSimulatable(m);
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "t.urdf: error: cannot be simulated: link 'b' moves behind joint 'hinge' but it "
+                 "and the links welded to it ('b', 'c') have no <inertial>");
+  }
+  // A massless floating root (the RViz-only tutorial robots) is refused too.
+  const RobotModel lone =
+      LoadRobotFromString("<robot name=\"x\"><link name=\"a\"/></robot>", "x.urdf");
+  EXPECT_EQ(CheckSimulation(lone).reasons,
+            (std::vector<std::string>{
+                "the floating root link 'a' and the links welded to it ('a') have no <inertial>"}));
+}
+
+// ---- meshes: OBJ and STL with scale, package:// resolution ---------------------------------
+
+constexpr char kTriangleObj[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 4 3\n";
+constexpr char kTetraStl[] = R"(solid t
+facet normal 0 0 -1
+ outer loop
+  vertex 0 0 0
+  vertex 0 1 0
+  vertex 1 0 0
+ endloop
+endfacet
+facet normal 0 -1 0
+ outer loop
+  vertex 0 0 0
+  vertex 1 0 0
+  vertex 0 0 1
+ endloop
+endfacet
+facet normal -1 0 0
+ outer loop
+  vertex 0 0 0
+  vertex 0 0 1
+  vertex 0 1 0
+ endloop
+endfacet
+facet normal 0.577 0.577 0.577
+ outer loop
+  vertex 1 0 0
+  vertex 0 1 0
+  vertex 0 0 1
+ endloop
+endfacet
+endsolid t
+)";
+
+std::string MeshRobot(const std::string& filename, const std::string& scale) {
+  return "<robot name=\"m\">\n  <link name=\"a\">\n    <visual><geometry><mesh filename=\"" +
+         filename + "\"" + (scale.empty() ? "" : " scale=\"" + scale + "\"") +
+         "/></geometry></visual>\n  </link>\n</robot>\n";
+}
+
+TEST(UrdfLoaderMeshTest, ObjAndStlWithScale) {
+  TempDir dir;
+  dir.Write("meshes/quad.obj", kTriangleObj);
+  dir.Write("meshes/tetra.stl", kTetraStl);
+  const RobotModel obj = LoadRobot(dir.Write("obj.urdf", MeshRobot("meshes/quad.obj", "2 3 4")));
+  const auto& quad = obj.links[0].visuals[0].geometry;
+  ASSERT_TRUE(quad.mesh);
+  EXPECT_EQ(quad.mesh->vertices.size(), 4u);  // indexed: the quad's 4 corners
+  EXPECT_EQ(quad.mesh->indices.size(), 6u);   // triangulated: 2 triangles
+  EXPECT_EQ(quad.mesh_uri, "meshes/quad.obj");
+  EXPECT_TRUE(quad.mesh_scale.isApprox(Eigen::Vector3d(2, 3, 4)));
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-1e9);
+  for (const auto& v : quad.mesh->vertices) hi = hi.cwiseMax(v);
+  EXPECT_TRUE(hi.isApprox(Eigen::Vector3d(2, 3, 0)));  // the scale is applied
+
+  const RobotModel stl =
+      LoadRobot(dir.Write("stl.urdf", MeshRobot("meshes/tetra.stl", "0.5 0.5 0.5")));
+  const auto& tetra = stl.links[0].visuals[0].geometry;
+  ASSERT_TRUE(tetra.mesh);
+  // STL stores a normal per face: corners shared by faces of different normals stay apart.
+  EXPECT_EQ(tetra.mesh->vertices.size(), 12u);
+  EXPECT_EQ(tetra.mesh->normals.size(), 12u);
+  EXPECT_EQ(tetra.mesh->indices.size(), 12u);
+  for (const auto& v : tetra.mesh->vertices) EXPECT_LE(v.maxCoeff(), 0.5 + 1e-12);
+
+  LoadOptions no_meshes;
+  no_meshes.load_meshes = false;
+  const RobotModel lazy =
+      LoadRobot(dir.Write("lazy.urdf", MeshRobot("meshes/absent.obj", "")), no_meshes);
+  EXPECT_EQ(lazy.links[0].visuals[0].geometry.mesh, nullptr);
+}
+
+TEST(UrdfLoaderMeshTest, PackageUrisResolveThroughOptionEnvironmentAndParents) {
+  TempDir dir;
+  dir.Write("ws/src/my_pkg/package.xml", "<package><name>my_pkg</name></package>");
+  dir.Write("ws/src/my_pkg/meshes/quad.obj", kTriangleObj);
+  dir.Write("other/renamed_folder/package.xml", "<package>\n <name> other_pkg </name>\n</package>");
+  dir.Write("other/renamed_folder/quad.obj", kTriangleObj);
+  LoadOptions options;
+  options.use_ros_package_path = false;
+  // 1. Above the URDF: the package folder holds the URDF.
+  const std::string inside =
+      dir.Write("ws/src/my_pkg/urdf/r.urdf", MeshRobot("package://my_pkg/meshes/quad.obj", ""));
+  EXPECT_EQ(LoadRobot(inside, options).links[0].visuals[0].geometry.mesh->source,
+            (dir.path() / "ws/src/my_pkg/meshes/quad.obj").string());
+  // 2. --package-path: a folder holding package folders, or the package folder itself.
+  const std::string outside =
+      dir.Write("elsewhere/r.urdf", MeshRobot("package://my_pkg/meshes/quad.obj", ""));
+  EXPECT_THROW(LoadRobot(outside, options), Error);
+  options.package_path = {(dir.path() / "ws/src").string()};
+  EXPECT_EQ(LoadRobot(outside, options).links[0].visuals[0].geometry.mesh->source,
+            (dir.path() / "ws/src/my_pkg/meshes/quad.obj").string());
+  // A folder whose package.xml names the package matches whatever the folder is called.
+  const std::string named =
+      dir.Write("elsewhere/o.urdf", MeshRobot("package://other_pkg/quad.obj", ""));
+  options.package_path = {(dir.path() / "other/renamed_folder").string()};
+  EXPECT_EQ(LoadRobot(named, options).links[0].visuals[0].geometry.mesh->source,
+            (dir.path() / "other/renamed_folder/quad.obj").string());
+  // 3. ROS_PACKAGE_PATH, colon-separated.
+  LoadOptions ros;
+  const char* saved = std::getenv("ROS_PACKAGE_PATH");
+  const std::string saved_value = saved != nullptr ? saved : "";
+  ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + (dir.path() / "ws/src").string()).c_str(), 1);
+  EXPECT_EQ(LoadRobot(outside, ros).links[0].visuals[0].geometry.mesh->source,
+            (dir.path() / "ws/src/my_pkg/meshes/quad.obj").string());
+  if (saved != nullptr) {
+    ::setenv("ROS_PACKAGE_PATH", saved_value.c_str(), 1);
+  } else {
+    ::unsetenv("ROS_PACKAGE_PATH");
+  }
+}
+
+}  // namespace
+}  // namespace brhpo

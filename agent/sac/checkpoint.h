@@ -13,7 +13,7 @@
 // (Sac into "<prefix>/..." sections, ReplayBuffer into "<prefix>", the trainer into its own:
 // RNG states, counters); SectionWriter / SectionReader give typed binary fields.
 //
-// Save() writes "<path>.tmp-<pid>", fsyncs it, renames it over path and fsyncs the folder, so a
+// Save() writes "<path>.tmp.<pid>", fsyncs it and renames it over path (WriteFileAtomically), so a
 // killed process leaves either the old file or the new one, never a half-written one.
 // Load() reads the whole file and checks magic, version, sizes and checksum before it returns
 // anything; on any problem it throws brhpo::Error whose location names the file (and the

@@ -1,0 +1,42 @@
+// Matrix products for the networks without heap allocation.
+//
+// Eigen's own `C.noalias() = A * B` mallocs its packing buffers when they exceed
+// EIGEN_STACK_ALLOCATION_LIMIT (it does at 256 x 256 x 128), so the hot path calls Eigen's
+// single-threaded GEBP kernel directly with packing buffers owned by a GemmWorkspace that is
+// sized once. Each thread uses its own workspace. The workspace also counts the floating-point
+// operations it ran (2 m n k per product) for the benchmark's GFLOP/s figure.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace brhpo::detail {
+
+class GemmWorkspace {
+ public:
+  // Room for every product with m * k <= max_mk and k * n <= max_kn (allocates once).
+  GemmWorkspace(int64_t max_mk, int64_t max_kn);
+  GemmWorkspace() : GemmWorkspace(1, 1) {}
+
+  // Grows the buffers so that an m x n x k product fits (call at construction time only).
+  void Reserve(int64_t m, int64_t n, int64_t k);
+
+  float* block_a() { return block_a_.data(); }
+  float* block_b() { return block_b_.data(); }
+  int64_t capacity_a() const { return block_a_.size(); }
+  int64_t capacity_b() const { return block_b_.size(); }
+
+  double flops = 0;  // floating-point operations of the products run so far
+
+ private:
+  Eigen::VectorXf block_a_;  // packed lhs panels (capacity_a floats)
+  Eigen::VectorXf block_b_;  // packed rhs panels (capacity_b floats)
+};
+
+// C = op(A) * op(B) (accumulate = false) or C += op(A) * op(B) (accumulate = true), all
+// column-major with leading dimensions lda, ldb, ldc; op(A) is m x k, op(B) is k x n; op(X) is
+// X^T when the flag is set. Aborts (a programming error) if the workspace is too small.
+void Gemm(bool trans_a, bool trans_b, int m, int n, int k, const float* a, int lda, const float* b,
+          int ldb, bool accumulate, float* c, int ldc, GemmWorkspace& ws);
+
+}  // namespace brhpo::detail

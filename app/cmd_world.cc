@@ -1,8 +1,40 @@
-// Subcommands of issue 4 (worlds). Placeholder until that issue lands.
+// `brhpo world`: check, list and show world files (issue 4). The renderer adds `world preview`
+// to this group later (app.get_subcommand("world")).
+#include <iostream>
+#include <string>
+#include <vector>
+
 #include "app/commands.h"
+#include "worlds/loader/world_loader.h"
+#include "worlds/loader/world_report.h"
 
 namespace brhpo::app {
 
-void RegisterWorldCommands(CLI::App& app) {}
+void RegisterWorldCommands(CLI::App& app) {
+  CLI::App* world = app.add_subcommand("world", "Check, list and show world files");
+  world->require_subcommand(1);
+
+  // world check FILE...: the errors, or one summary line per file; exit 1 on any error.
+  auto files = std::make_shared<std::vector<std::string>>();
+  CLI::App* check =
+      world->add_subcommand("check", "Load and validate world files (or shipped names)");
+  check->add_option("files", *files, "world files (*.yaml) or shipped world names")->required();
+  check->callback([files] {
+    if (CheckWorlds(*files, std::cout, std::cerr) > 0) throw CommandExit{1};
+  });
+
+  // world list: the shipped worlds, one line each.
+  CLI::App* list = world->add_subcommand("list", "List the shipped worlds");
+  list->callback([] {
+    std::cout << "shipped worlds in " << WorldsDir() << ":\n";
+    if (ListWorlds(std::cout) > 0) throw CommandExit{1};
+  });
+
+  // world show FILE: a text preview of the grid, goals and blocks.
+  auto shown = std::make_shared<std::string>();
+  CLI::App* show = world->add_subcommand("show", "Print a text preview of a world");
+  show->add_option("file", *shown, "world file (*.yaml) or shipped world name")->required();
+  show->callback([shown] { std::cout << TextPreview(LoadWorldByNameOrPath(*shown)); });
+}
 
 }  // namespace brhpo::app

@@ -92,11 +92,13 @@ struct RobotSpec {
   std::string urdf;             // resolved path (may not exist yet: CheckWorldFiles reports it)
   int line = 0;                 // 1-based position of the path in the world file, for messages
   int column = 0;
-  // Where the URDF's root link frame is placed at reset (before any start noise).
-  // Mazes: (0, 0, elevation + height), the start cell centre on the floor plus `height`.
-  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();  // m, world frame
-  double base_yaw = 0.0;                                    // rad, about +z
-  double height = 0.0;  // mazes: base above the floor as written, m
+  // Placement relative to the URDF's own reset pose (RobotModel::initial_base_pose, e.g. the
+  // ant's torso 0.75 m up): world from root link at reset, before any start noise, is
+  //   Translation(base_offset) * RotationZ(base_yaw) * initial_base_pose.
+  // base_offset = `robot.position` as written (default 0) + (0, 0, elevation), so a maze robot
+  // stands on the start cell's floor at the origin, also in elevated worlds (AntFall: 4 + 0.75).
+  Eigen::Vector3d base_offset = Eigen::Vector3d::Zero();  // m, world frame
+  double base_yaw = 0.0;                                  // rad, about +z
 };
 
 struct GoalSamplingSpec {

@@ -1,0 +1,19 @@
+# AntPush (released-code.md 2.2): push the block B (+x) out of the way, then go up to (0, 19).
+# Pushing it +y blocks the goal corridor (the classic trap). The original block weighs
+# 0.0002 kg; here it is heavier with low friction so Bullet handles it (tasks.md).
+description: Push maze, S = 8; a movable block in the middle cell; reach (0, 19).
+robot: robots/models/ant/ant.urdf
+cell_size: 8
+layout: |
+  #####
+  #.S##
+  #.B.#
+  ##G##
+  #####
+blocks:
+  B: {axes: xy, mass: 0.5, friction: 0.1}
+train_goals: {sample: list, points: [[0, 19]]}
+eval_goals: [[0, 19]]
+success_radius: 5
+episode_steps: 500
+agent: {k: 20, lambda1: 0.5, lambda2: 10, high_auto_entropy: true, start_steps: 5000, eval_every: 25000}

@@ -10,6 +10,7 @@ add_library(brhpo_robots STATIC
   loader/robot_model.cc
   loader/simulation_check.cc
   loader/urdf_loader.cc
+  loader/urdfdom_cross_check.cc
 )
 target_include_directories(brhpo_robots PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(brhpo_robots

@@ -16,6 +16,7 @@
 #include "common/log.h"
 #include "robots/loader/mesh_loader.h"
 #include "robots/loader/package_resolver.h"
+#include "robots/loader/urdfdom_cross_check.h"
 
 namespace brhpo {
 namespace {
@@ -751,8 +752,19 @@ RobotModel UrdfReader::Read(const std::string& xml) {
     std::string w = file_ + ":" + std::to_string(ig.first_line) + ": warning: " + ig.what +
                     " is not supported and was ignored";
     if (ig.count > 1) w += " (" + std::to_string(ig.count) + " such elements)";
-    if (options_.log_warnings) LogWarn(w);
     model.warnings.push_back(std::move(w));
+  }
+
+  // urdfdom's second opinion: a refusal is a warning (ROS tools would not load the file).
+  if (options_.cross_check_urdfdom) {
+    if (std::optional<std::string> reason = CrossCheckWithUrdfdom(xml, model)) {
+      const std::string what = "urdfdom (the ROS parser) refuses this file: " + *reason;
+      if (options_.strict) throw Error(Location{file_, 0, 0, ""}, what + " (strict mode)");
+      model.warnings.push_back(file_ + ": warning: " + what + "; ROS tools will not load it");
+    }
+  }
+  if (options_.log_warnings) {
+    for (const std::string& w : model.warnings) LogWarn(w);
   }
   return model;
 }

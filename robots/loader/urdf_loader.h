@@ -30,6 +30,7 @@ struct LoadOptions {
   bool strict = false;               // unsupported elements are errors instead of warnings
   bool load_meshes = true;           // false: keep mesh URIs but do not resolve or read the files
   bool log_warnings = true;          // also send each warning to brhpo::LogWarn
+  bool cross_check_urdfdom = true;   // urdfdom reads the text too (urdfdom_cross_check.h)
   bool use_ros_package_path = true;  // search ROS_PACKAGE_PATH for package:// URIs
   std::vector<std::string> package_path;  // folders searched first for package://NAME
 };

@@ -354,6 +354,25 @@ TEST(UrdfLoaderWarningTest, UnsupportedTagsAreWarnedOnceAndStrictModeRefusesThem
   EXPECT_EQ(LoadError(xml, strict), "t.urdf:8: error: <gazebo>: unsupported element (strict mode)");
 }
 
+TEST(UrdfLoaderWarningTest, UrdfdomRefusalIsAWarning) {
+  // A <mimic> without its joint: we ignore <mimic> (warned), urdfdom refuses the whole file.
+  const std::string xml = TwoLinks(R"(  <joint name="j" type="continuous">
+    <parent link="a"/><child link="b"/><mimic/>
+  </joint>
+)");
+  LoadOptions quiet;
+  quiet.log_warnings = false;
+  const RobotModel model = LoadRobotFromString(xml, "t.urdf", quiet);
+  ASSERT_EQ(model.warnings.size(), 2u);
+  EXPECT_EQ(model.warnings[0],
+            "t.urdf:5: warning: <joint> <mimic> is not supported and was ignored");
+  EXPECT_EQ(model.warnings[1],
+            "t.urdf: warning: urdfdom (the ROS parser) refuses this file: joint mimic: no mimic "
+            "joint specified; ROS tools will not load it");
+  quiet.cross_check_urdfdom = false;
+  EXPECT_EQ(LoadRobotFromString(xml, "t.urdf", quiet).warnings.size(), 1u);
+}
+
 // ---- what loads -----------------------------------------------------------------------------
 
 TEST(UrdfLoaderTest, AllGeometriesJointsAndMaterials) {

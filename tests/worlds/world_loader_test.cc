@@ -388,5 +388,29 @@ TEST(WorldLoader, WorldsDirHonoursTheEnvironmentVariable) {
   std::filesystem::remove_all(dir);
 }
 
+// The README's examples are real: every ```yaml block of worlds/README.md loads.
+TEST(WorldLoader, ReadmeExamplesLoad) {
+  std::ifstream in(std::string(BRHPO_SOURCE_DIR) + "/worlds/README.md");
+  ASSERT_TRUE(in) << "worlds/README.md not found";
+  std::string line, block;
+  bool inside = false;
+  int blocks = 0;
+  while (std::getline(in, line)) {
+    if (!inside && line == "```yaml") {
+      inside = true;
+      block.clear();
+    } else if (inside && line == "```") {
+      inside = false;
+      ++blocks;
+      SCOPED_TRACE(block);
+      const WorldSpec w = LoadWorldFromString(block, "README.md");
+      EXPECT_EQ(w.kind, WorldKind::kMaze);
+    } else if (inside) {
+      block += line + "\n";
+    }
+  }
+  EXPECT_EQ(blocks, 2);
+}
+
 }  // namespace
 }  // namespace brhpo

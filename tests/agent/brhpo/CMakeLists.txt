@@ -1,1 +1,6 @@
-# Tests of agent/brhpo/ (see tests/CMakeLists.txt for brhpo_add_test).
+# Tests of agent/brhpo/ (see tests/CMakeLists.txt for brhpo_add_test). They train on the
+# analytic PointEnv of point_env.h, so they never need Bullet.
+brhpo_add_test(agent_brhpo_reachability_test SOURCES reachability_test.cc LIBS brhpo_agent)
+brhpo_add_test(agent_brhpo_config_test SOURCES config_test.cc LIBS brhpo_agent)
+brhpo_add_test(agent_brhpo_agent_test SOURCES brhpo_test.cc LIBS brhpo_agent)
+brhpo_add_test(agent_brhpo_trainer_test SOURCES trainer_test.cc LIBS brhpo_agent)

@@ -1,0 +1,152 @@
+// BrhpoAgent: the two-level agent of BrHPO (shared/spec/brhpo.md), and the flat SAC baseline.
+//
+// The agent owns both SAC levels, both replay buffers (D_h, D_l) and the per-subtask buffer.
+// A training or evaluation loop drives it one env step at a time:
+//
+//   agent.BeginEpisode(reset);
+//   loop: a = agent.Act(obs, achieved, mode, rng); env.Step(a, &step);
+//         agent.Observe(step, learn); agent.UpdateAfterStep(env_steps, rng);
+//
+// Act picks a new relative subgoal g_rel at every subtask start (every k steps) and holds the
+// absolute subgoal g = psi(s_ik) + g_rel for the subtask. Observe computes the low-level reward,
+// and when the subtask ends (k steps, or the episode ended) its reachability R, the bonus, and
+// pushes the subtask's transitions to D_l and D_h (only when learn is true). UpdateAfterStep runs
+// the updates the schedule asks for. Variant `sac` has no high level: the policy is conditioned
+// on the task goal and learns from the task reward.
+//
+// Sizes are fixed at construction; Act, Observe and UpdateAfterStep allocate nothing.
+// Not thread-safe (one loop drives one agent).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+
+#include "agent/brhpo/brhpo_config.h"
+#include "agent/brhpo/reachability.h"
+#include "agent/sac/checkpoint.h"
+#include "agent/sac/replay_buffer.h"
+#include "agent/sac/sac.h"
+#include "common/rng.h"
+#include "sim/env.h"
+
+namespace brhpo {
+
+// The environment's sizes and boxes, as the agent needs them.
+struct EnvSpec {
+  int obs_dim = 0;
+  int action_dim = 0;
+  int goal_dim = 0;
+  BoxSpace action_space;   // (action_dim)
+  BoxSpace subgoal_space;  // relative subgoal box (goal_dim)
+  static EnvSpec Of(const GoalEnv& env);
+};
+
+// How the agent chooses: uniformly in the boxes (the start phase), by sampling the policies
+// (training), or by the policies' means (evaluation).
+enum class ActMode { kRandom, kExplore, kDeterministic };
+
+// The last finished subtask (for metrics and trajectories).
+struct SubtaskSummary {
+  int steps = 0;              // env steps it lasted (k, or fewer at an episode end)
+  Eigen::VectorXf start;      // psi(s_ik), (goal_dim)
+  Eigen::VectorXf end;        // psi(s) where it ended, (goal_dim)
+  Eigen::VectorXf subgoal;    // absolute subgoal g, (goal_dim)
+  Eigen::VectorXf relative;   // g_rel, (goal_dim)
+  float reachability = 0.0f;  // R_i (Eq. 4)
+  float high_reward = 0.0f;   // r_h: sum of the task rewards over the subtask (Eq. 2)
+};
+
+// Running sums of the update statistics since the last TakeUpdateStats.
+struct UpdateTotals {
+  int64_t low_updates = 0, high_updates = 0;
+  double low_critic_loss = 0, low_actor_loss = 0, low_alpha = 0;
+  double high_critic_loss = 0, high_actor_loss = 0, high_alpha = 0, high_reg_term = 0;
+};
+
+class BrhpoAgent {
+ public:
+  // Validates config (brhpo::Error naming a bad field) and builds the levels; all weights
+  // are drawn from init_rng. Replay buffers are allocated here, at full capacity.
+  BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init_rng);
+  ~BrhpoAgent();
+
+  // ---- Acting ----
+  // Starts an episode at the reset state (no subtask open).
+  void BeginEpisode(const ResetResult& reset);
+  // The action for the current state (obs, psi(s)); picks a new subgoal first when a subtask
+  // starts. The returned reference stays valid until the next Act.
+  const Eigen::VectorXf& Act(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
+                             ActMode mode, Rng& rng);
+  // Records the result of the last Act's action. Returns true when this step ended a subtask
+  // (then last_subtask() describes it). With learn, finished transitions go to the replays.
+  bool Observe(const StepResult& result, bool learn);
+
+  // ---- Learning ----
+  // Runs the updates due after env step number env_step (1-based count of training steps):
+  // one low-level update per low_update_every steps once D_l holds a batch, one high-level
+  // update per high_update_every steps once D_h holds a batch.
+  void UpdateAfterStep(int64_t env_step, Rng& rng);
+
+  // ---- State ----
+  const BrhpoConfig& config() const { return config_; }
+  const EnvSpec& spec() const { return spec_; }
+  bool hierarchical() const { return config_.hierarchical(); }
+  // The absolute subgoal of the open subtask (the task goal for the flat agent).
+  const Eigen::VectorXf& subgoal() const { return subgoal_; }
+  bool subtask_open() const { return subtask_started_; }
+  const SubtaskSummary& last_subtask() const { return last_; }
+  const ReplayBuffer& low_replay() const { return *low_replay_; }
+  const ReplayBuffer* high_replay() const { return high_replay_.get(); }
+  Sac& low() { return *low_; }
+  Sac* high() { return high_.get(); }
+  const UpdateTotals& update_totals() const { return totals_; }
+  // Returns the sums since the last call and clears them.
+  UpdateTotals TakeUpdateTotals();
+
+  // Saves and restores both levels, both replays and the counters. Only between episodes
+  // (no subtask open); Load validates every size before changing anything.
+  void Save(Checkpoint* checkpoint) const;
+  void Load(const Checkpoint& checkpoint);
+
+ private:
+  void BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved, ActMode mode,
+                    Rng& rng);
+  void EndSubtask(bool learn);
+
+  BrhpoConfig config_;
+  EnvSpec spec_;
+  std::unique_ptr<Sac> low_, high_;                         // high_ null for the flat agent
+  std::unique_ptr<ReplayBuffer> low_replay_, high_replay_;  // D_l and D_h
+  Batch low_batch_, high_batch_;
+  std::unique_ptr<ActorExtraTerm> reachability_term_;  // lambda1 * R~ (null when lambda1 = 0)
+
+  // The episode.
+  Eigen::VectorXf desired_;   // task goal g-hat (goal_dim)
+  Eigen::VectorXf obs_;       // s_t, observation the last action was chosen for (obs_dim)
+  Eigen::VectorXf achieved_;  // psi(s_t) (goal_dim)
+  Eigen::VectorXf action_;    // a_t, env units (action_dim)
+
+  // The open subtask and its per-subtask buffer (brhpo.md, "The mutual response mechanism").
+  bool subtask_started_ = false;
+  int subtask_steps_ = 0;            // transitions held so far (<= k)
+  Eigen::VectorXf subgoal_;          // absolute g (goal_dim)
+  Eigen::VectorXf relative_;         // g_rel (goal_dim)
+  Eigen::VectorXf subtask_obs_;      // s_ik (obs_dim)
+  Eigen::VectorXf subtask_start_;    // psi(s_ik) (goal_dim)
+  Eigen::VectorXf subtask_end_;      // psi(s) after the latest step (goal_dim)
+  Eigen::VectorXf end_obs_;          // s after the latest step (obs_dim)
+  float high_reward_ = 0.0f;         // sum of task rewards so far (Eq. 2)
+  bool subtask_terminated_ = false;  // a real termination inside the subtask
+  Eigen::MatrixXf held_obs_;         // (obs_dim x k)
+  Eigen::MatrixXf held_action_;      // (action_dim x k)
+  Eigen::VectorXf held_reward_;      // r_l per step (k)
+  Eigen::MatrixXf held_next_obs_;    // (obs_dim x k)
+  Eigen::VectorXf held_mask_;        // (k)
+  Eigen::VectorXf extra_;            // [psi(s_ik); psi(s_end)] for D_h (2 goal_dim)
+  SubtaskSummary last_;
+
+  UpdateTotals totals_;
+};
+
+}  // namespace brhpo

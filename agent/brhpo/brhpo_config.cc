@@ -1,0 +1,354 @@
+#include "agent/brhpo/brhpo_config.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+
+namespace brhpo {
+namespace {
+
+const std::vector<std::pair<Algo, std::string>>& AlgoNames() {
+  static const std::vector<std::pair<Algo, std::string>> names = {
+      {Algo::kBrhpo, "brhpo"},     {Algo::kVanilla, "vanilla"}, {Algo::kNoReg, "noreg"},
+      {Algo::kNoBonus, "nobonus"}, {Algo::kSac, "sac"},         {Algo::kReleased, "released"}};
+  return names;
+}
+
+int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    int diag = row[0];
+    row[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const int up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'x'?)" for the closest candidate within a few edits, else "".
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  int best_distance = 4;
+  for (const std::string& c : candidates) {
+    // A prefix of a key ("batch" for "batch_size") counts as close.
+    const int d = c.rfind(word, 0) == 0 && word.size() >= 3 ? 1 : EditDistance(word, c);
+    if (d < best_distance) {
+      best_distance = d;
+      best = c;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+// ---- Value parsing: the whole text must parse ----
+
+[[noreturn]] void BadValue(const Location& where, const std::string& value,
+                           const std::string& expected) {
+  throw Error(where, "'" + value + "' is not " + expected);
+}
+
+int64_t ParseInt(const Location& where, const std::string& value, int64_t min_value) {
+  int64_t v = 0;
+  const char* end = value.data() + value.size();
+  auto [ptr, ec] = std::from_chars(value.data(), end, v);
+  if (ec != std::errc() || ptr != end) {
+    // Accept integral scientific notation such as 3e6.
+    double d = 0;
+    auto [p2, e2] = std::from_chars(value.data(), end, d);
+    if (e2 != std::errc() || p2 != end || d != std::floor(d) || std::abs(d) > 9e18) {
+      BadValue(where, value, "an integer");
+    }
+    v = static_cast<int64_t>(d);
+  }
+  if (v < min_value) {
+    throw Error(where, "must be >= " + std::to_string(min_value) + ", got " + value);
+  }
+  return v;
+}
+
+float ParseFloat(const Location& where, const std::string& value, float min_value) {
+  float v = 0;
+  const char* end = value.data() + value.size();
+  auto [ptr, ec] = std::from_chars(value.data(), end, v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v)) BadValue(where, value, "a number");
+  if (v < min_value) {
+    std::ostringstream m;
+    m << "must be >= " << min_value << ", got " << value;
+    throw Error(where, m.str());
+  }
+  return v;
+}
+
+bool ParseBool(const Location& where, const std::string& value) {
+  if (value == "true" || value == "1" || value == "on" || value == "yes") return true;
+  if (value == "false" || value == "0" || value == "off" || value == "no") return false;
+  BadValue(where, value, "a boolean (true or false)");
+}
+
+std::string FloatText(float v) {
+  char buf[32];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);  // shortest round-trip form
+  return std::string(buf, ptr);
+}
+
+// ---- The key table ----
+
+struct Key {
+  std::string name;
+  std::function<std::string(const BrhpoConfig&)> get;
+  std::function<void(BrhpoConfig*, const std::string&, const Location&)> set;
+};
+
+Key IntKey(const std::string& name, int BrhpoConfig::*member, int64_t min_value) {
+  return {name, [member](const BrhpoConfig& c) { return std::to_string(c.*member); },
+          [member, min_value](BrhpoConfig* c, const std::string& v, const Location& w) {
+            const int64_t x = ParseInt(w, v, min_value);
+            if (x > 1000000000) throw Error(w, "is too large: " + v);
+            c->*member = static_cast<int>(x);
+          }};
+}
+Key Int64Key(const std::string& name, int64_t BrhpoConfig::*member, int64_t min_value) {
+  return {name, [member](const BrhpoConfig& c) { return std::to_string(c.*member); },
+          [member, min_value](BrhpoConfig* c, const std::string& v, const Location& w) {
+            c->*member = ParseInt(w, v, min_value);
+          }};
+}
+Key FloatKey(const std::string& name, float BrhpoConfig::*member, float min_value) {
+  return {name, [member](const BrhpoConfig& c) { return FloatText(c.*member); },
+          [member, min_value](BrhpoConfig* c, const std::string& v, const Location& w) {
+            c->*member = ParseFloat(w, v, min_value);
+          }};
+}
+Key BoolKey(const std::string& name, bool BrhpoConfig::*member) {
+  return {name,
+          [member](const BrhpoConfig& c) { return std::string(c.*member ? "true" : "false"); },
+          [member](BrhpoConfig* c, const std::string& v, const Location& w) {
+            c->*member = ParseBool(w, v);
+          }};
+}
+
+const std::vector<Key>& Keys() {
+  static const std::vector<Key> keys = [] {
+    std::vector<Key> k;
+    k.push_back({"world", [](const BrhpoConfig& c) { return c.world; },
+                 [](BrhpoConfig* c, const std::string& v, const Location& w) {
+                   if (v.empty()) throw Error(w, "must not be empty");
+                   c->world = v;
+                 }});
+    k.push_back({"algo", [](const BrhpoConfig& c) { return AlgoName(c.algo); },
+                 [](BrhpoConfig* c, const std::string& v, const Location& w) {
+                   try {
+                     c->algo = ParseAlgo(v);
+                   } catch (const Error& e) {
+                     throw Error(w, e.message());
+                   }
+                 }});
+    k.push_back({"seed", [](const BrhpoConfig& c) { return std::to_string(c.seed); },
+                 [](BrhpoConfig* c, const std::string& v, const Location& w) {
+                   c->seed = static_cast<uint64_t>(ParseInt(w, v, 0));
+                 }});
+    k.push_back(Int64Key("steps", &BrhpoConfig::steps, 1));
+    k.push_back(IntKey("k", &BrhpoConfig::k, 1));
+    k.push_back(FloatKey("lambda1", &BrhpoConfig::lambda1, 0.0f));
+    k.push_back(FloatKey("lambda2", &BrhpoConfig::lambda2, 0.0f));
+    k.push_back({"distance", [](const BrhpoConfig& c) { return DistanceName(c.distance); },
+                 [](BrhpoConfig* c, const std::string& v, const Location& w) {
+                   try {
+                     c->distance = ParseDistance(v);
+                   } catch (const Error& e) {
+                     throw Error(w, e.message());
+                   }
+                 }});
+    k.push_back(FloatKey("reachability_eps", &BrhpoConfig::reachability_eps, 0.0f));
+    k.push_back(Int64Key("start_steps", &BrhpoConfig::start_steps, 0));
+    k.push_back(IntKey("high_update_every", &BrhpoConfig::high_update_every, 0));
+    k.push_back(IntKey("low_update_every", &BrhpoConfig::low_update_every, 1));
+    k.push_back(IntKey("batch_size", &BrhpoConfig::batch_size, 1));
+    k.push_back(Int64Key("high_replay", &BrhpoConfig::high_replay, 1));
+    k.push_back(Int64Key("low_replay", &BrhpoConfig::low_replay, 1));
+    k.push_back(IntKey("hidden_width", &BrhpoConfig::hidden_width, 1));
+    k.push_back(IntKey("hidden_layers", &BrhpoConfig::hidden_layers, 1));
+    k.push_back(FloatKey("gamma", &BrhpoConfig::gamma, 0.0f));
+    k.push_back(FloatKey("tau", &BrhpoConfig::tau, 0.0f));
+    k.push_back(IntKey("target_update_interval", &BrhpoConfig::target_update_interval, 1));
+    k.push_back(FloatKey("critic_lr", &BrhpoConfig::critic_lr, 0.0f));
+    k.push_back(FloatKey("policy_lr", &BrhpoConfig::policy_lr, 0.0f));
+    k.push_back(FloatKey("alpha_lr", &BrhpoConfig::alpha_lr, 0.0f));
+    k.push_back(FloatKey("high_alpha", &BrhpoConfig::high_alpha, 0.0f));
+    k.push_back(FloatKey("low_alpha", &BrhpoConfig::low_alpha, 0.0f));
+    k.push_back(BoolKey("high_auto_entropy", &BrhpoConfig::high_auto_entropy));
+    k.push_back(BoolKey("low_auto_entropy", &BrhpoConfig::low_auto_entropy));
+    k.push_back(IntKey("threads", &BrhpoConfig::threads, 1));
+    k.push_back(Int64Key("eval_every", &BrhpoConfig::eval_every, 1));
+    k.push_back(IntKey("eval_episodes", &BrhpoConfig::eval_episodes, 0));
+    k.push_back(IntKey("record_episodes", &BrhpoConfig::record_episodes, 0));
+    k.push_back(Int64Key("checkpoint_every", &BrhpoConfig::checkpoint_every, 0));
+    return k;
+  }();
+  return keys;
+}
+
+const Key& FindKey(const std::string& name, const Location& where) {
+  for (const Key& k : Keys()) {
+    if (k.name == name) return k;
+  }
+  Location at = where;
+  at.field = name;
+  throw Error(at, "unknown config key" + DidYouMean(name, ConfigKeys()));
+}
+
+std::string Trim(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const size_t e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::string Stem(const std::string& path) {
+  std::string s = path;
+  const size_t slash = s.find_last_of('/');
+  if (slash != std::string::npos) s = s.substr(slash + 1);
+  const size_t dot = s.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
+  return s;
+}
+
+}  // namespace
+
+std::string AlgoName(Algo algo) {
+  for (const auto& [a, n] : AlgoNames()) {
+    if (a == algo) return n;
+  }
+  return "brhpo";
+}
+
+Algo ParseAlgo(const std::string& name) {
+  std::vector<std::string> names;
+  for (const auto& [a, n] : AlgoNames()) {
+    if (n == name) return a;
+    names.push_back(n);
+  }
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw Error("unknown algorithm '" + name + "' (expected one of " + list + ")" +
+              DidYouMean(name, names));
+}
+
+void BrhpoConfig::Validate() const {
+  auto fail = [](const std::string& field, const std::string& message) {
+    throw Error(Location{"", 0, 0, field}, message);
+  };
+  if (k < 1) fail("k", "must be >= 1");
+  if (lambda1 < 0 || lambda2 < 0) fail(lambda1 < 0 ? "lambda1" : "lambda2", "must be >= 0");
+  if (!(gamma >= 0 && gamma <= 1)) fail("gamma", "must be in [0, 1]");
+  if (!(tau > 0 && tau <= 1)) fail("tau", "must be in (0, 1]");
+  if (threads != 1 && threads != 2) fail("threads", "must be 1 or 2");
+  if (batch_size > low_replay) fail("batch_size", "must not exceed low_replay");
+  if (hierarchical() && batch_size > high_replay) fail("batch_size", "must not exceed high_replay");
+  if (record_episodes > eval_episodes) fail("record_episodes", "must not exceed eval_episodes");
+  if (steps < 1) fail("steps", "must be >= 1");
+}
+
+float BrhpoConfig::EffectiveLambda1() const {
+  return (algo == Algo::kBrhpo || algo == Algo::kNoBonus) ? lambda1 : 0.0f;
+}
+
+float BrhpoConfig::EffectiveLambda2() const {
+  return (algo == Algo::kBrhpo || algo == Algo::kNoReg || algo == Algo::kReleased) ? lambda2 : 0.0f;
+}
+
+BrhpoConfig DefaultConfigFor(const std::string& world) {
+  BrhpoConfig c;
+  c.world = world;
+  const std::string name = Stem(world);
+  // Paper hyper-parameter table (brhpo.md, "Defaults per task").
+  if (name == "AntPush" || name == "AntFall") {
+    c.lambda1 = 0.5f;
+    c.high_auto_entropy = true;
+  } else if (name == "Reacher3D" || name == "Pusher") {
+    c.k = 10;
+    c.lambda2 = 5.0f;
+    c.steps = 500000;
+    c.eval_every = 4000;
+    c.checkpoint_every = 20000;
+  } else if (name == "PointMaze") {
+    // The project's quick task: a point mass learns in minutes, so a short budget and
+    // frequent evaluations (tuned on PointMaze, bench/README.md).
+    c.k = 10;
+    c.steps = 60000;
+    c.start_steps = 2000;
+    c.eval_every = 5000;
+    c.checkpoint_every = 20000;
+  } else if (name == "AntMazeSmall") {
+    c.steps = 500000;
+    c.eval_every = 10000;
+    c.checkpoint_every = 50000;
+  }
+  return c;
+}
+
+void SetConfigValue(BrhpoConfig* config, const std::string& key, const std::string& value,
+                    const Location& where) {
+  const Key& k = FindKey(key, where);
+  Location at = where;
+  at.field = key;
+  k.set(config, value, at);
+}
+
+std::string GetConfigValue(const BrhpoConfig& config, const std::string& key) {
+  return FindKey(key, {}).get(config);
+}
+
+std::vector<std::string> ConfigKeys() {
+  std::vector<std::string> names;
+  for (const Key& k : Keys()) names.push_back(k.name);
+  return names;
+}
+
+void ApplyConfigAssignment(BrhpoConfig* config, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos) {
+    throw Error("--set '" + assignment + "': expected key=value");
+  }
+  SetConfigValue(config, Trim(assignment.substr(0, eq)), Trim(assignment.substr(eq + 1)));
+}
+
+std::string ConfigToText(const BrhpoConfig& config) {
+  std::string out =
+      "# brhpo resolved configuration (key = value; `brhpo train --config` reads it back)\n";
+  for (const Key& k : Keys()) out += k.name + " = " + k.get(config) + "\n";
+  return out;
+}
+
+void ApplyConfigText(BrhpoConfig* config, const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const size_t hash = line.find('#');
+    const std::string body = Trim(hash == std::string::npos ? line : line.substr(0, hash));
+    if (body.empty()) continue;
+    const size_t eq = body.find('=');
+    if (eq == std::string::npos) {
+      throw Error(Location{file, number, 0, ""}, "expected 'key = value', got '" + body + "'");
+    }
+    SetConfigValue(config, Trim(body.substr(0, eq)), Trim(body.substr(eq + 1)),
+                   Location{file, number, 0, ""});
+  }
+}
+
+void ApplyConfigFile(BrhpoConfig* config, const std::string& path) {
+  ApplyConfigText(config, ReadWholeFile(path), path);
+}
+
+}  // namespace brhpo

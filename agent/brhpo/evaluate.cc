@@ -1,0 +1,96 @@
+#include "agent/brhpo/evaluate.h"
+
+#include <limits>
+
+namespace brhpo {
+
+EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, Rng& rng,
+                    int64_t train_step, const EvalStepCallback& callback) {
+  EvalResult out;
+  out.train_step = train_step;
+  ResetResult reset;
+  StepResult step;
+  double success = 0, success_final = 0, final_distance = 0, total_return = 0;
+  double r_sum = 0;
+  int64_t r_count = 0;
+  Rng unused_noise(0);  // deterministic acting draws nothing; Act still takes an Rng
+
+  for (int e = 0; e < episodes; ++e) {
+    env.Reset(rng, GoalMode::kEval, &reset);
+    agent.BeginEpisode(reset);
+    const bool recording = e < record;
+    Trajectory traj;
+    if (recording) {
+      traj.task = env.name();
+      traj.algo = AlgoName(agent.config().algo);
+      traj.train_step = train_step;
+      traj.episode = e;
+      traj.goal_dim = env.goal_dim();
+      traj.desired_goal = reset.desired_goal;
+      traj.achieved.push_back(reset.achieved_goal);
+    }
+    bool any_success = false;
+    float ret = 0.0f;
+    int t = 0;
+    int subtask_start = 0;
+    bool over = false;
+    while (!over) {
+      const Eigen::VectorXf& action =
+          agent.Act(reset.observation, reset.achieved_goal, ActMode::kDeterministic, unused_noise);
+      env.Step(action, &step);
+      ++t;
+      const Eigen::VectorXf subgoal = agent.subgoal();  // before Observe closes the subtask
+      const bool ended = agent.Observe(step, /*learn=*/false);
+      ret += step.reward;
+      any_success = any_success || step.success;
+      over = step.terminated || step.truncated || step.physics_failed;
+      if (recording) traj.achieved.push_back(step.achieved_goal);
+      if (ended) {
+        r_sum += agent.last_subtask().reachability;
+        ++r_count;
+        if (recording) {
+          SubtaskRecord rec;
+          rec.start_step = subtask_start;
+          rec.end_step = t;
+          rec.subgoal = agent.last_subtask().subgoal;
+          rec.reachability = agent.last_subtask().reachability;
+          traj.subtasks.push_back(rec);
+        }
+        subtask_start = t;
+      }
+      if (callback) {
+        EvalStepInfo info;
+        info.episode = e;
+        info.step = t;
+        info.result = &step;
+        info.subgoal = &subgoal;
+        info.subtask_ended = ended;
+        callback(env, info);
+      }
+      reset.observation = step.observation;
+      reset.achieved_goal = step.achieved_goal;
+    }
+    success += any_success ? 1 : 0;
+    success_final += step.success ? 1 : 0;
+    final_distance += step.distance;
+    total_return += ret;
+    if (recording) {
+      traj.success = any_success;
+      traj.success_final = step.success;
+      traj.final_distance = step.distance;
+      traj.episode_return = ret;
+      out.trajectories.push_back(std::move(traj));
+    }
+  }
+  const double n = episodes > 0 ? episodes : 1;
+  out.metrics.episodes = episodes;
+  out.metrics.success = static_cast<float>(success / n);
+  out.metrics.success_final = static_cast<float>(success_final / n);
+  out.metrics.final_distance = static_cast<float>(final_distance / n);
+  out.metrics.episode_return = static_cast<float>(total_return / n);
+  out.metrics.reachability = r_count > 0 ? static_cast<float>(r_sum / static_cast<double>(r_count))
+                                         : std::numeric_limits<float>::quiet_NaN();
+  return out;
+}
+
+}  // namespace brhpo

@@ -1,0 +1,58 @@
+// Deterministic evaluation of a BrhpoAgent (brhpo.md, "Evaluation protocol"), with the episodes
+// recorded as Trajectory data (common/trajectory.h) and an optional per-step callback (the
+// renderer draws frames from it while the episode runs).
+//
+// Protocol: episodes on the task's evaluation goals (GoalMode::kEval), deterministic actions at
+// both levels (the policies' means), each episode run for its full length:
+//   success        the success threshold was met at some step (the released code's measure; it
+//                  stops the episode there, which does not change whether it was met);
+//   success_final  met at the last step (the paper's wording);
+//   final_distance distance to the goal at the last step; return = sum of task rewards;
+//   reachability   mean R over the episodes' subtasks (NaN for the flat agent).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "agent/brhpo/brhpo.h"
+#include "common/rng.h"
+#include "common/trajectory.h"
+#include "sim/env.h"
+
+namespace brhpo {
+
+// What the callback sees after every evaluation step.
+struct EvalStepInfo {
+  int episode = 0;                           // index within this evaluation
+  int step = 0;                              // 1-based step within the episode
+  const StepResult* result = nullptr;        // the step's result
+  const Eigen::VectorXf* subgoal = nullptr;  // absolute subgoal in force (task goal if flat)
+  bool subtask_ended = false;                // this step ended a subtask
+};
+// Called after each Step with the environment (for Snapshot()) and the step's information.
+using EvalStepCallback = std::function<void(const GoalEnv& env, const EvalStepInfo& info)>;
+
+struct EvalMetrics {
+  int episodes = 0;
+  float success = 0;         // fraction of episodes
+  float success_final = 0;   // fraction of episodes
+  float final_distance = 0;  // mean over episodes, goal units
+  float episode_return = 0;  // mean over episodes
+  float reachability = 0;    // mean R over all subtasks (NaN when there are none)
+};
+
+struct EvalResult {
+  int64_t train_step = 0;
+  EvalMetrics metrics;
+  std::vector<Trajectory> trajectories;  // the first `record` episodes
+};
+
+// Runs `episodes` deterministic episodes of agent on env. Resets draw from rng. The first
+// `record` episodes are returned as trajectories labelled with task, algo and train_step.
+// The agent's replays and weights are not changed. Throws what env and agent throw.
+EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, Rng& rng,
+                    int64_t train_step, const EvalStepCallback& callback = nullptr);
+
+}  // namespace brhpo

@@ -1,0 +1,224 @@
+#include "agent/brhpo/run_directory.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "common/trajectory.h"
+
+namespace brhpo {
+namespace fs = std::filesystem;
+namespace {
+
+std::string Num(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.9g", v);
+  return buf;
+}
+
+std::string Padded(int64_t step) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%09lld", static_cast<long long>(step));
+  return buf;
+}
+
+std::string WorldStem(const std::string& world) { return fs::path(world).stem().string(); }
+
+// Keeps the header and the rows whose first column (step) is <= step.
+void TruncateCsv(const std::string& path, int64_t step) {
+  if (!fs::exists(path)) return;
+  std::istringstream in(ReadWholeFile(path));
+  std::string line, out;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (header) {
+      out += line + "\n";
+      header = false;
+      continue;
+    }
+    long long row_step = 0;
+    if (std::sscanf(line.c_str(), "%lld", &row_step) == 1 && row_step <= step) out += line + "\n";
+  }
+  WriteFileAtomically(path, out);
+}
+
+double Mean(double sum, int64_t n) { return n > 0 ? sum / static_cast<double>(n) : std::nan(""); }
+
+}  // namespace
+
+std::string DefaultRunDirectory(const BrhpoConfig& config) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", &tm);
+  return "runs/" + WorldStem(config.world) + "/" + stamp + "-s" + std::to_string(config.seed);
+}
+
+RunDirectory RunDirectory::Create(const std::string& path, const BrhpoConfig& config) {
+  RunDirectory dir(path);
+  if (fs::exists(fs::path(path) / "config.txt")) {
+    throw Error(Location{path, 0, 0, ""},
+                "already holds a run (config.txt); use --resume or another --out");
+  }
+  std::error_code ec;
+  fs::create_directories(fs::path(path) / "checkpoints", ec);
+  if (!ec) fs::create_directories(fs::path(path) / "trajectories", ec);
+  if (ec) throw Error(Location{path, 0, 0, ""}, "cannot create run directory: " + ec.message());
+  dir.WriteConfig(config);
+  WriteFileAtomically(path + "/train.csv", std::string(kTrainColumns) + "\n");
+  WriteFileAtomically(path + "/eval.csv", std::string(kEvalColumns) + "\n");
+  dir.OpenCsvs();
+  return dir;
+}
+
+RunDirectory RunDirectory::Open(const std::string& path) {
+  RunDirectory dir(path);
+  const std::string config_path = path + "/config.txt";
+  if (!fs::exists(config_path)) {
+    throw Error(Location{path, 0, 0, ""}, "not a run directory (no config.txt)");
+  }
+  ApplyConfigFile(&dir.config_, config_path);
+  dir.config_.Validate();
+  dir.OpenCsvs();
+  return dir;
+}
+
+void RunDirectory::WriteConfig(const BrhpoConfig& config) {
+  config_ = config;
+  WriteFileAtomically(path_ + "/config.txt", ConfigToText(config));
+}
+
+void RunDirectory::OpenCsvs() {
+  train_csv_.close();
+  eval_csv_.close();
+  train_csv_.open(path_ + "/train.csv", std::ios::app);
+  eval_csv_.open(path_ + "/eval.csv", std::ios::app);
+  if (!train_csv_ || !eval_csv_) {
+    throw Error(Location{path_, 0, 0, ""}, "cannot open train.csv / eval.csv for writing");
+  }
+}
+
+void RunDirectory::AppendTrain(const EpisodeMetrics& m, double wall_s, double steps_per_s) {
+  const UpdateTotals& u = m.updates;
+  train_csv_ << m.step << ',' << m.episode << ',' << m.length << ',' << Num(m.episode_return) << ','
+             << (m.success ? 1 : 0) << ',' << Num(m.final_distance) << ',' << Num(m.reachability)
+             << ',' << m.subtasks << ',' << (m.random_phase ? 1 : 0) << ',' << u.low_updates << ','
+             << u.high_updates << ',' << Num(Mean(u.low_critic_loss, u.low_updates)) << ','
+             << Num(Mean(u.low_actor_loss, u.low_updates)) << ','
+             << Num(Mean(u.low_alpha, u.low_updates)) << ','
+             << Num(Mean(u.high_critic_loss, u.high_updates)) << ','
+             << Num(Mean(u.high_actor_loss, u.high_updates)) << ','
+             << Num(Mean(u.high_alpha, u.high_updates)) << ','
+             << Num(Mean(u.high_reg_term, u.high_updates)) << ',' << Num(wall_s) << ','
+             << Num(steps_per_s) << '\n';
+  train_csv_.flush();
+  if (!train_csv_) throw Error(Location{path_ + "/train.csv", 0, 0, ""}, "write failed");
+}
+
+void RunDirectory::AppendEval(const EvalResult& eval, double wall_s) {
+  const EvalMetrics& m = eval.metrics;
+  eval_csv_ << eval.train_step << ',' << m.episodes << ',' << Num(m.success) << ','
+            << Num(m.success_final) << ',' << Num(m.final_distance) << ',' << Num(m.episode_return)
+            << ',' << Num(m.reachability) << ',' << Num(wall_s) << '\n';
+  eval_csv_.flush();
+  if (!eval_csv_) throw Error(Location{path_ + "/eval.csv", 0, 0, ""}, "write failed");
+}
+
+void RunDirectory::WriteTrajectories(const EvalResult& eval) const {
+  for (const Trajectory& t : eval.trajectories) {
+    WriteTrajectory(t, path_ + "/trajectories/step_" + Padded(eval.train_step) + "_ep" +
+                           std::to_string(t.episode) + ".json");
+  }
+}
+
+std::string RunDirectory::LatestCheckpoint() const { return path_ + "/checkpoints/latest.ckpt"; }
+
+std::string RunDirectory::SaveCheckpoint(const Trainer& trainer, double wall_s,
+                                         bool numbered) const {
+  Checkpoint ckpt;
+  trainer.Save(&ckpt);
+  SectionWriter w;
+  w.F64(wall_s);
+  ckpt.Put("run", w.Take());
+  std::string last = LatestCheckpoint();
+  if (numbered) {
+    last = path_ + "/checkpoints/step_" + Padded(trainer.env_steps()) + ".ckpt";
+    ckpt.Save(last);
+  }
+  ckpt.Save(LatestCheckpoint());
+  return last;
+}
+
+double RunDirectory::Resume(Trainer* trainer, const std::string& checkpoint_path) {
+  const Checkpoint ckpt = Checkpoint::Load(checkpoint_path);
+  trainer->Load(ckpt);
+  double wall_s = 0;
+  if (ckpt.Has("run")) {
+    SectionReader r(ckpt, "run");
+    wall_s = r.F64();
+  }
+  train_csv_.close();
+  eval_csv_.close();
+  TruncateCsv(path_ + "/train.csv", trainer->env_steps());
+  TruncateCsv(path_ + "/eval.csv", trainer->env_steps());
+  OpenCsvs();
+  return wall_s;
+}
+
+TrainLoopResult TrainInRunDirectory(Trainer* trainer, RunDirectory* dir,
+                                    const TrainLoopOptions& options, double wall_s_before) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  const auto wall = [&] {
+    return wall_s_before + std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  TrainLoopResult result;
+  double next_progress = options.progress_seconds;
+  int64_t rate_steps = trainer->env_steps();
+  double rate_time = wall();
+  double steps_per_s = 0;
+  while (trainer->Step()) {
+    if (options.progress && (trainer->env_steps() & 63) == 0 &&
+        wall() - wall_s_before >= next_progress) {
+      options.progress(*trainer, wall());
+      next_progress += options.progress_seconds;
+    }
+    if (!trainer->episode_finished()) continue;
+    // Episode end: metrics, evaluation, checkpoints; a stop request is honoured here.
+    const double now = wall();
+    if (now > rate_time) steps_per_s = (trainer->env_steps() - rate_steps) / (now - rate_time);
+    rate_steps = trainer->env_steps();
+    rate_time = now;
+    dir->AppendTrain(trainer->last_episode(), now, steps_per_s);
+    if (trainer->eval_finished()) {
+      dir->AppendEval(trainer->last_eval(), now);
+      dir->WriteTrajectories(trainer->last_eval());
+    }
+    const bool stopping = options.stop != nullptr && options.stop->load();
+    if (trainer->checkpoint_due() || stopping || trainer->done()) {
+      result.last_checkpoint = dir->SaveCheckpoint(*trainer, wall(), trainer->checkpoint_due());
+    }
+    if (stopping && !trainer->done()) {
+      result.interrupted = true;
+      break;
+    }
+  }
+  if (!result.interrupted && result.last_checkpoint.empty()) {
+    // A resumed run that was already done: still leave a checkpoint behind.
+    result.last_checkpoint = dir->SaveCheckpoint(*trainer, wall(), false);
+  }
+  result.wall_s = wall();
+  if (options.progress) options.progress(*trainer, result.wall_s);
+  return result;
+}
+
+}  // namespace brhpo

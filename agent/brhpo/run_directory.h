@@ -1,0 +1,95 @@
+// RunDirectory: the files of one training run (design.md, "A run directory").
+//
+//   <run>/config.txt            the resolved BrhpoConfig (`key = value`; --config reads it back)
+//   <run>/train.csv             one row per training episode (columns: kTrainColumns)
+//   <run>/eval.csv              one row per evaluation (columns: kEvalColumns)
+//   <run>/checkpoints/latest.ckpt            the newest checkpoint (what --resume loads)
+//   <run>/checkpoints/step_<NNNNNNNNN>.ckpt  numbered checkpoints every checkpoint_every steps
+//   <run>/trajectories/step_<NNNNNNNNN>_ep<E>.json  recorded evaluation episodes
+//                                               (common/TRAJECTORY.md)
+//
+// Checkpoints are agent/sac/checkpoint.h files (atomic, checksummed) with the trainer's
+// sections plus "run" (wall-clock seconds so far). CSV rows are flushed as they are written;
+// on resume the rows after the checkpoint's step are dropped, so a resumed run's files equal
+// the uninterrupted run's (apart from the wall-clock columns wall_s and steps_per_s).
+// Every failure throws brhpo::Error naming the file.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include "agent/brhpo/brhpo_config.h"
+#include "agent/brhpo/evaluate.h"
+#include "agent/brhpo/trainer.h"
+
+namespace brhpo {
+
+inline constexpr const char* kTrainColumns =
+    "step,episode,length,return,success,final_distance,reachability,subtasks,random_phase,"
+    "low_updates,high_updates,low_critic_loss,low_actor_loss,low_alpha,high_critic_loss,"
+    "high_actor_loss,high_alpha,high_reg_term,wall_s,steps_per_s";
+inline constexpr const char* kEvalColumns =
+    "step,episodes,success,success_final,final_distance,return,reachability,wall_s";
+
+// runs/<world stem>/<UTC time YYYYmmdd-HHMMSS>-s<seed>
+std::string DefaultRunDirectory(const BrhpoConfig& config);
+
+class RunDirectory {
+ public:
+  // Creates the folder (and parents) and writes config.txt and the CSV headers. Throws if the
+  // folder already holds a run (a config.txt).
+  static RunDirectory Create(const std::string& path, const BrhpoConfig& config);
+  // Opens an existing run; config() is read from its config.txt.
+  static RunDirectory Open(const std::string& path);
+
+  const std::string& path() const { return path_; }
+  const BrhpoConfig& config() const { return config_; }
+  // Rewrites config.txt (e.g. after a resume changed the budget).
+  void WriteConfig(const BrhpoConfig& config);
+
+  void AppendTrain(const EpisodeMetrics& m, double wall_s, double steps_per_s);
+  void AppendEval(const EvalResult& eval, double wall_s);
+  void WriteTrajectories(const EvalResult& eval) const;
+
+  // Saves trainer's state to latest.ckpt (and to the numbered file when numbered); returns the
+  // path written last.
+  std::string SaveCheckpoint(const Trainer& trainer, double wall_s, bool numbered) const;
+  std::string LatestCheckpoint() const;  // path of latest.ckpt (may not exist)
+  // Loads a checkpoint into trainer, drops CSV rows after its step and returns its wall_s.
+  double Resume(Trainer* trainer, const std::string& checkpoint_path);
+
+ private:
+  explicit RunDirectory(std::string path) : path_(std::move(path)) {}
+  void OpenCsvs();
+
+  std::string path_;
+  BrhpoConfig config_;
+  std::ofstream train_csv_, eval_csv_;
+};
+
+// How TrainInRunDirectory reports and stops.
+struct TrainLoopOptions {
+  // Called about every progress_seconds of wall time (and at the end) with the trainer.
+  std::function<void(const Trainer& trainer, double wall_s)> progress;
+  double progress_seconds = 1.0;
+  // When it becomes true, training stops at the next episode end with a checkpoint.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+// What TrainInRunDirectory did.
+struct TrainLoopResult {
+  bool interrupted = false;     // stopped by options.stop before the budget was spent
+  std::string last_checkpoint;  // path of the last checkpoint written
+  double wall_s = 0;            // wall-clock seconds of the run so far (resumes included)
+};
+
+// Runs trainer until it is done (or stopped), appending each episode to train.csv, each
+// evaluation to eval.csv (and its trajectories), writing numbered checkpoints when due and a
+// final one (latest.ckpt) at the end. wall_s_before: seconds already spent (resumed runs).
+TrainLoopResult TrainInRunDirectory(Trainer* trainer, RunDirectory* dir,
+                                    const TrainLoopOptions& options, double wall_s_before = 0);
+
+}  // namespace brhpo

@@ -1,0 +1,162 @@
+#include "agent/brhpo/trainer.h"
+
+#include <limits>
+
+#include "common/error.h"
+
+namespace brhpo {
+namespace {
+
+constexpr uint32_t kTrainerStateVersion = 1;
+
+}  // namespace
+
+Rng EvalRng(uint64_t seed) { return Rng(seed ^ 0x9E3779B97F4A7C15ULL); }
+
+Trainer::Trainer(const BrhpoConfig& config, GoalEnv* env, GoalEnv* eval_env)
+    : config_(config), env_(env), eval_env_(eval_env) {
+  if (env == nullptr || eval_env == nullptr || env == eval_env) {
+    throw Error("Trainer needs two distinct environments (training and evaluation)");
+  }
+  config_.Validate();
+  // One seed, split into independent streams: weights, resets, acting, updates.
+  Rng root(config_.seed);
+  Rng init_rng(root.Split());
+  env_rng_ = Rng(root.Split());
+  act_rng_ = Rng(root.Split());
+  update_rng_ = Rng(root.Split());
+  agent_ = std::make_unique<BrhpoAgent>(config_, EnvSpec::Of(*env), init_rng);
+}
+
+Trainer::~Trainer() = default;
+
+bool Trainer::done() const { return !episode_open_ && env_steps_ >= config_.steps; }
+
+void Trainer::BeginEpisode() {
+  env_->Reset(env_rng_, GoalMode::kTrain, &state_);
+  agent_->BeginEpisode(state_);
+  episode_open_ = true;
+  episode_length_ = 0;
+  episode_return_ = 0;
+  episode_success_ = false;
+  episode_r_sum_ = 0;
+  episode_subtasks_ = 0;
+  episode_random_ = env_steps_ < config_.start_steps;
+  episode_start_step_ = env_steps_;
+}
+
+bool Trainer::Step() {
+  episode_finished_ = eval_finished_ = checkpoint_due_ = false;
+  if (done()) return false;
+  if (!episode_open_) BeginEpisode();
+
+  // Act (uniformly during the start phase), step, learn.
+  const ActMode mode = env_steps_ < config_.start_steps ? ActMode::kRandom : ActMode::kExplore;
+  const Eigen::VectorXf& action =
+      agent_->Act(state_.observation, state_.achieved_goal, mode, act_rng_);
+  env_->Step(action, &step_);
+  const bool subtask_ended = agent_->Observe(step_, /*learn=*/true);
+  ++env_steps_;
+  agent_->UpdateAfterStep(env_steps_, update_rng_);
+
+  // Episode bookkeeping.
+  ++episode_length_;
+  episode_return_ += step_.reward;
+  episode_success_ = episode_success_ || step_.success;
+  if (subtask_ended) {
+    episode_r_sum_ += agent_->last_subtask().reachability;
+    ++episode_subtasks_;
+  }
+  state_.observation = step_.observation;
+  state_.achieved_goal = step_.achieved_goal;
+  if (step_.terminated || step_.truncated || step_.physics_failed) EndEpisode(step_);
+  return true;
+}
+
+void Trainer::EndEpisode(const StepResult& last) {
+  episode_open_ = false;
+  ++episodes_;
+  EpisodeMetrics& m = last_episode_;
+  m.step = env_steps_;
+  m.episode = episodes_;
+  m.length = episode_length_;
+  m.episode_return = episode_return_;
+  m.success = episode_success_;
+  m.final_distance = last.distance;
+  m.subtasks = episode_subtasks_;
+  m.reachability = episode_subtasks_ > 0 ? static_cast<float>(episode_r_sum_ / episode_subtasks_)
+                                         : std::numeric_limits<float>::quiet_NaN();
+  m.random_phase = episode_random_;
+  m.updates = agent_->TakeUpdateTotals();
+  episode_finished_ = true;
+
+  const auto crossed = [this](int64_t every) {
+    return every > 0 && env_steps_ / every > episode_start_step_ / every;
+  };
+  checkpoint_due_ = crossed(config_.checkpoint_every);
+  if (crossed(config_.eval_every) || (done() && last_eval_step_ != env_steps_)) RunEvaluation();
+}
+
+void Trainer::RunEvaluation() {
+  Rng rng = EvalRng(config_.seed);
+  if (before_eval_) before_eval_(*eval_env_);
+  last_eval_ = Evaluate(*eval_env_, *agent_, config_.eval_episodes, config_.record_episodes, rng,
+                        env_steps_);
+  last_eval_step_ = env_steps_;
+  eval_finished_ = true;
+}
+
+void Trainer::Save(Checkpoint* checkpoint) const {
+  if (episode_open_) throw Error("Trainer::Save: only between episodes");
+  agent_->Save(checkpoint);
+  SectionWriter w;
+  w.U32(kTrainerStateVersion);
+  w.String(AlgoName(config_.algo));
+  w.String(config_.world);
+  w.U64(config_.seed);
+  w.String(ConfigToText(config_));
+  w.I64(env_steps_);
+  w.I64(episodes_);
+  w.I64(last_eval_step_);
+  w.String(env_rng_.SaveState());
+  w.String(act_rng_.SaveState());
+  w.String(update_rng_.SaveState());
+  checkpoint->Put("trainer", w.Take());
+}
+
+void Trainer::Load(const Checkpoint& checkpoint) {
+  // Read and check the trainer's own section before anything changes.
+  SectionReader r(checkpoint, "trainer");
+  if (r.U32() != kTrainerStateVersion) r.Fail("unsupported trainer state version");
+  const std::string algo = r.String();
+  const std::string world = r.String();
+  const uint64_t seed = r.U64();
+  r.String();  // the config text, for people reading the file
+  const int64_t env_steps = r.I64();
+  const int64_t episodes = r.I64();
+  const int64_t last_eval_step = r.I64();
+  Rng env_rng, act_rng, update_rng;
+  env_rng.RestoreState(r.String());
+  act_rng.RestoreState(r.String());
+  update_rng.RestoreState(r.String());
+  r.Finish();
+  if (algo != AlgoName(config_.algo)) {
+    r.Fail("algo is '" + algo + "' in the file, '" + AlgoName(config_.algo) + "' in this run");
+  }
+  if (seed != config_.seed) {
+    r.Fail("seed is " + std::to_string(seed) + " in the file, " + std::to_string(config_.seed) +
+           " in this run");
+  }
+  (void)world;  // a world may be loaded from a moved file; sizes are checked by the agent
+  agent_->Load(checkpoint);
+  env_steps_ = env_steps;
+  episodes_ = episodes;
+  last_eval_step_ = last_eval_step;
+  env_rng_ = env_rng;
+  act_rng_ = act_rng;
+  update_rng_ = update_rng;
+  episode_open_ = false;
+  episode_finished_ = eval_finished_ = checkpoint_due_ = false;
+}
+
+}  // namespace brhpo

@@ -1,0 +1,127 @@
+// Trainer: the training loop of BrHPO as a resumable object, one env step per Step().
+//
+//   Trainer trainer(config, &env, &eval_env);
+//   while (trainer.Step()) {
+//     if (trainer.episode_finished()) ... trainer.last_episode() ...
+//     if (trainer.eval_finished())    ... trainer.last_eval() ...
+//   }
+//
+// Evaluation runs at the end of the training episode in which env_steps crossed a multiple of
+// eval_every, and once more when training ends. Training ends at the first episode end at or
+// after config.steps env steps, so every stop (and every checkpoint) is at an episode
+// boundary: Save() there captures the whole state (both levels, both replays, every RNG and
+// counter), and a Trainer that Load()s it continues bit for bit like the uninterrupted run.
+// Evaluations draw from their own generator, seeded from (seed, env_steps), so they never
+// perturb training. No files, logging or CLI here (app/cmd_train.cc and run_directory.h).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+
+#include "agent/brhpo/brhpo.h"
+#include "agent/brhpo/brhpo_config.h"
+#include "agent/brhpo/evaluate.h"
+#include "agent/sac/checkpoint.h"
+#include "common/rng.h"
+#include "sim/env.h"
+
+namespace brhpo {
+
+// The generator every evaluation of a run with this seed starts from, so the evaluation at a
+// step and `brhpo eval` of that step's checkpoint see the same episodes.
+Rng EvalRng(uint64_t seed);
+
+// One finished training episode.
+struct EpisodeMetrics {
+  int64_t step = 0;          // env steps of training after the episode
+  int64_t episode = 0;       // 1-based episode count
+  int length = 0;            // env steps in the episode
+  float episode_return = 0;  // sum of task rewards
+  bool success = false;      // threshold met at some step
+  float final_distance = 0;
+  float reachability = 0;  // mean R over its subtasks (NaN for flat SAC)
+  int subtasks = 0;
+  bool random_phase = false;  // the episode began in the uniform start phase
+  UpdateTotals updates;       // update counts and summed losses during the episode
+};
+
+class Trainer {
+ public:
+  // env and eval_env must outlive the trainer and may not be the same object. Builds the
+  // agent from config (brhpo::Error for a bad field or a size mismatch).
+  Trainer(const BrhpoConfig& config, GoalEnv* env, GoalEnv* eval_env);
+  ~Trainer();
+
+  // Runs one env step (starting an episode first when none is open) with the updates due,
+  // and at an episode end the evaluation due. Returns false, without stepping, once training
+  // is done.
+  bool Step();
+
+  bool done() const;
+  bool at_episode_boundary() const { return !episode_open_; }
+  int64_t env_steps() const { return env_steps_; }
+  int64_t episodes() const { return episodes_; }
+
+  // Events of the last Step().
+  bool episode_finished() const { return episode_finished_; }
+  const EpisodeMetrics& last_episode() const { return last_episode_; }
+  bool eval_finished() const { return eval_finished_; }
+  const EvalResult& last_eval() const { return last_eval_; }
+  // True when the last Step ended an episode in which env_steps crossed a multiple of
+  // checkpoint_every (numbered checkpoints); the caller decides where to write it.
+  bool checkpoint_due() const { return checkpoint_due_; }
+
+  // Called with the evaluation environment before every evaluation (e.g. to rewind a task's
+  // cycle of evaluation goals, so that every evaluation sees the same episodes).
+  void set_before_eval(std::function<void(GoalEnv&)> hook) { before_eval_ = std::move(hook); }
+
+  // Changes the training budget (e.g. a resumed run given a new --steps).
+  void set_steps(int64_t steps) { config_.steps = steps; }
+  const BrhpoConfig& config() const { return config_; }
+  BrhpoAgent& agent() { return *agent_; }
+
+  // Full state at an episode boundary (brhpo::Error otherwise). Load checks the stored config
+  // against this trainer's (algo, world, sizes) and every section before changing anything.
+  void Save(Checkpoint* checkpoint) const;
+  void Load(const Checkpoint& checkpoint);
+
+ private:
+  void BeginEpisode();
+  void EndEpisode(const StepResult& last);
+  void RunEvaluation();
+
+  BrhpoConfig config_;
+  GoalEnv* env_;
+  GoalEnv* eval_env_;
+  std::function<void(GoalEnv&)> before_eval_;
+  std::unique_ptr<BrhpoAgent> agent_;
+  Rng env_rng_;     // episode resets
+  Rng act_rng_;     // exploration noise and the start phase's uniform draws
+  Rng update_rng_;  // replay sampling and update noise
+
+  int64_t env_steps_ = 0;
+  int64_t episodes_ = 0;
+  int64_t last_eval_step_ = -1;  // env_steps at the latest evaluation (-1: none yet)
+  bool episode_open_ = false;
+
+  // The open episode.
+  ResetResult state_;
+  StepResult step_;
+  int episode_length_ = 0;
+  float episode_return_ = 0;
+  bool episode_success_ = false;
+  double episode_r_sum_ = 0;
+  int episode_subtasks_ = 0;
+  bool episode_random_ = false;
+  int64_t episode_start_step_ = 0;
+
+  // Events of the last Step.
+  bool episode_finished_ = false;
+  bool eval_finished_ = false;
+  bool checkpoint_due_ = false;
+  EpisodeMetrics last_episode_;
+  EvalResult last_eval_;
+};
+
+}  // namespace brhpo

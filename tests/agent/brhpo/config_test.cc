@@ -1,0 +1,116 @@
+// BrhpoConfig: per-task defaults, the key table, refusal of bad keys and values, round trip.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "agent/brhpo/brhpo_config.h"
+#include "common/error.h"
+
+namespace brhpo {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(BrhpoConfig, PaperTableDefaults) {
+  const BrhpoConfig maze = DefaultConfigFor("AntMaze");
+  EXPECT_EQ(maze.k, 20);
+  EXPECT_EQ(maze.lambda1, 2.0f);
+  EXPECT_EQ(maze.lambda2, 10.0f);
+  EXPECT_FALSE(maze.high_auto_entropy);
+  EXPECT_EQ(maze.start_steps, 5000);
+  EXPECT_EQ(maze.HighUpdateEvery(), 20);
+  const BrhpoConfig push = DefaultConfigFor("worlds/AntPush.yaml");
+  EXPECT_EQ(push.lambda1, 0.5f);
+  EXPECT_TRUE(push.high_auto_entropy);
+  const BrhpoConfig reacher = DefaultConfigFor("Reacher3D");
+  EXPECT_EQ(reacher.k, 10);
+  EXPECT_EQ(reacher.lambda2, 5.0f);
+  EXPECT_EQ(reacher.eval_every, 4000);
+}
+
+TEST(BrhpoConfig, VariantsSwitchTheWeights) {
+  BrhpoConfig c;
+  c.lambda1 = 2;
+  c.lambda2 = 10;
+  struct Case {
+    Algo algo;
+    float l1, l2;
+  };
+  for (const Case& t :
+       {Case{Algo::kBrhpo, 2, 10}, Case{Algo::kVanilla, 0, 0}, Case{Algo::kNoReg, 0, 10},
+        Case{Algo::kNoBonus, 2, 0}, Case{Algo::kSac, 0, 0}, Case{Algo::kReleased, 0, 10}}) {
+    c.algo = t.algo;
+    EXPECT_EQ(c.EffectiveLambda1(), t.l1) << AlgoName(t.algo);
+    EXPECT_EQ(c.EffectiveLambda2(), t.l2) << AlgoName(t.algo);
+    EXPECT_EQ(ParseAlgo(AlgoName(t.algo)), t.algo);
+  }
+}
+
+TEST(BrhpoConfig, SetAndGet) {
+  BrhpoConfig c;
+  ApplyConfigAssignment(&c, "k=7");
+  ApplyConfigAssignment(&c, "lambda1 = 0.25");
+  ApplyConfigAssignment(&c, "steps=3e6");
+  ApplyConfigAssignment(&c, "distance=linf");
+  ApplyConfigAssignment(&c, "high_auto_entropy=true");
+  ApplyConfigAssignment(&c, "algo=noreg");
+  EXPECT_EQ(c.k, 7);
+  EXPECT_EQ(c.lambda1, 0.25f);
+  EXPECT_EQ(c.steps, 3000000);
+  EXPECT_EQ(c.distance, DistanceKind::kLinf);
+  EXPECT_TRUE(c.high_auto_entropy);
+  EXPECT_EQ(c.algo, Algo::kNoReg);
+  EXPECT_EQ(GetConfigValue(c, "lambda1"), "0.25");
+}
+
+TEST(BrhpoConfig, RefusesBadKeysAndValuesNamingTheKey) {
+  BrhpoConfig c;
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigAssignment(&c, "lamda1=2"); }),
+              HasSubstr("lamda1: unknown config key (did you mean 'lambda1'?)"));
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigAssignment(&c, "k=ten"); }),
+              HasSubstr("k: 'ten' is not an integer"));
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigAssignment(&c, "k=0"); }), HasSubstr("k: must be >= 1"));
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigAssignment(&c, "lambda2=-1"); }),
+              HasSubstr("lambda2: must be >= 0"));
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigAssignment(&c, "algo=hiro"); }),
+              HasSubstr("algo: unknown algorithm 'hiro'"));
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigAssignment(&c, "k"); }), HasSubstr("expected key=value"));
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigAssignment(&c, "gamma=0.9x"); }),
+              HasSubstr("gamma: '0.9x' is not a number"));
+  // Nothing was changed by the refused assignments.
+  EXPECT_EQ(c.k, BrhpoConfig{}.k);
+}
+
+TEST(BrhpoConfig, FileErrorsNameFileAndLine) {
+  BrhpoConfig c;
+  EXPECT_EQ(ErrorOf([&] { ApplyConfigText(&c, "# comment\nk = 5\n\nbatch = 3\n", "my.cfg"); }),
+            "my.cfg:4: error: batch: unknown config key (did you mean 'batch_size'?)");
+  EXPECT_EQ(c.k, 5);
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigText(&c, "k 5\n", "my.cfg"); }),
+              HasSubstr("my.cfg:1: error: expected 'key = value'"));
+}
+
+TEST(BrhpoConfig, TextRoundTrip) {
+  BrhpoConfig a = DefaultConfigFor("AntFall");
+  a.seed = 42;
+  a.lambda1 = 0.123456789f;
+  a.distance = DistanceKind::kL1;
+  a.algo = Algo::kReleased;
+  BrhpoConfig b;
+  ApplyConfigText(&b, ConfigToText(a), "config.txt");
+  EXPECT_EQ(ConfigToText(a), ConfigToText(b));
+  EXPECT_EQ(b.lambda1, a.lambda1);
+  EXPECT_EQ(b.seed, 42u);
+  EXPECT_EQ(b.world, "AntFall");
+}
+
+}  // namespace
+}  // namespace brhpo

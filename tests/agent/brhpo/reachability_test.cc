@@ -1,0 +1,91 @@
+// Reachability R (Eq. 4) and the differentiable R~ of the high-level regularization (Eq. 7).
+#include "agent/brhpo/reachability.h"
+
+#include <gtest/gtest.h>
+
+#include "common/rng.h"
+
+namespace brhpo {
+namespace {
+
+Eigen::VectorXf V(float x, float y) {
+  Eigen::VectorXf v(2);
+  v << x, y;
+  return v;
+}
+
+TEST(Reachability, RatioOfFinalToInitialDistance) {
+  // Start 4 from the subgoal, end 1 from it: R = 1/4.
+  EXPECT_FLOAT_EQ(Reachability(V(0, 0), V(3, 0), V(4, 0), DistanceKind::kL2, 1e-6f), 0.25f);
+  // Overshooting past the subgoal still measures the remaining distance.
+  EXPECT_FLOAT_EQ(Reachability(V(0, 0), V(6, 0), V(4, 0), DistanceKind::kL2, 1e-6f), 0.5f);
+  // Moving away gives R > 1.
+  EXPECT_FLOAT_EQ(Reachability(V(0, 0), V(-4, 0), V(4, 0), DistanceKind::kL2, 1e-6f), 2.0f);
+}
+
+TEST(Reachability, ZeroInitialDistanceIsZero) {
+  EXPECT_EQ(Reachability(V(1, 2), V(5, 5), V(1, 2), DistanceKind::kL2, 1e-6f), 0.0f);
+  // Below the guard counts as zero too.
+  EXPECT_EQ(Reachability(V(0, 0), V(5, 5), V(1e-7f, 0), DistanceKind::kL2, 1e-6f), 0.0f);
+  // Just above it does not.
+  EXPECT_GT(Reachability(V(0, 0), V(5, 5), V(1e-5f, 0), DistanceKind::kL2, 1e-6f), 1.0f);
+}
+
+TEST(Reachability, Norms) {
+  // start (0,0), end (1,1), subgoal (3,4): initial L2 5, L1 7, Linf 4; final (2,3): 3.606, 5, 3.
+  EXPECT_NEAR(Reachability(V(0, 0), V(1, 1), V(3, 4), DistanceKind::kL2, 1e-6f),
+              std::sqrt(13.0f) / 5.0f, 1e-6);
+  EXPECT_FLOAT_EQ(Reachability(V(0, 0), V(1, 1), V(3, 4), DistanceKind::kL1, 1e-6f), 5.0f / 7);
+  EXPECT_FLOAT_EQ(Reachability(V(0, 0), V(1, 1), V(3, 4), DistanceKind::kLinf, 1e-6f), 0.75f);
+  EXPECT_EQ(ParseDistance("linf"), DistanceKind::kLinf);
+  EXPECT_THROW(ParseDistance("l3"), Error);
+}
+
+TEST(ReachabilityTilde, EqualsReachabilityOfTheAbsoluteSubgoal) {
+  Eigen::VectorXf grad(2);
+  const Eigen::VectorXf p = V(1, -1), p2 = V(2, 0.5f), g = V(0.7f, 1.9f);
+  for (DistanceKind k : {DistanceKind::kL2, DistanceKind::kL1, DistanceKind::kLinf}) {
+    EXPECT_NEAR(ReachabilityTilde(p, p2, g, k, 1e-6f, grad),
+                Reachability(p, p2, Eigen::VectorXf(p + g), k, 1e-6f), 1e-6);
+  }
+  // Guard: a zero relative subgoal gives 0 and no gradient.
+  EXPECT_EQ(ReachabilityTilde(p, p2, V(0, 0), DistanceKind::kL2, 1e-6f, grad), 0.0f);
+  EXPECT_EQ(grad.norm(), 0.0f);
+}
+
+TEST(ReachabilityTilde, GradientMatchesFiniteDifferences) {
+  Rng rng(3);
+  Eigen::VectorXf grad(3), unused(3);
+  for (DistanceKind k : {DistanceKind::kL2, DistanceKind::kL1, DistanceKind::kLinf}) {
+    for (int trial = 0; trial < 50; ++trial) {
+      Eigen::VectorXd p(3), p2(3), g(3);
+      for (int i = 0; i < 3; ++i) {
+        p[i] = rng.Uniform(-5, 5);
+        p2[i] = rng.Uniform(-5, 5);
+        g[i] = rng.Uniform(-3, 3);
+      }
+      ReachabilityTilde(p.cast<float>(), p2.cast<float>(), g.cast<float>(), k, 1e-6f, grad);
+      // Central differences in double precision on the same formula.
+      auto r = [&](const Eigen::VectorXd& gg) {
+        auto norm = [k](const Eigen::VectorXd& v) {
+          return k == DistanceKind::kL2   ? v.norm()
+                 : k == DistanceKind::kL1 ? v.cwiseAbs().sum()
+                                          : v.cwiseAbs().maxCoeff();
+        };
+        return norm(p2 - p - gg) / norm(gg);
+      };
+      for (int i = 0; i < 3; ++i) {
+        const double h = 1e-6;
+        Eigen::VectorXd gp = g, gm = g;
+        gp[i] += h;
+        gm[i] -= h;
+        const double fd = (r(gp) - r(gm)) / (2 * h);
+        EXPECT_NEAR(grad[i], fd, 2e-3 * (1 + std::abs(fd)))
+            << "norm " << DistanceName(k) << " trial " << trial << " coord " << i;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace brhpo

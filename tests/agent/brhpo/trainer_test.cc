@@ -1,0 +1,268 @@
+// Trainer: update counts per level, same seed -> same run, resume == uninterrupted, and a
+// complete run directory (smoke).
+#include "agent/brhpo/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "agent/brhpo/run_directory.h"
+#include "common/atomic_file.h"
+#include "common/trajectory.h"
+#include "tests/agent/brhpo/point_env.h"
+
+namespace brhpo {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::PointEnv;
+
+BrhpoConfig TinyConfig(Algo algo) {
+  BrhpoConfig c;
+  c.world = "PointTest";
+  c.algo = algo;
+  c.seed = 5;
+  c.k = 5;
+  c.batch_size = 16;
+  c.low_replay = 5000;
+  c.high_replay = 1000;
+  c.hidden_width = 16;
+  c.threads = 1;
+  c.steps = 200;
+  c.start_steps = 60;
+  c.eval_every = 100;
+  c.eval_episodes = 2;
+  c.record_episodes = 1;
+  c.checkpoint_every = 100;
+  return c;
+}
+
+struct Recorded {
+  std::vector<EpisodeMetrics> episodes;
+  std::vector<EvalResult> evals;
+};
+
+void RunToEnd(Trainer* t, Recorded* run) {
+  while (t->Step()) {
+    if (t->episode_finished()) run->episodes.push_back(t->last_episode());
+    if (t->eval_finished()) run->evals.push_back(t->last_eval());
+  }
+}
+
+void ExpectSameEpisode(const EpisodeMetrics& a, const EpisodeMetrics& b) {
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.episode, b.episode);
+  EXPECT_EQ(a.episode_return, b.episode_return);
+  EXPECT_EQ(a.final_distance, b.final_distance);
+  EXPECT_EQ(a.updates.low_updates, b.updates.low_updates);
+  EXPECT_EQ(a.updates.high_updates, b.updates.high_updates);
+  EXPECT_EQ(a.updates.low_critic_loss, b.updates.low_critic_loss);
+  EXPECT_EQ(a.updates.high_actor_loss, b.updates.high_actor_loss);
+  EXPECT_EQ(a.updates.high_reg_term, b.updates.high_reg_term);
+}
+
+void ExpectSameEval(const EvalResult& a, const EvalResult& b) {
+  EXPECT_EQ(a.train_step, b.train_step);
+  EXPECT_EQ(a.metrics.success, b.metrics.success);
+  EXPECT_EQ(a.metrics.final_distance, b.metrics.final_distance);
+  EXPECT_EQ(a.metrics.episode_return, b.metrics.episode_return);
+  EXPECT_TRUE(a.metrics.reachability == b.metrics.reachability ||
+              (std::isnan(a.metrics.reachability) && std::isnan(b.metrics.reachability)));
+}
+
+TEST(Trainer, UpdateCountsPerLevel) {
+  // k = 5, batch 16, 200 steps in 50-step episodes. D_l fills in blocks of 5 after each
+  // subtask: it first holds 16 after step 20, so low updates at steps 20..200 = 181.
+  // D_h first holds 16 transitions after step 80; high updates at 80, 85, ..., 200 = 25.
+  PointEnv env, eval_env;
+  Trainer t(TinyConfig(Algo::kBrhpo), &env, &eval_env);
+  Recorded run;
+  RunToEnd(&t, &run);
+  EXPECT_EQ(t.env_steps(), 200);
+  int64_t low = 0, high = 0;
+  for (const EpisodeMetrics& e : run.episodes) {
+    low += e.updates.low_updates;
+    high += e.updates.high_updates;
+  }
+  EXPECT_EQ(low, 181);
+  EXPECT_EQ(high, 25);
+  EXPECT_EQ(t.agent().low().update_count(), 181);
+  EXPECT_EQ(t.agent().high()->update_count(), 25);
+  // Evaluations at the episode ends where a multiple of 100 was crossed (100, 200).
+  ASSERT_EQ(run.evals.size(), 2u);
+  EXPECT_EQ(run.evals[0].train_step, 100);
+  EXPECT_EQ(run.evals[1].train_step, 200);
+  EXPECT_EQ(run.evals[1].trajectories.size(), 1u);
+  EXPECT_EQ(run.evals[1].trajectories[0].achieved.size(), 51u);
+  EXPECT_EQ(run.evals[1].trajectories[0].subtasks.size(), 10u);
+
+  // Flat SAC: one transition per step, updates from step 16 on = 185, no high level.
+  PointEnv env2, eval_env2;
+  Trainer flat(TinyConfig(Algo::kSac), &env2, &eval_env2);
+  Recorded flat_run;
+  RunToEnd(&flat, &flat_run);
+  EXPECT_EQ(flat.agent().low().update_count(), 185);
+  EXPECT_EQ(flat.agent().high(), nullptr);
+  EXPECT_TRUE(std::isnan(flat_run.evals.back().metrics.reachability));
+
+  // A slower schedule: high update every 10 steps, low every 2.
+  BrhpoConfig c = TinyConfig(Algo::kBrhpo);
+  c.high_update_every = 10;
+  c.low_update_every = 2;
+  PointEnv env3, eval_env3;
+  Trainer slow(c, &env3, &eval_env3);
+  Recorded slow_run;
+  RunToEnd(&slow, &slow_run);
+  EXPECT_EQ(slow.agent().low().update_count(), 91);    // even steps 20..200
+  EXPECT_EQ(slow.agent().high()->update_count(), 13);  // 80, 90, ..., 200
+}
+
+TEST(Trainer, SameSeedSameRunAndOtherSeedOtherRun) {
+  Recorded runs[3];
+  for (int i = 0; i < 3; ++i) {
+    BrhpoConfig c = TinyConfig(Algo::kBrhpo);
+    if (i == 2) c.seed = 6;
+    PointEnv env, eval_env;
+    Trainer t(c, &env, &eval_env);
+    RunToEnd(&t, &runs[i]);
+  }
+  ASSERT_EQ(runs[0].episodes.size(), runs[1].episodes.size());
+  for (size_t i = 0; i < runs[0].episodes.size(); ++i) {
+    ExpectSameEpisode(runs[0].episodes[i], runs[1].episodes[i]);
+  }
+  for (size_t i = 0; i < runs[0].evals.size(); ++i)
+    ExpectSameEval(runs[0].evals[i], runs[1].evals[i]);
+  EXPECT_NE(runs[0].episodes.back().episode_return, runs[2].episodes.back().episode_return);
+}
+
+TEST(Trainer, ResumeEqualsUninterrupted) {
+  for (Algo algo : {Algo::kBrhpo, Algo::kSac}) {
+    const BrhpoConfig c = TinyConfig(algo);
+    Recorded whole;
+    {
+      PointEnv env, eval_env;
+      Trainer t(c, &env, &eval_env);
+      RunToEnd(&t, &whole);
+    }
+    // Interrupted after two episodes, saved to a file, loaded into a fresh trainer.
+    const std::string path = ::testing::TempDir() + "/resume_" + AlgoName(algo) + ".ckpt";
+    Recorded first, second;
+    {
+      PointEnv env, eval_env;
+      Trainer t(c, &env, &eval_env);
+      while (t.Step()) {
+        if (t.episode_finished()) first.episodes.push_back(t.last_episode());
+        if (t.eval_finished()) first.evals.push_back(t.last_eval());
+        if (t.episode_finished() && t.episodes() == 2) break;
+      }
+      EXPECT_THROW(
+          {
+            t.Step();
+            Checkpoint mid;
+            t.Save(&mid);
+          },
+          Error);  // mid-episode: refused
+      ASSERT_EQ(first.episodes.size(), 2u);
+    }
+    {
+      PointEnv env, eval_env;
+      Trainer t(c, &env, &eval_env);
+      for (int i = 0; i < 100; ++i) t.Step();  // two full episodes
+      ASSERT_TRUE(t.at_episode_boundary());
+      Checkpoint ckpt;
+      t.Save(&ckpt);
+      ckpt.Save(path);
+    }
+    {
+      PointEnv env, eval_env;
+      Trainer t(c, &env, &eval_env);
+      t.Load(Checkpoint::Load(path));
+      EXPECT_EQ(t.env_steps(), 100);
+      RunToEnd(&t, &second);
+    }
+    ASSERT_EQ(first.episodes.size() + second.episodes.size(), whole.episodes.size());
+    for (size_t i = 0; i < second.episodes.size(); ++i) {
+      ExpectSameEpisode(second.episodes[i], whole.episodes[i + 2]);
+    }
+    ASSERT_EQ(first.evals.size() + second.evals.size(), whole.evals.size());
+    ExpectSameEval(second.evals.back(), whole.evals.back());
+  }
+}
+
+TEST(Trainer, LoadRefusesAnotherAlgorithm) {
+  PointEnv env, eval_env;
+  Trainer t(TinyConfig(Algo::kBrhpo), &env, &eval_env);
+  Checkpoint ckpt;
+  t.Save(&ckpt);
+  PointEnv env2, eval_env2;
+  Trainer flat(TinyConfig(Algo::kSac), &env2, &eval_env2);
+  EXPECT_THROW(flat.Load(ckpt), Error);
+}
+
+std::vector<std::string> CsvRows(const std::string& path, int drop_last_columns) {
+  std::istringstream in(ReadWholeFile(path));
+  std::vector<std::string> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    for (int i = 0; i < drop_last_columns; ++i) line = line.substr(0, line.rfind(','));
+    rows.push_back(line);
+  }
+  return rows;
+}
+
+TEST(TrainInRunDirectory, WritesACompleteRunAndResumesExactly) {
+  const std::string root = ::testing::TempDir() + "/brhpo_run_test";
+  fs::remove_all(root);
+  BrhpoConfig c = TinyConfig(Algo::kBrhpo);
+  // Uninterrupted.
+  {
+    PointEnv env, eval_env;
+    Trainer t(c, &env, &eval_env);
+    RunDirectory dir = RunDirectory::Create(root + "/whole", c);
+    const TrainLoopResult r = TrainInRunDirectory(&t, &dir, {});
+    EXPECT_FALSE(r.interrupted);
+  }
+  for (const char* f : {"config.txt", "train.csv", "eval.csv", "checkpoints/latest.ckpt",
+                        "checkpoints/step_000000100.ckpt", "checkpoints/step_000000200.ckpt",
+                        "trajectories/step_000000200_ep0.json"}) {
+    EXPECT_TRUE(fs::exists(root + "/whole/" + f)) << f;
+  }
+  const auto eval_rows = CsvRows(root + "/whole/eval.csv", 0);
+  ASSERT_EQ(eval_rows.size(), 3u);
+  EXPECT_EQ(eval_rows[0], kEvalColumns);
+  EXPECT_EQ(CsvRows(root + "/whole/train.csv", 0).size(), 5u);
+  const Trajectory traj = ReadTrajectory(root + "/whole/trajectories/step_000000100_ep0.json");
+  EXPECT_EQ(traj.algo, "brhpo");
+  EXPECT_EQ(traj.subtasks.size(), 10u);
+  // The resolved config reads back.
+  EXPECT_EQ(ConfigToText(RunDirectory::Open(root + "/whole").config()), ConfigToText(c));
+  EXPECT_THROW(RunDirectory::Create(root + "/whole", c), Error);
+
+  // Stopped at the first episode end, then resumed from the run directory.
+  std::atomic<bool> stop{true};
+  {
+    PointEnv env, eval_env;
+    Trainer t(c, &env, &eval_env);
+    RunDirectory dir = RunDirectory::Create(root + "/split", c);
+    TrainLoopOptions o;
+    o.stop = &stop;
+    const TrainLoopResult r = TrainInRunDirectory(&t, &dir, o);
+    EXPECT_TRUE(r.interrupted);
+    EXPECT_EQ(t.env_steps(), 50);
+  }
+  {
+    RunDirectory dir = RunDirectory::Open(root + "/split");
+    PointEnv env, eval_env;
+    Trainer t(dir.config(), &env, &eval_env);
+    const double wall = dir.Resume(&t, dir.LatestCheckpoint());
+    EXPECT_GE(wall, 0.0);
+    TrainInRunDirectory(&t, &dir, {}, wall);
+  }
+  // Same rows apart from the wall-clock columns (train: wall_s, steps_per_s; eval: wall_s).
+  EXPECT_EQ(CsvRows(root + "/split/train.csv", 2), CsvRows(root + "/whole/train.csv", 2));
+  EXPECT_EQ(CsvRows(root + "/split/eval.csv", 1), CsvRows(root + "/whole/eval.csv", 1));
+}
+
+}  // namespace
+}  // namespace brhpo

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/rng.h"
 #include "robots/loader/robot_model.h"
 #include "robots/loader/simulation_check.h"
 #include "robots/loader/urdf_loader.h"
@@ -124,6 +125,202 @@ TEST(AntModelTest, JointsInObservationOrderActuatorsInActionOrder) {
   EXPECT_TRUE(hip2.origin.translation().isApprox(Eigen::Vector3d(-0.2, 0.2, 0)));
   EXPECT_TRUE(ankle2.origin.translation().isApprox(Eigen::Vector3d(-0.2, 0.2, 0)));
   EXPECT_TRUE(hip2.origin.linear().isIdentity());
+}
+
+// World pose of `link` for joint positions q (indexed by joint), composed from the model's
+// joint origins and axes: T = prod over the path of origin * motion(axis, q).
+Eigen::Isometry3d LinkPose(const RobotModel& model, int link, const std::vector<double>& q) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  while (model.links[link].parent_joint >= 0) {
+    const int j = model.links[link].parent_joint;
+    const Joint& joint = model.joints[j];
+    Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+    if (joint.type == JointType::kRevolute || joint.type == JointType::kContinuous) {
+      motion.linear() = Eigen::AngleAxisd(q[j], joint.axis).toRotationMatrix();
+    } else if (joint.type == JointType::kPrismatic) {
+      motion.translation() = q[j] * joint.axis;
+    }
+    pose = joint.origin * motion * pose;
+    link = joint.parent_link;
+  }
+  return pose;
+}
+
+// released-code.md section 3.2: Reacher3D's analytic end-effector position from the first six
+// joint angles (the wrist roll does not move it). Each forearm/gripper segment turns the
+// pointing direction by its flex angle about an axis set by the preceding roll.
+Eigen::Vector3d ReacherAnalyticEE(const double t[7]) {
+  Eigen::Vector3d dir(std::cos(t[1]) * std::cos(t[0]), std::cos(t[1]) * std::sin(t[0]),
+                      -std::sin(t[1]));
+  Eigen::Vector3d side(-std::sin(t[0]), std::cos(t[0]), 0.0);
+  Eigen::Vector3d end(0.1 * std::cos(t[0]) + 0.4 * std::cos(t[0]) * std::cos(t[1]),
+                      0.1 * std::sin(t[0]) + 0.4 * std::sin(t[0]) * std::cos(t[1]) - 0.188,
+                      -0.4 * std::sin(t[1]));
+  const double segment[2][3] = {{0.321, t[3], t[2]}, {0.16828, t[5], t[4]}};  // length, flex, roll
+  for (const auto& s : segment) {
+    const double length = s[0], flex = s[1], roll = s[2];
+    const Eigen::Vector3d normal = dir.cross(side);
+    const Eigen::Vector3d new_dir = std::cos(flex) * dir + std::sin(flex) * std::sin(roll) * side -
+                                    std::sin(flex) * std::cos(roll) * normal;
+    Eigen::Vector3d new_side = new_dir.cross(dir);
+    if (new_side.norm() < 1e-30) new_side = side;
+    side = new_side.normalized();
+    dir = new_dir;
+    end += length * dir;
+  }
+  return end;
+}
+
+TEST(ArmModelTest, ChainMassesAndLimitsOfReacher3D) {
+  const RobotModel arm = LoadModel("arm/arm.urdf");
+  EXPECT_FALSE(arm.floating_base);
+  EXPECT_EQ(arm.links[arm.root_link].name, "world");
+  EXPECT_NEAR(arm.TotalMass(), 46.19, 0.01);
+  const std::vector<std::string> joints = {"r_shoulder_pan_joint",   "r_shoulder_lift_joint",
+                                           "r_upper_arm_roll_joint", "r_elbow_flex_joint",
+                                           "r_forearm_roll_joint",   "r_wrist_flex_joint",
+                                           "r_wrist_roll_joint"};
+  EXPECT_EQ(MovableJointNames(arm), joints);
+  EXPECT_EQ(ActuatorJointNames(arm), joints);
+  const double lower[] = {-2.2854, -0.5236, -3.9, -2.3213, 0, -2.094, 0};
+  const double upper[] = {1.714602, 1.3963, 0.8, 0, 0, 0, 0};
+  const double damping[] = {10, 10, 0.1, 1.0, 0.1, 0.1, 0.1};
+  for (size_t i = 0; i < joints.size(); ++i) {
+    SCOPED_TRACE(joints[i]);
+    const Joint& j = arm.joints[arm.FindJoint(joints[i])];
+    const bool unlimited = i == 4 || i == 6;  // forearm roll and wrist roll
+    EXPECT_EQ(j.type, unlimited ? JointType::kContinuous : JointType::kRevolute);
+    EXPECT_EQ(j.limited, !unlimited);
+    if (!unlimited) {
+      EXPECT_DOUBLE_EQ(j.lower, lower[i]);
+      EXPECT_DOUBLE_EQ(j.upper, upper[i]);
+    }
+    EXPECT_EQ(j.damping, damping[i]);
+    EXPECT_EQ(j.armature, 0.04);
+    EXPECT_EQ(j.effort, 20.0);
+  }
+  const struct {
+    const char* link;
+    double mass;
+  } masses[] = {{"r_shoulder_pan_link", 24.31},     {"r_shoulder_lift_link", 10.47},
+                {"r_upper_arm_roll_link", 0.285},   {"r_upper_arm_link", 5.429},
+                {"r_elbow_flex_link", 1.357},       {"r_forearm_roll_link", 0.285},
+                {"r_forearm_link", 3.045},          {"r_wrist_flex_link", 0.0168},
+                {"r_wrist_roll_link", 0.0168},      {"r_gripper_palm_link", 0.838},
+                {"r_gripper_l_finger_link", 0.0329}};
+  for (const auto& m : masses) {
+    SCOPED_TRACE(m.link);
+    const int l = arm.FindLink(m.link);
+    ASSERT_GE(l, 0);
+    ASSERT_TRUE(arm.links[l].inertial);
+    EXPECT_NEAR(arm.links[l].inertial->mass, m.mass, 0.0006 + 1e-4 * m.mass);  // spec: 4 digits
+    // Reacher3D has no contacts at all (contype 0 everywhere).
+    EXPECT_TRUE(arm.links[l].collisions.empty());
+  }
+}
+
+TEST(ArmModelTest, ForwardKinematicsMatchesTheAnalyticFormula) {
+  const RobotModel arm = LoadModel("arm/arm.urdf");
+  const int ee = arm.FindLink("end_effector");
+  ASSERT_GE(ee, 0);
+  const std::vector<int> movable = arm.MovableJoints();
+  ASSERT_EQ(movable.size(), 7u);
+  std::vector<double> q(arm.joints.size(), 0.0);
+  // The zero pose: the arm straight along +x.
+  const Eigen::Vector3d zero = LinkPose(arm, ee, q).translation();
+  EXPECT_NEAR(zero.x(), 0.98928, 1e-12);
+  EXPECT_NEAR(zero.y(), -0.188, 1e-12);
+  EXPECT_NEAR(zero.z(), 0.0, 1e-12);
+  // Random poses inside the joint ranges (unlimited rolls in [-pi, pi]).
+  Rng rng(20240612);
+  double worst = 0.0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    double theta[7];
+    for (int i = 0; i < 7; ++i) {
+      const Joint& j = arm.joints[movable[i]];
+      theta[i] = j.limited ? rng.Uniform(j.lower, j.upper)
+                           : rng.Uniform(-std::numbers::pi, std::numbers::pi);
+      q[movable[i]] = theta[i];
+    }
+    const Eigen::Vector3d ours = LinkPose(arm, ee, q).translation();
+    const Eigen::Vector3d analytic = ReacherAnalyticEE(theta);
+    worst = std::max(worst, (ours - analytic).norm());
+    // The end effector is the midpoint of the two finger-tip-link origins.
+    const Eigen::Vector3d tips =
+        0.5 * (LinkPose(arm, arm.FindLink("r_gripper_l_finger_tip_link"), q).translation() +
+               LinkPose(arm, arm.FindLink("r_gripper_r_finger_tip_link"), q).translation());
+    EXPECT_NEAR((tips - ours).norm(), 0.0, 1e-12);
+  }
+  EXPECT_LT(worst, 1e-9);
+  // The wrist roll alone never moves the end effector.
+  std::vector<double> roll(arm.joints.size(), 0.0);
+  roll[arm.FindJoint("r_wrist_roll_joint")] = 1.3;
+  EXPECT_NEAR((LinkPose(arm, ee, roll).translation() - zero).norm(), 0.0, 1e-12);
+}
+
+TEST(PusherArmModelTest, BaseRangesTipAndMasses) {
+  const RobotModel pusher = LoadModel("pusher_arm/pusher_arm.urdf");
+  EXPECT_FALSE(pusher.floating_base);
+  const Joint& pan = pusher.joints[pusher.FindJoint("r_shoulder_pan_joint")];
+  EXPECT_TRUE(pan.origin.translation().isApprox(Eigen::Vector3d(0, -0.6, 0)));
+  const std::vector<int> movable = pusher.MovableJoints();
+  ASSERT_EQ(movable.size(), 7u);
+  const double lower[] = {-2.2854, -0.5236, -1.5, -2.3213, -1.5, -1.094, -1.5};
+  const double upper[] = {2.0, 1.3963, 1.7, 0, 1.5, 0, 1.5};
+  const double damping[] = {1.0, 1.0, 0.1, 0.1, 0.1, 0.1, 0.1};
+  for (int i = 0; i < 7; ++i) {
+    const Joint& j = pusher.joints[movable[i]];
+    SCOPED_TRACE(j.name);
+    EXPECT_EQ(j.type, JointType::kRevolute);
+    EXPECT_DOUBLE_EQ(j.lower, lower[i]);
+    EXPECT_DOUBLE_EQ(j.upper, upper[i]);
+    EXPECT_EQ(j.damping, damping[i]);
+    EXPECT_EQ(j.armature, 0.04);
+    EXPECT_EQ(j.effort, 2.0);
+  }
+  ASSERT_EQ(pusher.actuators.size(), 7u);
+  for (const Actuator& a : pusher.actuators) EXPECT_EQ(a.effort, 2.0);
+  const struct {
+    const char* link;
+    double mass;
+  } masses[] = {{"r_shoulder_pan_link", 7.294},    {"r_shoulder_lift_link", 3.142},
+                {"r_upper_arm_roll_link", 0.0855}, {"r_upper_arm_link", 1.629},
+                {"r_elbow_flex_link", 0.407},      {"r_forearm_roll_link", 0.0855},
+                {"r_forearm_link", 0.843},         {"r_wrist_flex_link", 0.0050},
+                {"r_wrist_roll_link", 0.181},      {"tips_arm", 0.0025}};
+  double total = 0.0;
+  for (const auto& m : masses) {
+    SCOPED_TRACE(m.link);
+    const int l = pusher.FindLink(m.link);
+    ASSERT_GE(l, 0);
+    ASSERT_TRUE(pusher.links[l].inertial);
+    EXPECT_NEAR(pusher.links[l].inertial->mass, m.mass, 0.0006);
+    total += pusher.links[l].inertial->mass;
+  }
+  EXPECT_NEAR(pusher.TotalMass(), total, 1e-12);  // no other mass in the model
+  // The U-shaped tip: three capsules of r 0.02, the only colliding geometry of the arm.
+  int colliders = 0;
+  for (const Link& link : pusher.links) colliders += static_cast<int>(link.collisions.size());
+  EXPECT_EQ(colliders, 3);
+  const Link& roll = pusher.links[pusher.FindLink("r_wrist_roll_link")];
+  ASSERT_EQ(roll.collisions.size(), 3u);
+  const Eigen::Vector3d centres[] = {{0, 0, 0}, {0.05, -0.1, 0}, {0.05, 0.1, 0}};
+  const double lengths[] = {0.2, 0.1, 0.1};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(roll.collisions[i].geometry.type, GeometryType::kCapsule);
+    EXPECT_DOUBLE_EQ(roll.collisions[i].geometry.radius, 0.02);
+    EXPECT_NEAR(roll.collisions[i].geometry.length, lengths[i], 1e-12);
+    EXPECT_TRUE(roll.collisions[i].origin.translation().isApprox(centres[i], 1e-12) ||
+                (roll.collisions[i].origin.translation() - centres[i]).norm() < 1e-12);
+  }
+  // The tip (tips_arm centre of mass) sits 0.1 ahead of the wrist: at the zero pose,
+  // x = 0.1 + 0.4 + 0.321 + 0.1.
+  const Link& tips = pusher.links[pusher.FindLink("tips_arm")];
+  EXPECT_TRUE(tips.inertial->origin.translation().isApprox(Eigen::Vector3d(0.1, 0, 0), 1e-12));
+  std::vector<double> q(pusher.joints.size(), 0.0);
+  EXPECT_TRUE(LinkPose(pusher, pusher.FindLink("end_effector"), q)
+                  .translation()
+                  .isApprox(Eigen::Vector3d(0.921, -0.6, 0), 1e-12));
 }
 
 }  // namespace

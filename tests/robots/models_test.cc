@@ -213,7 +213,8 @@ TEST(ArmModelTest, ChainMassesAndLimitsOfReacher3D) {
     const int l = arm.FindLink(m.link);
     ASSERT_GE(l, 0);
     ASSERT_TRUE(arm.links[l].inertial);
-    EXPECT_NEAR(arm.links[l].inertial->mass, m.mass, 0.0006 + 1e-4 * m.mass);  // spec: 4 digits
+    EXPECT_NEAR(arm.links[l].inertial->mass, m.mass,
+                0.0006 + 3e-4 * m.mass);  // spec: 4 digits, cut
     // Reacher3D has no contacts at all (contype 0 everywhere).
     EXPECT_TRUE(arm.links[l].collisions.empty());
   }

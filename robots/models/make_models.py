@@ -352,6 +352,160 @@ def pr2_arm(pusher):
     return ''.join(out)
 
 
+# ---- humanoid (the common MuJoCo humanoid, gym's humanoid.xml) ------------------------------
+def quat_to_rot(q):
+    w, x, y, z = q
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+
+
+def rot_to_rpy(r):
+    pitch = math.asin(max(-1.0, min(1.0, -r[2][0])))
+    roll = math.atan2(r[2][1], r[2][2])
+    yaw = math.atan2(r[1][0], r[0][0])
+    return (roll, pitch, yaw)
+
+
+DUMMY_MASS = 0.01     # kg, each frame between two hinges of one MuJoCo body
+DUMMY_INERTIA = 1e-5  # kg m^2 (a 5 cm ball of that mass)
+
+
+def mj_body(name, pos, geoms, joints=(), children=(), quat=None):
+    return dict(name=name, pos=pos, geoms=geoms, joints=list(joints), children=list(children),
+                quat=quat)
+
+
+def mj_joint(name, axis, range_deg, damping, armature, effort, pos=(0, 0, 0)):
+    return dict(name=name, axis=axis, range=range_deg, damping=damping, armature=armature,
+                effort=effort, pos=pos)
+
+
+def emit_body(body, parent_link, parent_offset, out, material):
+    """URDF links and joints of one MuJoCo body (and its subtree).
+
+    A MuJoCo body may hold several hinges; URDF needs one joint per link, so each hinge but
+    the last ends in a small massless-looking frame link (DUMMY_MASS). The body's own link sits
+    at its last joint's anchor, with the body's orientation; geoms are shifted accordingly.
+    """
+    deg = math.pi / 180.0
+    rot = quat_to_rot(body['quat']) if body['quat'] else [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    rpy = rot_to_rpy(rot)
+    base = [body['pos'][i] - parent_offset[i] for i in range(3)]  # body origin in parent link frame
+    joints = body['joints']
+    if not joints:
+        out.append(joint_xml(f'{body["name"]}_weld', 'fixed', parent_link, body['name'], base, rpy=rpy))
+        offset = (0.0, 0.0, 0.0)
+    else:
+        prev_link, prev_anchor = parent_link, None
+        for k, j in enumerate(joints):
+            if k == 0:
+                a = j['pos']
+                xyz = [base[i] + sum(rot[i][c] * a[c] for c in range(3)) for i in range(3)]
+                jrpy = rpy
+            else:
+                xyz = [j['pos'][i] - prev_anchor[i] for i in range(3)]
+                jrpy = (0, 0, 0)
+            last = k == len(joints) - 1
+            child = body['name'] if last else f'{body["name"]}_{j["name"]}_frame'
+            n = math.sqrt(sum(c * c for c in j['axis']))
+            axis = tuple(c / n for c in j['axis'])
+            lo, hi = j['range']
+            if not last:
+                out.append(link_xml(child, [], material, extra_mass=(DUMMY_MASS, DUMMY_INERTIA)))
+            out.append(joint_xml(j['name'], 'revolute', prev_link, child, xyz, axis, rpy=jrpy,
+                                 lower=lo * deg, upper=hi * deg, effort=j['effort'],
+                                 damping=j['damping'], armature=j['armature'],
+                                 comment=f'range {lo}..{hi} deg'))
+            prev_link, prev_anchor = child, j['pos']
+        offset = tuple(joints[-1]['pos'])
+    shifted = []
+    for g in body['geoms']:
+        g.xyz = tuple(g.xyz[i] - offset[i] for i in range(3))
+        shifted.append(g)
+    out.append(link_xml(body['name'], shifted, material))
+    for c in body['children']:
+        emit_body(c, body['name'], offset, out, material)
+
+
+def humanoid():
+    rho = 1000.0
+    C = lambda a, b, r: cap_geom(a, b, r, rho)
+    S = lambda p, r: sph_geom(p, r, rho)
+    q = (1.0, 0.0, -0.002, 0.0)
+    # (damping, armature, effort = 0.4 * gear) per joint, as in humanoid.xml.
+    leg = lambda side, sy: mj_body(
+        f'{side}_thigh', (0, 0.1 * sy, -0.04), [C((0, 0, 0), (0, -0.01 * sy, -0.34), 0.06)],
+        [mj_joint(f'{side}_hip_x', (sy * -1 if sy > 0 else 1, 0, 0), (-25, 5), 5, 0.01, 40),
+         mj_joint(f'{side}_hip_z', (0, 0, -1 if sy > 0 else 1), (-60, 35), 5, 0.01, 40),
+         mj_joint(f'{side}_hip_y', (0, 1, 0), (-110, 20), 5, 0.01 if sy > 0 else 0.008, 120)],
+        [mj_body(f'{side}_shin', (0, -0.01 * sy, -0.403), [C((0, 0, 0), (0, 0, -0.3), 0.049)],
+                 [mj_joint(f'{side}_knee', (0, -1, 0), (-160, -2), 1, 0.006, 80, pos=(0, 0, 0.02))],
+                 [mj_body(f'{side}_foot', (0, 0, -0.45), [S((0, 0, 0.1), 0.075)])])])
+    right_arm = mj_body(
+        'right_upper_arm', (0, -0.17, 0.06), [C((0, 0, 0), (0.16, -0.16, -0.16), 0.04)],
+        [mj_joint('right_shoulder1', (2, 1, 1), (-85, 60), 1, 0.0068, 10),
+         mj_joint('right_shoulder2', (0, -1, 1), (-85, 60), 1, 0.0051, 10)],
+        [mj_body('right_lower_arm', (0.18, -0.18, -0.18),
+                 [C((0.01, 0.01, 0.01), (0.17, 0.17, 0.17), 0.031), S((0.18, 0.18, 0.18), 0.04)],
+                 [mj_joint('right_elbow', (0, -1, 1), (-90, 50), 1, 0.0028, 10)])])
+    left_arm = mj_body(
+        'left_upper_arm', (0, 0.17, 0.06), [C((0, 0, 0), (0.16, 0.16, -0.16), 0.04)],
+        [mj_joint('left_shoulder1', (2, -1, 1), (-60, 85), 1, 0.0068, 10),
+         mj_joint('left_shoulder2', (0, 1, 1), (-60, 85), 1, 0.0051, 10)],
+        [mj_body('left_lower_arm', (0.18, 0.18, -0.18),
+                 [C((0.01, -0.01, 0.01), (0.17, -0.17, 0.17), 0.031), S((0.18, -0.18, 0.18), 0.04)],
+                 [mj_joint('left_elbow', (0, -1, -1), (-90, 50), 1, 0.0028, 10)])])
+    pelvis = mj_body('pelvis', (0, 0, -0.165), [C((-0.02, -0.07, 0), (-0.02, 0.07, 0), 0.09)],
+                     [mj_joint('abdomen_x', (1, 0, 0), (-35, 35), 5, 0.02, 40, pos=(0, 0, 0.1))],
+                     [leg('right', -1), leg('left', 1)], quat=q)
+    lwaist = mj_body('lwaist', (-0.01, 0, -0.26), [C((0, -0.06, 0), (0, 0.06, 0), 0.06)],
+                     [mj_joint('abdomen_z', (0, 0, 1), (-45, 45), 5, 0.02, 40, pos=(0, 0, 0.065)),
+                      mj_joint('abdomen_y', (0, 1, 0), (-75, 30), 5, 0.02, 40, pos=(0, 0, 0.065))],
+                     [pelvis], quat=q)
+    torso_geoms = [C((0, -0.07, 0), (0, 0.07, 0), 0.07), S((0, 0, 0.19), 0.09),
+                   C((-0.01, -0.06, -0.12), (-0.01, 0.06, -0.12), 0.06)]
+    out = [header('humanoid', 'The common MuJoCo humanoid (gym humanoid.xml), density 1000; '
+                  'see robots/README.md for the differences.')]
+    out.append('  <material name="humanoid_skin"><color rgba="0.8 0.6 0.4 1"/></material>\n')
+    out.append('  <brhpo:initial_base xyz="0 0 1.4" rpy="0 0 0"/>\n')
+    out.append(link_xml('torso', torso_geoms, 'humanoid_skin'))
+    for child in (lwaist, right_arm, left_arm):
+        emit_body(child, 'torso', (0, 0, 0), out, 'humanoid_skin')
+    out.append('  <!-- Action order of humanoid.xml\'s actuators. -->\n')
+    out.append(actuators_xml(['abdomen_y', 'abdomen_z', 'abdomen_x',
+                              'right_hip_x', 'right_hip_z', 'right_hip_y', 'right_knee',
+                              'left_hip_x', 'left_hip_z', 'left_hip_y', 'left_knee',
+                              'right_shoulder1', 'right_shoulder2', 'right_elbow',
+                              'left_shoulder1', 'left_shoulder2', 'left_elbow']))
+    out.append('</robot>\n')
+    return ''.join(out)
+
+
+# ---- point: a ball driven by two force motors -------------------------------------------------
+def point():
+    r, mass = 0.25, 1.0
+    out = [header('point', 'A ball of r 0.25 m and 1 kg on x and y slide joints above a fixed base.')]
+    out.append('  <material name="point_red"><color rgba="0.9 0.2 0.2 1"/></material>\n')
+    out.append('  <link name="world"/>\n')
+    out.append(link_xml('carriage', [], 'point_red', extra_mass=(DUMMY_MASS, DUMMY_INERTIA)))
+    out.append(joint_xml('slide_x', 'prismatic', 'world', 'carriage', (0, 0, r), (1, 0, 0),
+                         lower=-100, upper=100, effort=5, damping=2, armature=0,
+                         comment='the ball centre rides at z = r: it touches the floor'))
+    i = 2.0 / 5.0 * mass * r * r
+    out.append('  <link name="ball">\n' + inertial_xml(mass, (0, 0, 0), (0, 0, 0), (i, i, i)) +
+               shape_xml('visual', f'<sphere radius="{f(r)}"/>', (0, 0, 0), (0, 0, 0), 'point_red') +
+               shape_xml('collision', f'<sphere radius="{f(r)}"/>', (0, 0, 0), (0, 0, 0)) +
+               '  </link>\n')
+    out.append(joint_xml('slide_y', 'prismatic', 'carriage', 'ball', (0, 0, 0), (0, 1, 0),
+                         lower=-100, upper=100, effort=5, damping=2, armature=0))
+    out.append(actuators_xml(['slide_x', 'slide_y']))
+    out.append('</robot>\n')
+    return ''.join(out)
+
+
 def icosphere_obj(subdivisions=2):
     """A unit icosphere as OBJ text (vertices on the unit sphere, outward winding)."""
     t = (1.0 + math.sqrt(5.0)) / 2.0
@@ -398,3 +552,5 @@ if __name__ == '__main__':
     write('ant/meshes/torso.obj', icosphere_obj(2))
     write('arm/arm.urdf', pr2_arm(False))
     write('pusher_arm/pusher_arm.urdf', pr2_arm(True))
+    write('humanoid/humanoid.urdf', humanoid())
+    write('point/point.urdf', point())

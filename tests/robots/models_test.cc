@@ -324,5 +324,92 @@ TEST(PusherArmModelTest, BaseRangesTipAndMasses) {
                   .isApprox(Eigen::Vector3d(0.921, -0.6, 0), 1e-12));
 }
 
+TEST(HumanoidModelTest, SeventeenHingesWithMuJoCoMassesAndActionOrder) {
+  const RobotModel h = LoadModel("humanoid/humanoid.urdf");
+  EXPECT_TRUE(h.floating_base);
+  EXPECT_EQ(h.links[h.root_link].name, "torso");
+  EXPECT_NEAR(h.initial_base_pose.translation().z(), 1.4, 0);
+  // Body masses of MuJoCo's compiled humanoid (body_mass, density 1000).
+  const struct {
+    const char* link;
+    double mass;
+  } masses[] = {{"torso", 8.907463},
+                {"lwaist", 2.26194671},
+                {"pelvis", 6.61619411},
+                {"right_thigh", 4.75175093},
+                {"right_shin", 2.75569617},
+                {"right_foot", 1.76714587},
+                {"left_thigh", 4.75175093},
+                {"left_shin", 2.75569617},
+                {"left_foot", 1.76714587},
+                {"right_upper_arm", 1.66108048},
+                {"right_lower_arm", 1.22954018},
+                {"left_upper_arm", 1.66108048},
+                {"left_lower_arm", 1.22954018}};
+  double bodies = 0.0;
+  for (const auto& m : masses) {
+    SCOPED_TRACE(m.link);
+    const int l = h.FindLink(m.link);
+    ASSERT_GE(l, 0);
+    EXPECT_NEAR(h.links[l].inertial->mass, m.mass, 1e-6);
+    bodies += m.mass;
+  }
+  // Seven 10 g frames sit between the hinges that share a MuJoCo body (robots/README.md).
+  EXPECT_NEAR(h.TotalMass(), bodies + 7 * 0.01, 1e-6);
+  const std::vector<std::string> action_order = {
+      "abdomen_y",      "abdomen_z",       "abdomen_x",       "right_hip_x", "right_hip_z",
+      "right_hip_y",    "right_knee",      "left_hip_x",      "left_hip_z",  "left_hip_y",
+      "left_knee",      "right_shoulder1", "right_shoulder2", "right_elbow", "left_shoulder1",
+      "left_shoulder2", "left_elbow"};
+  EXPECT_EQ(ActuatorJointNames(h), action_order);
+  EXPECT_EQ(h.MovableJoints().size(), 17u);
+  const double efforts[] = {40, 40, 40, 40, 40, 120, 80, 40, 40, 120, 80, 10, 10, 10, 10, 10, 10};
+  for (size_t i = 0; i < h.actuators.size(); ++i) EXPECT_EQ(h.actuators[i].effort, efforts[i]);
+  const Joint& knee = h.joints[h.FindJoint("right_knee")];
+  EXPECT_NEAR(knee.lower, -160 * kDeg, 1e-12);
+  EXPECT_NEAR(knee.upper, -2 * kDeg, 1e-12);
+  EXPECT_TRUE(knee.axis.isApprox(Eigen::Vector3d(0, -1, 0)));
+  const Joint& shoulder = h.joints[h.FindJoint("left_shoulder1")];
+  EXPECT_TRUE(shoulder.axis.isApprox(Eigen::Vector3d(2, -1, 1).normalized()));
+  EXPECT_NEAR(shoulder.lower, -60 * kDeg, 1e-12);
+  EXPECT_NEAR(shoulder.upper, 85 * kDeg, 1e-12);
+  EXPECT_EQ(h.joints[h.FindJoint("abdomen_y")].damping, 5.0);
+  EXPECT_EQ(h.joints[h.FindJoint("abdomen_y")].armature, 0.02);
+  // At the zero pose with the torso at 1.4 m, a foot sphere centre is at
+  // z = 1.4 - 0.26 - 0.165 - 0.04 - 0.403 - 0.45 + 0.1 = 0.182 m (sphere radius 0.075).
+  std::vector<double> q(h.joints.size(), 0.0);
+  const int foot = h.FindLink("right_foot");
+  const Eigen::Vector3d centre =
+      (h.initial_base_pose * LinkPose(h, foot, q) * h.links[foot].collisions[0].origin)
+          .translation();
+  EXPECT_NEAR(centre.z(), 0.182,
+              0.002);  // the lwaist/pelvis tilt (quat 1 0 -0.002 0) moves it a little
+  EXPECT_NEAR(centre.y(), -0.09, 1e-9);
+}
+
+TEST(PointModelTest, BallOnTwoSlidesWithForceMotors) {
+  const RobotModel p = LoadModel("point/point.urdf");
+  EXPECT_FALSE(p.floating_base);
+  EXPECT_EQ(MovableJointNames(p), (std::vector<std::string>{"slide_x", "slide_y"}));
+  EXPECT_EQ(ActuatorJointNames(p), (std::vector<std::string>{"slide_x", "slide_y"}));
+  for (const Actuator& a : p.actuators) EXPECT_EQ(a.effort, 5.0);
+  const Joint& x = p.joints[p.FindJoint("slide_x")];
+  EXPECT_EQ(x.type, JointType::kPrismatic);
+  EXPECT_TRUE(x.axis.isApprox(Eigen::Vector3d::UnitX()));
+  EXPECT_EQ(x.damping, 2.0);
+  EXPECT_TRUE(p.joints[p.FindJoint("slide_y")].axis.isApprox(Eigen::Vector3d::UnitY()));
+  const Link& ball = p.links[p.FindLink("ball")];
+  EXPECT_EQ(ball.inertial->mass, 1.0);
+  ASSERT_EQ(ball.collisions.size(), 1u);
+  EXPECT_EQ(ball.collisions[0].geometry.type, GeometryType::kSphere);
+  // The ball rests on the floor: centre at z = r.
+  std::vector<double> q(p.joints.size(), 0.0);
+  q[p.FindJoint("slide_x")] = 1.5;
+  q[p.FindJoint("slide_y")] = -2.0;
+  EXPECT_TRUE(LinkPose(p, p.FindLink("ball"), q)
+                  .translation()
+                  .isApprox(Eigen::Vector3d(1.5, -2.0, ball.collisions[0].geometry.radius)));
+}
+
 }  // namespace
 }  // namespace brhpo

@@ -9,7 +9,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "common/rng.h"
 #include "worlds/loader/world_geometry.h"
 
 namespace brhpo {
@@ -332,6 +334,55 @@ TEST(WorldLoaderErrors, FileLevelProblems) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "/nonexistent/dir/w.yaml: error: cannot read the world file");
   }
+}
+
+TEST(WorldLoaderErrors, InvisibleCharactersAreNamed) {
+  EXPECT_EQ(ErrorOf("layout: |\n  #####\n  #S\tG#\n  #####\n").substr(0, 64),
+            "w.yaml:3:5: error: layout: unknown cell character '\\t' (a tab) (");
+  EXPECT_EQ(ErrorOf("layout: |\n  #####\n  #S\xc3\xa9G#\n  #####\n").substr(0, 61),
+            "w.yaml:3:5: error: layout: unknown cell character byte 0xC3 (");
+}
+
+// Mutated shipped files (characters deleted, inserted, lines swapped) give a brhpo::Error or a
+// valid world: never another exception, never a crash.
+TEST(WorldLoaderErrors, MutatedFilesNeverCrash) {
+  Rng rng(2024);
+  const std::string alphabet = "#.S~GB :-[]{},\n0123456789xyz";
+  int errors = 0, loaded = 0;
+  for (const std::string& file : ShippedWorldFiles()) {
+    std::ifstream in(file);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string original = text.str();
+    for (int n = 0; n < 150; ++n) {
+      std::string s = original;
+      const int edits = 1 + static_cast<int>(rng.UniformInt(3));
+      for (int e = 0; e < edits; ++e) {
+        const size_t at = static_cast<size_t>(rng.UniformInt(s.size()));
+        switch (rng.UniformInt(3)) {
+          case 0:
+            s.erase(at, 1);
+            break;
+          case 1:
+            s.insert(at, 1, alphabet[rng.UniformInt(alphabet.size())]);
+            break;
+          default:
+            s[at] = alphabet[rng.UniformInt(alphabet.size())];
+        }
+      }
+      try {
+        LoadWorldFromString(s, "m.yaml");
+        ++loaded;
+      } catch (const Error& e) {
+        ++errors;
+        EXPECT_EQ(std::string(e.what()).rfind("m.yaml", 0), 0u) << e.what();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "not a brhpo::Error: " << e.what() << "\n" << s;
+      }
+    }
+  }
+  EXPECT_GT(errors, 100);
+  EXPECT_GT(loaded, 10);
 }
 
 // ---- Robot files, names, search path ------------------------------------------------------

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -44,6 +45,19 @@ std::string PointText(const Eigen::VectorXd& p) {
 
 std::string CellText(CellIndex c) {
   return "row " + std::to_string(c.row) + ", column " + std::to_string(c.col);
+}
+
+// A grid character for messages: 'x', ' ' (a space), '\t' (a tab), or byte 0xNN.
+std::string CharText(char c) {
+  if (c == ' ') return "' ' (a space)";
+  if (c == '\t') return "'\\t' (a tab)";
+  const unsigned char u = static_cast<unsigned char>(c);
+  if (u < 0x20 || u >= 0x7f) {
+    char hex[16];
+    std::snprintf(hex, sizeof(hex), "byte 0x%02X", u);
+    return hex;
+  }
+  return "'" + std::string(1, c) + "'";
 }
 
 size_t EditDistance(const std::string& a, const std::string& b) {
@@ -525,13 +539,8 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
     bool have_start = false;
     for (int i = 0; i < grid.rows; ++i) {
       const LayoutRow& r = rows[static_cast<size_t>(i)];
-      if (static_cast<int>(r.text.size()) != grid.cols) {
-        ctx.FailAt(row_line(r), r.column + static_cast<int>(r.text.size()), "layout",
-                   "ragged rows: row " + std::to_string(i) + " has " +
-                       std::to_string(r.text.size()) + " cells, row 0 has " +
-                       std::to_string(grid.cols));
-      }
-      for (int j = 0; j < grid.cols; ++j) {
+      // Characters first (a multi-byte character is reported as such, not as a ragged row).
+      for (int j = 0; j < static_cast<int>(r.text.size()); ++j) {
         const char c = r.text[static_cast<size_t>(j)];
         const int line = row_line(r), column = r.column + j;
         cell_pos.emplace_back(line, column);
@@ -565,7 +574,7 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
           }
           grid.goal_cells.push_back({c, {i, j}});
         } else {
-          const std::string shown = c == ' ' ? "' ' (a space)" : "'" + std::string(1, c) + "'";
+          const std::string shown = CharText(c);
           ctx.FailAt(line, column, "layout",
                      "unknown cell character " + shown +
                          " (expected '#' wall, '.' free, 'S' start, '~' chasm, a block letter "
@@ -573,6 +582,12 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
         }
         grid.kinds.push_back(kind);
         grid.symbols.push_back(c);
+      }
+      if (static_cast<int>(r.text.size()) != grid.cols) {
+        ctx.FailAt(row_line(r), r.column + static_cast<int>(r.text.size()), "layout",
+                   "ragged rows: row " + std::to_string(i) + " has " +
+                       std::to_string(r.text.size()) + " cells, row 0 has " +
+                       std::to_string(grid.cols));
       }
     }
     if (!have_start) ctx.Fail(layout, "layout", "no start cell 'S'");

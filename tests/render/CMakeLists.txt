@@ -1,1 +1,10 @@
-# Tests of render/ (see tests/CMakeLists.txt for brhpo_add_test).
+# Tests of render/ (see tests/CMakeLists.txt for brhpo_add_test). They need OSMesa: a build
+# with BRHPO_WITH_RENDER=ON that cannot create a context FAILS them, it never skips.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+brhpo_add_test(render_scene_test SOURCES scene_renderer_test.cc LIBS brhpo_render)
+brhpo_add_test(render_overlay_test SOURCES overlay_test.cc LIBS brhpo_render)
+brhpo_add_test(render_video_test SOURCES video_writer_test.cc LIBS brhpo_render
+  opencv_core opencv_videoio)
+target_include_directories(render_video_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+brhpo_add_test(render_plot_test SOURCES plot_test.cc LIBS brhpo_render)
+brhpo_add_test(render_world_preview_test SOURCES world_preview_test.cc LIBS brhpo_render brhpo_worlds)

@@ -1,0 +1,72 @@
+// Learning curves: reading a run's eval.csv and plotting evaluation success and mean
+// reachability R against env steps, one line per run or per group of seeds (mean with a
+// shaded band of +- one standard error).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+
+namespace brhpo::render {
+
+// The evaluation columns of eval.csv (agent/brhpo writes it): step, success, success_final,
+// final_distance, return, reachability. Other columns are allowed and ignored.
+struct EvalCurve {
+  std::string source;                  // the file read
+  std::vector<double> step;            // env steps of training at each evaluation (rows)
+  std::vector<double> success;         // success rate in [0, 1] (rows)
+  std::vector<double> success_final;   // (rows)
+  std::vector<double> final_distance;  // (rows)
+  std::vector<double> episode_return;  // (rows) column "return"
+  std::vector<double> reachability;    // mean R (rows); NaN where the agent has none
+};
+
+// Reads eval.csv. Throws brhpo::Error naming the file, the line and the column on: an empty
+// file, a missing column, a row with the wrong number of fields, a field that is not a number,
+// or steps that decrease. A file with a header and no rows gives an empty curve.
+EvalCurve ReadEvalCsv(const std::string& path);
+
+// Runs that share a config (same world and algorithm), drawn as one line.
+struct CurveGroup {
+  std::string label;
+  std::vector<EvalCurve> runs;
+};
+
+enum class Metric { kSuccess, kReachability };
+
+// Mean and standard error across the runs of a group, on the steps of the run with the fewest
+// rows (the others interpolated linearly; NaN values are left out). One run: sem = 0.
+struct CurveStats {
+  std::vector<double> step;
+  std::vector<double> mean;
+  std::vector<double> sem;
+  std::vector<int> count;  // runs contributing at each step
+};
+CurveStats Aggregate(const std::vector<EvalCurve>& runs, Metric metric);
+
+struct PlotOptions {
+  int width = 1100;   // px
+  int height = 440;   // px
+  std::string title;  // optional, above the panels
+};
+
+// Where data lands in the picture, for tests and callers that annotate it.
+struct PlotPanel {
+  Metric metric = Metric::kSuccess;
+  int left = 0, top = 0, right = 0, bottom = 0;  // the axes' box, px
+  double x_min = 0, x_max = 1, y_min = 0, y_max = 1;
+  Eigen::Vector2f ToPixel(double x, double y) const;
+};
+struct PlotLayout {
+  std::vector<PlotPanel> panels;        // success, then mean R
+  std::vector<Eigen::Vector3i> colors;  // RGB 0..255 of each group's line, in order
+};
+
+// Two panels side by side: success rate (0..1) and mean R against env steps. Throws
+// brhpo::Error when there is no group or no group has any row.
+Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& options,
+                 PlotLayout* layout = nullptr);
+
+}  // namespace brhpo::render

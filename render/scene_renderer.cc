@@ -1,0 +1,769 @@
+#include "render/scene_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <unordered_map>
+#include <vector>
+
+#include "common/error.h"
+#include "common/log.h"
+#include "render/gl_context.h"
+
+namespace brhpo::render {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+constexpr int kMaxSize = 8192;
+
+// ---- Shaders: one lit program for geometry (with an optional procedural grid), one flat
+// program for 2-D overlays given in pixels.
+const char* const kMeshVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+uniform mat4 u_model;
+uniform mat4 u_view_proj;
+uniform mat3 u_normal_matrix;
+out vec3 v_normal;
+out vec3 v_world;
+void main() {
+  vec4 world = u_model * vec4(a_position, 1.0);
+  v_world = world.xyz;
+  v_normal = u_normal_matrix * a_normal;
+  gl_Position = u_view_proj * world;
+}
+)";
+
+const char* const kMeshFragment = R"(#version 330 core
+in vec3 v_normal;
+in vec3 v_world;
+uniform vec4 u_color;
+uniform vec3 u_light_dir;
+uniform float u_ambient;
+uniform int u_grid;
+uniform float u_grid_spacing;
+uniform vec3 u_grid_color;
+uniform float u_grid_width;
+out vec4 frag_color;
+void main() {
+  vec3 n = normalize(v_normal);
+  float shade = u_ambient + (1.0 - u_ambient) * max(dot(n, u_light_dir), 0.0);
+  vec3 base = u_color.rgb;
+  if (u_grid == 1) {
+    vec2 c = v_world.xy / u_grid_spacing;
+    vec2 w = max(fwidth(c), vec2(1e-6));
+    vec2 d = abs(fract(c - 0.5) - 0.5) / w;
+    float coverage = clamp(0.5 * u_grid_width + 0.5 - min(d.x, d.y), 0.0, 1.0);
+    float cell_px = 1.0 / max(w.x, w.y);
+    coverage *= clamp((cell_px - 3.0) / 5.0, 0.0, 1.0);
+    base = mix(base, u_grid_color, coverage);
+  }
+  frag_color = vec4(base * shade, u_color.a);
+}
+)";
+
+const char* const kOverlayVertex = R"(#version 330 core
+layout(location = 0) in vec2 a_pixel;
+layout(location = 1) in vec4 a_color;
+uniform vec2 u_size;
+out vec4 v_color;
+void main() {
+  gl_Position = vec4(a_pixel.x / u_size.x * 2.0 - 1.0, 1.0 - a_pixel.y / u_size.y * 2.0, 0.0, 1.0);
+  v_color = a_color;
+}
+)";
+
+const char* const kOverlayFragment = R"(#version 330 core
+in vec4 v_color;
+out vec4 frag_color;
+void main() { frag_color = v_color; }
+)";
+
+// Interleaved vertex: position (3) then normal (3).
+struct Vertex {
+  float p[3];
+  float n[3];
+};
+
+void AddVertex(std::vector<Vertex>* v, const Eigen::Vector3f& p, const Eigen::Vector3f& n) {
+  v->push_back(Vertex{{p.x(), p.y(), p.z()}, {n.x(), n.y(), n.z()}});
+}
+
+// Unit box [-1, 1]^3.
+void MakeBox(std::vector<Vertex>* v, std::vector<uint32_t>* idx) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int sign = -1; sign <= 1; sign += 2) {
+      Eigen::Vector3f n = Eigen::Vector3f::Zero();
+      n(axis) = static_cast<float>(sign);
+      const int a = (axis + 1) % 3;
+      const int b = (axis + 2) % 3;
+      const auto base = static_cast<uint32_t>(v->size());
+      const float corners[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+      for (const auto& c : corners) {
+        Eigen::Vector3f p = n;
+        p(a) = c[0];
+        p(b) = c[1];
+        AddVertex(v, p, n);
+      }
+      // Counter-clockwise seen from outside.
+      if (sign > 0) {
+        idx->insert(idx->end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+      } else {
+        idx->insert(idx->end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+      }
+    }
+  }
+}
+
+// Unit sphere, radius 1.
+void MakeSphere(std::vector<Vertex>* v, std::vector<uint32_t>* idx) {
+  const int stacks = 16;
+  const int slices = 32;
+  for (int i = 0; i <= stacks; ++i) {
+    const float theta = kPi * static_cast<float>(i) / stacks;
+    for (int j = 0; j <= slices; ++j) {
+      const float phi = 2.0f * kPi * static_cast<float>(j) / slices;
+      const Eigen::Vector3f p(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                              std::cos(theta));
+      AddVertex(v, p, p);
+    }
+  }
+  for (int i = 0; i < stacks; ++i) {
+    for (int j = 0; j < slices; ++j) {
+      const auto a = static_cast<uint32_t>(i * (slices + 1) + j);
+      const auto b = static_cast<uint32_t>((i + 1) * (slices + 1) + j);
+      idx->insert(idx->end(), {a, b, a + 1, a + 1, b, b + 1});
+    }
+  }
+}
+
+// Unit cylinder: radius 1, z in [-1, 1], with caps.
+void MakeCylinder(std::vector<Vertex>* v, std::vector<uint32_t>* idx) {
+  const int slices = 32;
+  for (int j = 0; j <= slices; ++j) {
+    const float phi = 2.0f * kPi * static_cast<float>(j) / slices;
+    const Eigen::Vector3f n(std::cos(phi), std::sin(phi), 0.0f);
+    AddVertex(v, Eigen::Vector3f(n.x(), n.y(), -1.0f), n);
+    AddVertex(v, Eigen::Vector3f(n.x(), n.y(), 1.0f), n);
+  }
+  for (int j = 0; j < slices; ++j) {
+    const auto a = static_cast<uint32_t>(2 * j);
+    idx->insert(idx->end(), {a, a + 2, a + 1, a + 1, a + 2, a + 3});
+  }
+  for (int sign = -1; sign <= 1; sign += 2) {
+    const Eigen::Vector3f n(0, 0, static_cast<float>(sign));
+    const auto centre = static_cast<uint32_t>(v->size());
+    AddVertex(v, n, n);
+    for (int j = 0; j <= slices; ++j) {
+      const float phi = 2.0f * kPi * static_cast<float>(j) / slices;
+      AddVertex(v, Eigen::Vector3f(std::cos(phi), std::sin(phi), static_cast<float>(sign)), n);
+    }
+    for (int j = 0; j < slices; ++j) {
+      const auto a = centre + 1 + static_cast<uint32_t>(j);
+      if (sign > 0) {
+        idx->insert(idx->end(), {centre, a, a + 1});
+      } else {
+        idx->insert(idx->end(), {centre, a + 1, a});
+      }
+    }
+  }
+}
+
+// The floor: a unit square in z = 0, [-1, 1]^2.
+void MakeQuad(std::vector<Vertex>* v, std::vector<uint32_t>* idx) {
+  const Eigen::Vector3f n = Eigen::Vector3f::UnitZ();
+  AddVertex(v, Eigen::Vector3f(-1, -1, 0), n);
+  AddVertex(v, Eigen::Vector3f(1, -1, 0), n);
+  AddVertex(v, Eigen::Vector3f(1, 1, 0), n);
+  AddVertex(v, Eigen::Vector3f(-1, 1, 0), n);
+  idx->insert(idx->end(), {0u, 1u, 2u, 0u, 2u, 3u});
+}
+
+// A triangle mesh of the scene: smooth when it has normals, flat (one normal per face) if not.
+void MakeSceneMesh(const SceneMesh& mesh, std::vector<Vertex>* v, std::vector<uint32_t>* idx) {
+  const size_t n = mesh.vertices.size();
+  for (uint32_t i : mesh.indices) {
+    if (i >= n) {
+      throw Error("render: mesh index " + std::to_string(i) + " out of range (" +
+                  std::to_string(n) + " vertices)");
+    }
+  }
+  if (mesh.indices.size() % 3 != 0) {
+    throw Error("render: mesh has " + std::to_string(mesh.indices.size()) +
+                " indices, not a multiple of 3");
+  }
+  if (!mesh.normals.empty() && mesh.normals.size() == n) {
+    for (size_t i = 0; i < n; ++i) AddVertex(v, mesh.vertices[i], mesh.normals[i]);
+    *idx = mesh.indices;
+    return;
+  }
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const Eigen::Vector3f& a = mesh.vertices[mesh.indices[t]];
+    const Eigen::Vector3f& b = mesh.vertices[mesh.indices[t + 1]];
+    const Eigen::Vector3f& c = mesh.vertices[mesh.indices[t + 2]];
+    Eigen::Vector3f normal = (b - a).cross(c - a);
+    normal = normal.norm() > 0 ? normal.normalized() : Eigen::Vector3f::UnitZ();
+    const auto base = static_cast<uint32_t>(v->size());
+    AddVertex(v, a, normal);
+    AddVertex(v, b, normal);
+    AddVertex(v, c, normal);
+    idx->insert(idx->end(), {base, base + 1, base + 2});
+  }
+}
+
+float NiceSpacing(float extent) {
+  const float target = std::max(extent, 1e-3f) / 30.0f;
+  const float decade = std::pow(10.0f, std::floor(std::log10(target)));
+  for (float m : {1.0f, 2.0f, 5.0f, 10.0f}) {
+    if (m * decade >= target) return m * decade;
+  }
+  return 10.0f * decade;
+}
+
+}  // namespace
+
+Eigen::Vector3f LightDirection() { return Eigen::Vector3f(0.35f, 0.25f, 1.0f).normalized(); }
+
+float ShadeFactor(const Eigen::Vector3f& normal) {
+  return kAmbient + (1.0f - kAmbient) * std::max(normal.dot(LightDirection()), 0.0f);
+}
+
+struct SceneRenderer::Impl {
+  GlContext context;
+  const GlApi& gl = context.gl();
+
+  struct Geometry {
+    GLuint vao = 0;
+    GLuint vbo = 0;
+    GLuint ebo = 0;
+    GLsizei count = 0;
+  };
+  Geometry box, sphere, cylinder, quad;
+  struct CachedMesh {
+    std::shared_ptr<const SceneMesh> keep;  // keeps the pointer key valid
+    Geometry geometry;
+  };
+  std::unordered_map<const SceneMesh*, CachedMesh> meshes;
+
+  GLuint mesh_program = 0;
+  GLint u_model = -1, u_view_proj = -1, u_normal_matrix = -1, u_color = -1, u_light_dir = -1,
+        u_ambient = -1, u_grid = -1, u_grid_spacing = -1, u_grid_color = -1, u_grid_width = -1;
+  GLuint overlay_program = 0;
+  GLint u_size = -1;
+  GLuint overlay_vao = 0, overlay_vbo = 0;
+
+  int fb_width = 0, fb_height = 0;  // internal size (output x supersample)
+  int samples = 1;
+  GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
+  GLuint resolve_fbo = 0, resolve_color = 0, resolve_depth = 0;
+
+  std::vector<float> overlay_vertices;  // (6 per vertex) x, y, r, g, b, a
+  std::vector<uint8_t> readback;        // (fb_height * fb_width * 4) RGBA, bottom-up
+  Image big;                            // supersampled frame before averaging
+
+  GLuint Compile(GLenum type, const char* source) {
+    const GLuint shader = gl.CreateShader(type);
+    gl.ShaderSource(shader, 1, &source, nullptr);
+    gl.CompileShader(shader);
+    GLint ok = 0;
+    gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {0};
+      gl.GetShaderInfoLog(shader, sizeof(log), nullptr, log);
+      gl.DeleteShader(shader);
+      throw Error(std::string("render: shader compilation failed: ") + log);
+    }
+    return shader;
+  }
+
+  GLuint Link(const char* vertex, const char* fragment) {
+    const GLuint vs = Compile(GL_VERTEX_SHADER, vertex);
+    const GLuint fs = Compile(GL_FRAGMENT_SHADER, fragment);
+    const GLuint program = gl.CreateProgram();
+    gl.AttachShader(program, vs);
+    gl.AttachShader(program, fs);
+    gl.LinkProgram(program);
+    gl.DeleteShader(vs);
+    gl.DeleteShader(fs);
+    GLint ok = 0;
+    gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {0};
+      gl.GetProgramInfoLog(program, sizeof(log), nullptr, log);
+      throw Error(std::string("render: shader linking failed: ") + log);
+    }
+    return program;
+  }
+
+  Geometry Upload(const std::vector<Vertex>& v, const std::vector<uint32_t>& idx) {
+    Geometry g;
+    gl.GenVertexArrays(1, &g.vao);
+    gl.BindVertexArray(g.vao);
+    gl.GenBuffers(1, &g.vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(Vertex)), v.data(),
+                  GL_STATIC_DRAW);
+    gl.GenBuffers(1, &g.ebo);
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(idx.size() * sizeof(uint32_t)),
+                  idx.data(), GL_STATIC_DRAW);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), nullptr);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                           reinterpret_cast<void*>(3 * sizeof(float)));
+    gl.EnableVertexAttribArray(1);
+    gl.BindVertexArray(0);
+    g.count = static_cast<GLsizei>(idx.size());
+    return g;
+  }
+
+  void Release(Geometry* g) {
+    if (g->vao) gl.DeleteVertexArrays(1, &g->vao);
+    if (g->vbo) gl.DeleteBuffers(1, &g->vbo);
+    if (g->ebo) gl.DeleteBuffers(1, &g->ebo);
+    *g = Geometry{};
+  }
+
+  template <typename Maker>
+  Geometry Build(Maker maker) {
+    std::vector<Vertex> v;
+    std::vector<uint32_t> idx;
+    maker(&v, &idx);
+    return Upload(v, idx);
+  }
+
+  void MakeFramebuffers(const RenderOptions& options) {
+    fb_width = options.width * options.supersample;
+    fb_height = options.height * options.supersample;
+    GLint max_size = 0;
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+    if (fb_width > max_size || fb_height > max_size) {
+      throw Error("render: " + std::to_string(fb_width) + "x" + std::to_string(fb_height) +
+                  " (size x supersample) exceeds the driver's limit of " +
+                  std::to_string(max_size));
+    }
+    samples = options.msaa_samples;
+    GLint max_samples = 1;
+    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    if (samples > max_samples) {
+      LogWarn("render: " + std::to_string(samples) + " MSAA samples requested, driver allows " +
+              std::to_string(max_samples) + "; using " + std::to_string(max_samples));
+      samples = max_samples;
+    }
+    // The single-sample target we read back (and draw into when MSAA is off).
+    gl.GenFramebuffers(1, &resolve_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+    gl.GenRenderbuffers(1, &resolve_color);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, resolve_color);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA8, fb_width, fb_height);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                               resolve_color);
+    gl.GenRenderbuffers(1, &resolve_depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, resolve_depth);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_DEPTH_COMPONENT24, fb_width,
+                                      fb_height);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, resolve_depth);
+    CheckFramebuffer("single-sample");
+    if (samples > 1) {
+      gl.GenFramebuffers(1, &msaa_fbo);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+      gl.GenRenderbuffers(1, &msaa_color);
+      gl.BindRenderbuffer(GL_RENDERBUFFER, msaa_color);
+      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, fb_width, fb_height);
+      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
+      gl.GenRenderbuffers(1, &msaa_depth);
+      gl.BindRenderbuffer(GL_RENDERBUFFER, msaa_depth);
+      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, fb_width,
+                                        fb_height);
+      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
+      CheckFramebuffer(std::to_string(samples) + "x multisample");
+    }
+    readback.resize(static_cast<size_t>(fb_width) * fb_height * 4);
+  }
+
+  void CheckFramebuffer(const std::string& what) {
+    const GLenum status = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      throw Error("render: the " + what + " framebuffer is incomplete (status 0x" + [status] {
+        char buf[16];
+        std::snprintf(buf, sizeof(buf), "%x", status);
+        return std::string(buf);
+      }() + ")");
+    }
+  }
+
+  const Geometry& MeshGeometry(const std::shared_ptr<const SceneMesh>& mesh) {
+    auto it = meshes.find(mesh.get());
+    if (it != meshes.end()) return it->second.geometry;
+    std::vector<Vertex> v;
+    std::vector<uint32_t> idx;
+    MakeSceneMesh(*mesh, &v, &idx);
+    CachedMesh cached{mesh, Upload(v, idx)};
+    return meshes.emplace(mesh.get(), std::move(cached)).first->second.geometry;
+  }
+
+  void Draw(const Geometry& g, const Eigen::Matrix4f& model, const Eigen::Vector4f& rgba) {
+    const Eigen::Matrix3f normal_matrix = model.topLeftCorner<3, 3>().inverse().transpose();
+    gl.UniformMatrix4fv(u_model, 1, GL_FALSE, model.data());
+    gl.UniformMatrix3fv(u_normal_matrix, 1, GL_FALSE, normal_matrix.data());
+    gl.Uniform4fv(u_color, 1, rgba.data());
+    gl.BindVertexArray(g.vao);
+    glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+  }
+
+  static Eigen::Matrix4f Scaled(const Eigen::Isometry3f& pose, const Eigen::Vector3f& scale) {
+    Eigen::Matrix4f m = pose.matrix();
+    m.block<3, 1>(0, 0) *= scale.x();
+    m.block<3, 1>(0, 1) *= scale.y();
+    m.block<3, 1>(0, 2) *= scale.z();
+    return m;
+  }
+
+  void DrawVisual(const SceneVisual& v) {
+    switch (v.kind) {
+      case ShapeKind::kBox:
+        Draw(box, Scaled(v.pose, v.half_extents), v.rgba);
+        break;
+      case ShapeKind::kSphere:
+        Draw(sphere, Scaled(v.pose, Eigen::Vector3f::Constant(v.radius)), v.rgba);
+        break;
+      case ShapeKind::kCylinder:
+        Draw(cylinder, Scaled(v.pose, Eigen::Vector3f(v.radius, v.radius, v.half_length)), v.rgba);
+        break;
+      case ShapeKind::kCapsule: {
+        // A cylinder and two spheres at its ends (scaling one mesh would squash the caps).
+        Draw(cylinder, Scaled(v.pose, Eigen::Vector3f(v.radius, v.radius, v.half_length)), v.rgba);
+        for (float sign : {-1.0f, 1.0f}) {
+          Eigen::Isometry3f end = v.pose;
+          end.translate(Eigen::Vector3f(0, 0, sign * v.half_length));
+          Draw(sphere, Scaled(end, Eigen::Vector3f::Constant(v.radius)), v.rgba);
+        }
+        break;
+      }
+      case ShapeKind::kMesh:
+        if (!v.mesh) throw Error("render: visual '" + v.name + "' is a mesh without mesh data");
+        Draw(MeshGeometry(v.mesh), v.pose.matrix(), v.rgba);
+        break;
+    }
+  }
+
+  // ---- Overlay geometry, in pixels of the internal framebuffer.
+  void PushVertex(const Eigen::Vector2f& p, const Eigen::Vector4f& c) {
+    overlay_vertices.insert(overlay_vertices.end(), {p.x(), p.y(), c(0), c(1), c(2), c(3)});
+  }
+  void PushTriangle(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& c,
+                    const Eigen::Vector4f& color) {
+    PushVertex(a, color);
+    PushVertex(b, color);
+    PushVertex(c, color);
+  }
+  void PushDisc(const Eigen::Vector2f& centre, float radius, const Eigen::Vector4f& color) {
+    const int segments = 12;
+    for (int i = 0; i < segments; ++i) {
+      const float a0 = 2.0f * kPi * static_cast<float>(i) / segments;
+      const float a1 = 2.0f * kPi * static_cast<float>(i + 1) / segments;
+      PushTriangle(centre, centre + radius * Eigen::Vector2f(std::cos(a0), std::sin(a0)),
+                   centre + radius * Eigen::Vector2f(std::cos(a1), std::sin(a1)), color);
+    }
+  }
+  void PushUpTriangle(const Eigen::Vector2f& centre, float side, const Eigen::Vector4f& color) {
+    const float h = side * 0.8660254f;
+    PushTriangle(centre + Eigen::Vector2f(0.0f, -2.0f * h / 3.0f),
+                 centre + Eigen::Vector2f(-0.5f * side, h / 3.0f),
+                 centre + Eigen::Vector2f(0.5f * side, h / 3.0f), color);
+  }
+
+  void BuildOverlay(const Overlay& overlay, const Camera& camera, float scale) {
+    overlay_vertices.clear();
+    const float half_width = 0.5f * overlay.line_width * scale;
+    const size_t n = std::min(overlay.path.size(), overlay.path_colors.size());
+    auto rgba = [](const Eigen::Vector3f& c) { return Eigen::Vector4f(c.x(), c.y(), c.z(), 1.0f); };
+    // Polyline: a quad per segment, a disc per point for round joins.
+    Eigen::Vector2f prev;
+    bool have_prev = false;
+    for (size_t i = 0; i < n; ++i) {
+      Eigen::Vector2f p;
+      if (!camera.Project(overlay.path[i], fb_width, fb_height, &p) || !p.allFinite()) {
+        have_prev = false;
+        continue;
+      }
+      const Eigen::Vector4f c = rgba(overlay.path_colors[i]);
+      if (have_prev) {
+        const Eigen::Vector4f c0 = rgba(overlay.path_colors[i - 1]);
+        Eigen::Vector2f d = p - prev;
+        if (d.norm() > 1e-4f) {
+          d.normalize();
+          const Eigen::Vector2f off = half_width * Eigen::Vector2f(-d.y(), d.x());
+          PushVertex(prev + off, c0);
+          PushVertex(prev - off, c0);
+          PushVertex(p + off, c);
+          PushVertex(p + off, c);
+          PushVertex(prev - off, c0);
+          PushVertex(p - off, c);
+        }
+      }
+      PushDisc(p, half_width, c);
+      prev = p;
+      have_prev = true;
+    }
+    // Subgoals: a dark outline, then the triangle in its subtask's colour.
+    const float side = overlay.marker_size * scale;
+    for (const Overlay::Marker& m : overlay.subgoals) {
+      Eigen::Vector2f p;
+      if (!camera.Project(m.position, fb_width, fb_height, &p) || !p.allFinite()) continue;
+      PushUpTriangle(p, side + 4.0f * scale, Eigen::Vector4f(0.1f, 0.1f, 0.1f, 1.0f));
+      PushUpTriangle(p, side, rgba(m.color));
+    }
+    if (overlay.draw_head && n > 0) {
+      Eigen::Vector2f p;
+      if (camera.Project(overlay.path[n - 1], fb_width, fb_height, &p) && p.allFinite()) {
+        PushDisc(p, 2.2f * half_width + 2.0f * scale, Eigen::Vector4f(0.1f, 0.1f, 0.1f, 1.0f));
+        PushDisc(p, 1.6f * half_width + 1.0f * scale, rgba(overlay.path_colors[n - 1]));
+      }
+    }
+  }
+
+  void DrawOverlay() {
+    if (overlay_vertices.empty()) return;
+    glDisable(GL_DEPTH_TEST);
+    gl.UseProgram(overlay_program);
+    gl.Uniform2f(u_size, static_cast<float>(fb_width), static_cast<float>(fb_height));
+    gl.BindVertexArray(overlay_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(overlay_vertices.size() * sizeof(float)),
+                  overlay_vertices.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(overlay_vertices.size() / 6));
+    gl.BindVertexArray(0);
+  }
+};
+
+SceneRenderer::SceneRenderer(const RenderOptions& options) : options_(options) {
+  auto check = [](bool ok, const std::string& field, const std::string& what) {
+    if (!ok) throw Error(Location{"", 0, 0, field}, what);
+  };
+  check(options.width >= 1 && options.width <= kMaxSize, "width", "must be in 1..8192");
+  check(options.height >= 1 && options.height <= kMaxSize, "height", "must be in 1..8192");
+  check(options.msaa_samples >= 1 && options.msaa_samples <= 64, "msaa_samples",
+        "must be in 1..64");
+  check(options.supersample >= 1 && options.supersample <= 8, "supersample", "must be in 1..8");
+  check(options.grid_spacing >= 0.0f, "grid_spacing", "must be >= 0");
+  check(options.goal_radius >= 0.0f, "goal_radius", "must be >= 0");
+
+  impl_ = std::make_unique<Impl>();
+  Impl& r = *impl_;
+  const GlApi& gl = r.gl;
+  r.mesh_program = r.Link(kMeshVertex, kMeshFragment);
+  auto loc = [&](const char* name) { return gl.GetUniformLocation(r.mesh_program, name); };
+  r.u_model = loc("u_model");
+  r.u_view_proj = loc("u_view_proj");
+  r.u_normal_matrix = loc("u_normal_matrix");
+  r.u_color = loc("u_color");
+  r.u_light_dir = loc("u_light_dir");
+  r.u_ambient = loc("u_ambient");
+  r.u_grid = loc("u_grid");
+  r.u_grid_spacing = loc("u_grid_spacing");
+  r.u_grid_color = loc("u_grid_color");
+  r.u_grid_width = loc("u_grid_width");
+  r.overlay_program = r.Link(kOverlayVertex, kOverlayFragment);
+  r.u_size = gl.GetUniformLocation(r.overlay_program, "u_size");
+
+  r.box = r.Build(MakeBox);
+  r.sphere = r.Build(MakeSphere);
+  r.cylinder = r.Build(MakeCylinder);
+  r.quad = r.Build(MakeQuad);
+
+  gl.GenVertexArrays(1, &r.overlay_vao);
+  gl.BindVertexArray(r.overlay_vao);
+  gl.GenBuffers(1, &r.overlay_vbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, r.overlay_vbo);
+  gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                         reinterpret_cast<void*>(2 * sizeof(float)));
+  gl.EnableVertexAttribArray(1);
+  gl.BindVertexArray(0);
+
+  r.MakeFramebuffers(options);
+  if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
+    throw Error("render: OpenGL error " + std::to_string(err) + " while setting up");
+  }
+}
+
+SceneRenderer::~SceneRenderer() {
+  if (!impl_) return;
+  Impl& r = *impl_;
+  const GlApi& gl = r.gl;
+  r.context.MakeCurrent();
+  for (auto& [key, cached] : r.meshes) r.Release(&cached.geometry);
+  r.Release(&r.box);
+  r.Release(&r.sphere);
+  r.Release(&r.cylinder);
+  r.Release(&r.quad);
+  gl.DeleteVertexArrays(1, &r.overlay_vao);
+  gl.DeleteBuffers(1, &r.overlay_vbo);
+  gl.DeleteProgram(r.mesh_program);
+  gl.DeleteProgram(r.overlay_program);
+  for (GLuint* fbo : {&r.msaa_fbo, &r.resolve_fbo}) {
+    if (*fbo) gl.DeleteFramebuffers(1, fbo);
+  }
+  for (GLuint* rb : {&r.msaa_color, &r.msaa_depth, &r.resolve_color, &r.resolve_depth}) {
+    if (*rb) gl.DeleteRenderbuffers(1, rb);
+  }
+}
+
+const std::string& SceneRenderer::gl_renderer() const { return impl_->context.renderer(); }
+const std::string& SceneRenderer::gl_version() const { return impl_->context.version(); }
+
+Image SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overlay* overlay) {
+  Image image;
+  Render(scene, camera, overlay, &image);
+  return image;
+}
+
+void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overlay* overlay,
+                           Image* out) {
+  Impl& r = *impl_;
+  const GlApi& gl = r.gl;
+  r.context.MakeCurrent();
+  const float scale = static_cast<float>(options_.supersample);
+
+  // ---- Target and clear.
+  gl.BindFramebuffer(GL_FRAMEBUFFER, r.samples > 1 ? r.msaa_fbo : r.resolve_fbo);
+  glViewport(0, 0, r.fb_width, r.fb_height);
+  const Eigen::Vector3f& bg = options_.background;
+  glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+
+  // ---- Lit geometry.
+  gl.UseProgram(r.mesh_program);
+  const Eigen::Matrix4f view_proj = camera.projection * camera.view;
+  gl.UniformMatrix4fv(r.u_view_proj, 1, GL_FALSE, view_proj.data());
+  const Eigen::Vector3f light = LightDirection();
+  gl.Uniform3fv(r.u_light_dir, 1, light.data());
+  gl.Uniform1f(r.u_ambient, kAmbient);
+  gl.Uniform1i(r.u_grid, 0);
+
+  Eigen::AlignedBox3f bounds = scene.bounds;
+  if (bounds.isEmpty())
+    bounds = Eigen::AlignedBox3f(Eigen::Vector3f(-1, -1, 0), Eigen::Vector3f(1, 1, 1));
+  const float extent = std::max(bounds.sizes().head<2>().maxCoeff(), 1e-3f);
+
+  if (options_.draw_floor) {
+    const float spacing = options_.grid_spacing > 0 ? options_.grid_spacing : NiceSpacing(extent);
+    gl.Uniform1i(r.u_grid, 1);
+    gl.Uniform1f(r.u_grid_spacing, spacing);
+    gl.Uniform3fv(r.u_grid_color, 1, options_.grid_color.data());
+    gl.Uniform1f(r.u_grid_width, 1.0f * scale);
+    const float half = 3.0f * extent + 20.0f;
+    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+    pose.translation() =
+        Eigen::Vector3f(bounds.center().x(), bounds.center().y(), scene.floor_height);
+    const Eigen::Vector4f floor(options_.floor_color.x(), options_.floor_color.y(),
+                                options_.floor_color.z(), 1.0f);
+    // Pushed back a little so that faces lying on the floor win the depth test.
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 1.0f);
+    r.Draw(r.quad, Impl::Scaled(pose, Eigen::Vector3f(half, half, 1.0f)), floor);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    gl.Uniform1i(r.u_grid, 0);
+  }
+
+  // Opaque visuals, then the goal marker, then translucent visuals (blended, no depth writes).
+  for (const SceneVisual& v : scene.visuals) {
+    if (v.rgba.w() >= 1.0f) r.DrawVisual(v);
+  }
+  if (options_.draw_goal && scene.has_goal) {
+    const float radius =
+        options_.goal_radius > 0 ? options_.goal_radius : std::max(0.02f * extent, 0.03f);
+    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+    pose.translation() = scene.goal;
+    r.Draw(r.sphere, Impl::Scaled(pose, Eigen::Vector3f::Constant(radius)), options_.goal_color);
+  }
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  for (const SceneVisual& v : scene.visuals) {
+    if (v.rgba.w() < 1.0f) r.DrawVisual(v);
+  }
+  glDepthMask(GL_TRUE);
+
+  // ---- 2-D overlay on top.
+  if (overlay != nullptr) {
+    r.BuildOverlay(*overlay, camera, scale);
+    r.DrawOverlay();
+  }
+  glDisable(GL_BLEND);
+
+  // ---- Resolve the samples and read back (rows come bottom-up).
+  if (r.samples > 1) {
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.msaa_fbo);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo);
+    gl.BlitFramebuffer(0, 0, r.fb_width, r.fb_height, 0, 0, r.fb_width, r.fb_height,
+                       GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.resolve_fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, r.fb_width, r.fb_height, GL_RGBA, GL_UNSIGNED_BYTE, r.readback.data());
+  if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
+    throw Error("render: OpenGL error " + std::to_string(err) + " while drawing");
+  }
+
+  Image* target = options_.supersample > 1 ? &r.big : out;
+  if (target->width != r.fb_width || target->height != r.fb_height) {
+    *target = Image(r.fb_width, r.fb_height);
+  }
+  for (int y = 0; y < r.fb_height; ++y) {
+    const uint8_t* src =
+        r.readback.data() + static_cast<size_t>(r.fb_height - 1 - y) * r.fb_width * 4;
+    uint8_t* dst = target->rgb.data() + static_cast<size_t>(y) * r.fb_width * 3;
+    for (int x = 0; x < r.fb_width; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+  if (options_.supersample > 1) {
+    if (out->width != options_.width || out->height != options_.height) {
+      *out = Image(options_.width, options_.height);
+    }
+    const cv::Mat big(r.fb_height, r.fb_width, CV_8UC3, r.big.rgb.data());
+    cv::Mat small(options_.height, options_.width, CV_8UC3, out->rgb.data());
+    cv::resize(big, small, small.size(), 0, 0, cv::INTER_AREA);
+  }
+  if (overlay != nullptr && !overlay->caption.empty()) DrawCaption(overlay->caption, out);
+}
+
+void DrawCaption(const std::vector<std::string>& lines, Image* image) {
+  if (lines.empty() || image->empty()) return;
+  cv::Mat mat(image->height, image->width, CV_8UC3, image->rgb.data());
+  const double font_scale = std::clamp(image->height / 900.0, 0.35, 1.2);
+  const int thickness = font_scale > 0.8 ? 2 : 1;
+  int baseline = 0;
+  const cv::Size probe =
+      cv::getTextSize("Ag", cv::FONT_HERSHEY_SIMPLEX, font_scale, thickness, &baseline);
+  const int line_height = probe.height + baseline + 4;
+  int width = 0;
+  for (const std::string& line : lines) {
+    width = std::max(
+        width,
+        cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, font_scale, thickness, &baseline).width);
+  }
+  // A translucent dark band behind the text.
+  const cv::Rect band(0, 0, std::min(width + 12, image->width),
+                      std::min(line_height * static_cast<int>(lines.size()) + 6, image->height));
+  cv::Mat roi = mat(band);
+  roi.convertTo(roi, -1, 0.35, 0.0);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const cv::Point origin(6, 3 + line_height * static_cast<int>(i + 1) - baseline - 2);
+    cv::putText(mat, lines[i], origin, cv::FONT_HERSHEY_SIMPLEX, font_scale,
+                cv::Scalar(255, 255, 255), thickness, cv::LINE_AA);
+  }
+}
+
+}  // namespace brhpo::render

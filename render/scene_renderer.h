@@ -1,0 +1,73 @@
+// SceneRenderer: draws a Scene (boxes, spheres, cylinders, capsules, triangle meshes) with
+// simple lighting into an offscreen OSMesa OpenGL context, with a gridded floor, the goal
+// marker and an optional Overlay, and returns the picture as an Image.
+//
+// Headless and deterministic: the same scene, camera and options give the same bytes. Needs
+// Mesa's OSMesa (llvmpipe); construction throws brhpo::Error when no context can be made.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "render/camera.h"
+#include "render/image.h"
+#include "render/overlay.h"
+#include "sim/scene.h"
+
+namespace brhpo::render {
+
+struct RenderOptions {
+  int width = 640;   // output size, px (1..8192)
+  int height = 480;  // px
+  // Anti-aliasing: a multisample framebuffer of this many samples (1 = off) and/or rendering
+  // at supersample x the size and averaging down (1 = off). Both may be combined.
+  int msaa_samples = 4;
+  int supersample = 1;
+  Eigen::Vector3f background{0.93f, 0.94f, 0.96f};  // RGB [0, 1], where nothing is drawn
+  bool draw_floor = true;
+  Eigen::Vector3f floor_color{0.86f, 0.85f, 0.82f};  // RGB [0, 1]
+  Eigen::Vector3f grid_color{0.66f, 0.66f, 0.64f};   // RGB [0, 1]
+  float grid_spacing = 0.0f;  // m between grid lines; 0 = auto (a round number, ~30 lines)
+  bool draw_goal = true;      // a sphere at Scene::goal when Scene::has_goal
+  Eigen::Vector4f goal_color{0.10f, 0.78f, 0.22f, 1.0f};  // RGBA [0, 1]
+  float goal_radius = 0.0f;  // m; 0 = auto (2 % of the bounds' larger side, at least 0.03)
+};
+
+// The lighting model, exposed so tests can predict colours: a face with unit normal n and
+// colour c is drawn as c * (kAmbient + (1 - kAmbient) * max(0, n . LightDirection())).
+inline constexpr float kAmbient = 0.35f;
+Eigen::Vector3f LightDirection();  // unit, towards the light
+// The shade factor above for a normal (world frame, unit).
+float ShadeFactor(const Eigen::Vector3f& normal);
+
+class SceneRenderer {
+ public:
+  // Creates the OSMesa context, shaders and buffers. Throws brhpo::Error on bad options or
+  // when OSMesa cannot give an OpenGL 3.3 core context.
+  explicit SceneRenderer(const RenderOptions& options = {});
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  // Draws scene, goal marker and overlay (may be null) through camera into *out (resized to
+  // options().width x height). Meshes are uploaded once per SceneMesh object and cached.
+  void Render(const Scene& scene, const Camera& camera, const Overlay* overlay, Image* out);
+  Image Render(const Scene& scene, const Camera& camera, const Overlay* overlay = nullptr);
+
+  const RenderOptions& options() const { return options_; }
+  // The OpenGL driver, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)", and version string.
+  const std::string& gl_renderer() const;
+  const std::string& gl_version() const;
+
+ private:
+  struct Impl;
+  RenderOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Burns caption lines into an image (top-left, white text on a dark band); used by the
+// renderer for Overlay::caption and by plots. Lines are drawn in order, one per row.
+void DrawCaption(const std::vector<std::string>& lines, Image* image);
+
+}  // namespace brhpo::render

@@ -1,0 +1,91 @@
+#include "render/video_writer.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <vector>
+
+#include "common/error.h"
+#include "common/log.h"
+
+namespace brhpo::render {
+
+struct VideoWriter::Impl {
+  cv::VideoWriter writer;
+  cv::Mat bgr;  // (height x width) conversion buffer, reused
+};
+
+VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
+    : impl_(std::make_unique<Impl>()), path_(path), width_(width), height_(height) {
+  const Location where{path, 0, 0, ""};
+  if (width < 2 || height < 2 || width % 2 != 0 || height % 2 != 0) {
+    throw Error(where, "video size must be even and at least 2x2, got " + std::to_string(width) +
+                           "x" + std::to_string(height));
+  }
+  if (!(fps > 0.0 && fps <= 1000.0)) throw Error(where, "fps must be in (0, 1000]");
+  const std::filesystem::path p(path);
+  const std::string ext = p.extension().string();
+  std::vector<std::string> codecs;
+  if (ext == ".mp4") {
+    codecs = {"avc1", "mp4v"};
+  } else if (ext == ".avi") {
+    codecs = {"MJPG"};
+  } else {
+    throw Error(where, "unknown video extension '" + ext + "' (expected .mp4 or .avi)");
+  }
+  if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path())) {
+    throw Error(where, "folder '" + p.parent_path().string() + "' does not exist");
+  }
+  temp_path_ = (p.parent_path() / (p.stem().string() + ".part" + ext)).string();
+  for (const std::string& c : codecs) {
+    const int fourcc = cv::VideoWriter::fourcc(c[0], c[1], c[2], c[3]);
+    if (impl_->writer.open(temp_path_, cv::CAP_FFMPEG, fourcc, fps, cv::Size(width, height))) {
+      codec_ = c;
+      break;
+    }
+  }
+  if (codec_.empty()) {
+    std::remove(temp_path_.c_str());
+    std::string tried;
+    for (const std::string& c : codecs) tried += (tried.empty() ? "" : ", ") + c;
+    throw Error(where,
+                "OpenCV's FFmpeg backend could not open a video writer (tried " + tried + ")");
+  }
+}
+
+VideoWriter::~VideoWriter() {
+  if (!impl_ || !impl_->writer.isOpened()) return;
+  try {
+    Close();
+  } catch (const Error& e) {
+    LogError(e.what());
+  }
+}
+
+void VideoWriter::Write(const Image& frame) {
+  if (!impl_->writer.isOpened()) throw Error(Location{path_, 0, 0, ""}, "video already closed");
+  if (frame.width != width_ || frame.height != height_) {
+    throw Error(Location{path_, 0, 0, ""},
+                "frame is " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                    ", the video " + std::to_string(width_) + "x" + std::to_string(height_));
+  }
+  const cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<uint8_t*>(frame.rgb.data()));
+  cv::cvtColor(rgb, impl_->bgr, cv::COLOR_RGB2BGR);
+  impl_->writer.write(impl_->bgr);
+  ++frames_;
+}
+
+void VideoWriter::Close() {
+  if (!impl_->writer.isOpened()) return;
+  impl_->writer.release();
+  std::error_code ec;
+  std::filesystem::rename(temp_path_, path_, ec);
+  if (ec) {
+    throw Error(Location{path_, 0, 0, ""},
+                "cannot move the finished video from " + temp_path_ + ": " + ec.message());
+  }
+}
+
+}  // namespace brhpo::render

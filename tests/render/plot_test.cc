@@ -1,0 +1,160 @@
+// Learning-curve plots from synthetic eval.csv files: parsing, errors, aggregation, and curves
+// drawn where the data says.
+#include "render/plot.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.h"
+
+namespace brhpo::render {
+namespace {
+
+std::string WriteCsv(const std::string& name, const std::string& text) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("brhpo_render_plot_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+// success = scale * step / 100000, reachability = 1 - scale * step / 200000, every 10,000 steps.
+std::string LinearCsv(double success_scale = 1.0) {
+  std::string text = "step,success,success_final,final_distance,return,reachability,extra\n";
+  for (int i = 0; i <= 10; ++i) {
+    const double step = 10000.0 * i;
+    text += std::to_string(static_cast<int>(step)) + "," +
+            std::to_string(success_scale * step / 100000.0) + ",0.1,3.5,-120," +
+            std::to_string(1.0 - success_scale * step / 200000.0) + ",x\n";
+  }
+  return text;
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ReadEvalCsv(WriteCsv("bad.csv", text));
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ReadEvalCsv, ReadsTheColumnsByName) {
+  const EvalCurve c = ReadEvalCsv(WriteCsv("eval.csv", LinearCsv()));
+  ASSERT_EQ(c.step.size(), 11u);
+  EXPECT_DOUBLE_EQ(c.step[3], 30000.0);
+  EXPECT_NEAR(c.success[3], 0.3, 1e-9);
+  EXPECT_NEAR(c.reachability[10], 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(c.episode_return[0], -120.0);
+  EXPECT_DOUBLE_EQ(c.final_distance[0], 3.5);
+}
+
+TEST(ReadEvalCsv, EmptyFieldsAreMissingValues) {
+  const EvalCurve c = ReadEvalCsv(WriteCsv(
+      "sac.csv", "step,success,success_final,final_distance,return,reachability\n0,0,0,1,2,\n"));
+  ASSERT_EQ(c.reachability.size(), 1u);
+  EXPECT_TRUE(std::isnan(c.reachability[0]));
+}
+
+TEST(ReadEvalCsv, BadFilesNameTheFileLineAndColumn) {
+  EXPECT_NE(ErrorOf("").find("bad.csv:1: error: empty file"), std::string::npos) << ErrorOf("");
+  const std::string missing = ErrorOf("step,success,return\n0,0,0\n");
+  EXPECT_NE(missing.find(":1: error: success_final: missing column"), std::string::npos) << missing;
+  const std::string header = "step,success,success_final,final_distance,return,reachability\n";
+  const std::string word = ErrorOf(header + "0,0,0,1,2,0\n10,abc,0,1,2,0\n");
+  EXPECT_NE(word.find("bad.csv:3:4: error: success: expected a number, got 'abc'"),
+            std::string::npos)
+      << word;
+  const std::string fields = ErrorOf(header + "0,0,0\n");
+  EXPECT_NE(fields.find("bad.csv:2: error: expected 6 fields"), std::string::npos) << fields;
+  const std::string back = ErrorOf(header + "10,0,0,1,2,0\n5,0,0,1,2,0\n");
+  EXPECT_NE(back.find("bad.csv:3:1: error: step: steps must be finite and must not decrease"),
+            std::string::npos)
+      << back;
+  EXPECT_THROW(ReadEvalCsv("/nonexistent/eval.csv"), Error);
+}
+
+TEST(Aggregate, MeanAndStandardErrorAcrossSeeds) {
+  const EvalCurve a = ReadEvalCsv(WriteCsv("a.csv", LinearCsv(1.0)));
+  const EvalCurve b = ReadEvalCsv(WriteCsv("b.csv", LinearCsv(0.5)));
+  const CurveStats s = Aggregate({a, b}, Metric::kSuccess);
+  ASSERT_EQ(s.step.size(), 11u);
+  // At 100k steps: 1.0 and 0.5 -> mean 0.75, sd 0.3536, sem 0.25.
+  EXPECT_NEAR(s.mean[10], 0.75, 1e-9);
+  EXPECT_NEAR(s.sem[10], 0.25, 1e-9);
+  EXPECT_EQ(s.count[10], 2);
+  const CurveStats one = Aggregate({a}, Metric::kReachability);
+  EXPECT_NEAR(one.mean[10], 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(one.sem[10], 0.0);
+}
+
+TEST(PlotCurves, DrawsEachCurveWhereTheDataSays) {
+  CurveGroup rising{"rising", {ReadEvalCsv(WriteCsv("r.csv", LinearCsv(1.0)))}};
+  CurveGroup flat{"half", {ReadEvalCsv(WriteCsv("h.csv", LinearCsv(0.5)))}};
+  PlotLayout layout;
+  const Image image = PlotCurves({rising, flat}, PlotOptions{}, &layout);
+  ASSERT_EQ(image.width, 1100);
+  ASSERT_EQ(image.height, 440);
+  ASSERT_EQ(layout.panels.size(), 2u);
+  ASSERT_EQ(layout.colors.size(), 2u);
+  EXPECT_NE(layout.colors[0], layout.colors[1]);
+
+  // Is a pixel within 2 px of (x, y) close to this colour?
+  auto near = [&](const Eigen::Vector2f& p, const Eigen::Vector3i& want) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        const int x = static_cast<int>(std::lround(p.x())) + dx;
+        const int y = static_cast<int>(std::lround(p.y())) + dy;
+        if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
+        const auto c = image.Pixel(x, y);
+        if (std::abs(c[0] - want.x()) + std::abs(c[1] - want.y()) + std::abs(c[2] - want.z()) <
+            40) {
+          return true;
+        }
+      }
+    }
+    return false;
+  };
+  const PlotPanel& success = layout.panels[0];
+  const PlotPanel& reach = layout.panels[1];
+  EXPECT_DOUBLE_EQ(success.y_max, 1.0);
+  for (double step : {20000.0, 55000.0, 90000.0}) {
+    EXPECT_TRUE(near(success.ToPixel(step, step / 100000.0), layout.colors[0])) << step;
+    EXPECT_TRUE(near(success.ToPixel(step, 0.5 * step / 100000.0), layout.colors[1])) << step;
+    EXPECT_TRUE(near(reach.ToPixel(step, 1.0 - step / 200000.0), layout.colors[0])) << step;
+    EXPECT_TRUE(near(reach.ToPixel(step, 1.0 - 0.5 * step / 200000.0), layout.colors[1])) << step;
+    // Nowhere near the data: no curve colour.
+    EXPECT_FALSE(near(success.ToPixel(step, step / 100000.0 - 0.3), layout.colors[0])) << step;
+  }
+}
+
+TEST(PlotCurves, ShadesTheStandardErrorBandOfSeeds) {
+  CurveGroup seeds{"brhpo",
+                   {ReadEvalCsv(WriteCsv("s1.csv", LinearCsv(1.0))),
+                    ReadEvalCsv(WriteCsv("s2.csv", LinearCsv(0.6)))}};
+  PlotLayout layout;
+  const Image image = PlotCurves({seeds}, PlotOptions{}, &layout);
+  const PlotPanel& p = layout.panels[0];
+  // At 85k steps (between grid lines): mean 0.68, sem 0.17. Inside the band (not on the line)
+  // the background is tinted; outside it stays white.
+  const Eigen::Vector2f inside = p.ToPixel(85000.0, 0.68 + 0.10);
+  const Eigen::Vector2f outside = p.ToPixel(85000.0, 0.68 + 0.28);
+  const auto in = image.Pixel(static_cast<int>(inside.x()), static_cast<int>(inside.y()));
+  const auto out = image.Pixel(static_cast<int>(outside.x()), static_cast<int>(outside.y()));
+  EXPECT_LT(in[0], 240);
+  EXPECT_GT(out[0], 240);
+}
+
+TEST(PlotCurves, RefusesNothingToPlot) {
+  EXPECT_THROW(PlotCurves({}, PlotOptions{}), Error);
+  CurveGroup empty{"empty", {EvalCurve{}}};
+  EXPECT_THROW(PlotCurves({empty}, PlotOptions{}), Error);
+}
+
+}  // namespace
+}  // namespace brhpo::render

@@ -1,8 +1,209 @@
-// Benchmarks of issue 5. Placeholder until that issue lands.
+// `brhpo bench sac`: the learner's speed at the paper's sizes (obs 29 + goal 2, action 8, two
+// hidden layers of 256, batch 128).
+//
+// Measures, each as `reps` repetitions of seconds/reps (best and worst reported, since other
+// processes share the cores): SAC updates per second with the twin critics on two threads and on
+// one; batch-1 stochastic actions per second; the matrix-product GFLOP/s the update achieves
+// (counted in the GEMM calls) against a measured peak of this machine (a large Eigen product,
+// one core and both cores at once); and, where CMake found LibTorch, the same update written
+// with LibTorch run in this process, with the ratio ours / LibTorch.
+// --set reps=N (default 5), --set obs=29, goal=2, action=8, hidden=256, batch=128.
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "agent/sac/detail_sac.h"
+#include "agent/sac/sac.h"
 #include "bench/bench.h"
+#ifdef BRHPO_WITH_LIBTORCH
+#include "bench/bench_sac_libtorch.h"
+#endif
 
 namespace brhpo::bench {
+namespace {
 
-void RegisterSacBenchmarks() {}
+struct Rate {
+  double best = 0, worst = 1e300;
+  void Add(double r) {
+    best = std::max(best, r);
+    worst = std::min(worst, r);
+  }
+};
+
+std::string Fmt(const char* format, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+// GFLOP/s of an n x n x n single-precision Eigen product on `threads` threads at once (each
+// thread its own product; Eigen itself single-threaded).
+double PeakGflops(int threads, double seconds) {
+  const int n = 1024;
+  std::vector<double> rates(threads);
+  auto work = [&](int t) {
+    Rng rng(t + 1);
+    Eigen::MatrixXf a(n, n), b(n, n), c(n, n);
+    for (int64_t i = 0; i < a.size(); ++i) {
+      a.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+      b.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+    }
+    c.noalias() = a * b;  // warm-up
+    double best = 0;
+    const double start = NowSeconds();
+    while (NowSeconds() - start < seconds) {
+      const double t0 = NowSeconds();
+      c.noalias() = a * b;
+      best = std::max(best, 2.0 * n * n * n / (NowSeconds() - t0) / 1e9);
+    }
+    rates[t] = best + 0 * c(0, 0);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  double total = 0;
+  for (double r : rates) total += r;
+  return total;
+}
+
+struct SacRun {
+  Rate updates;
+  double flops_per_update = 0;
+};
+
+SacRun MeasureUpdates(const SacConfig& config, double seconds, int reps) {
+  Rng init(1), data(2), noise(3);
+  Sac sac(config, init);
+  Batch batch(config.obs_dim, config.goal_dim, config.action_dim, 0, config.batch_size);
+  for (auto* m : {&batch.obs, &batch.goal, &batch.next_obs, &batch.next_goal, &batch.action}) {
+    for (int64_t i = 0; i < m->size(); ++i) m->data()[i] = static_cast<float>(data.Uniform(-1, 1));
+  }
+  for (int b = 0; b < batch.size(); ++b) {
+    batch.reward[b] = static_cast<float>(data.Normal());
+    batch.mask[b] = 1.0f;
+  }
+  for (int i = 0; i < 20; ++i) sac.Update(batch, noise);  // warm-up
+  SacRun run;
+  const double flops0 = sac.impl().TotalFlops();
+  int64_t total = 0;
+  for (int r = 0; r < reps; ++r) {
+    int n = 0;
+    const double t0 = NowSeconds();
+    double elapsed = 0;
+    while (elapsed < seconds / reps) {
+      sac.Update(batch, noise);
+      ++n;
+      elapsed = NowSeconds() - t0;
+    }
+    total += n;
+    run.updates.Add(n / elapsed);
+  }
+  run.flops_per_update = (sac.impl().TotalFlops() - flops0) / total;
+  return run;
+}
+
+Rate MeasureAct(const SacConfig& config, double seconds, int reps) {
+  Rng init(1), rng(2);
+  Sac sac(config, init);
+  Eigen::VectorXf obs = Eigen::VectorXf::Constant(config.obs_dim, 0.1f);
+  Eigen::VectorXf goal = Eigen::VectorXf::Constant(config.goal_dim, 0.5f);
+  Eigen::VectorXf action(config.action_dim);
+  Rate rate;
+  for (int r = 0; r < reps; ++r) {
+    int n = 0;
+    const double t0 = NowSeconds();
+    double elapsed = 0;
+    while (elapsed < seconds / reps) {
+      for (int k = 0; k < 100; ++k) {
+        sac.Act(obs, goal, false, rng, action);
+        obs[0] = action[0];  // keep the calls dependent
+      }
+      n += 100;
+      elapsed = NowSeconds() - t0;
+    }
+    rate.Add(n / elapsed);
+  }
+  return rate;
+}
+
+void RunSacBenchmark(const Options& opts, Report& report) {
+  const int reps = std::max(1, static_cast<int>(opts.Param("reps", 5)));
+  SacConfig config;
+  config.obs_dim = static_cast<int>(opts.Param("obs", 29));
+  config.goal_dim = static_cast<int>(opts.Param("goal", 2));
+  config.action_dim = static_cast<int>(opts.Param("action", 8));
+  const int hidden = static_cast<int>(opts.Param("hidden", 256));
+  config.hidden = {hidden, hidden};
+  config.batch_size = static_cast<int>(opts.Param("batch", 128));
+  report.Line("SAC update: obs " + std::to_string(config.obs_dim) + " + goal " +
+              std::to_string(config.goal_dim) + ", action " + std::to_string(config.action_dim) +
+              ", hidden " + std::to_string(hidden) + "x" + std::to_string(hidden) + ", batch " +
+              std::to_string(config.batch_size) + "; " + std::to_string(reps) +
+              " repetitions each (best and worst, cores are shared)");
+
+  const double peak1 = PeakGflops(1, 0.3 * opts.seconds);
+  const double peak2 = PeakGflops(2, 0.3 * opts.seconds);
+  report.Line(
+      Fmt("peak 1024^3 Eigen product: %.1f GFLOP/s on one core, %.1f on two", peak1, peak2));
+
+  config.threads = 2;
+  const SacRun two = MeasureUpdates(config, opts.seconds, reps);
+  config.threads = 1;
+  const SacRun one = MeasureUpdates(config, opts.seconds, reps);
+  const Rate act = MeasureAct(config, 0.5 * opts.seconds, reps);
+  const double gflops2 = two.updates.best * two.flops_per_update / 1e9;
+  const double gflops1 = one.updates.best * one.flops_per_update / 1e9;
+  report.Line(Fmt("updates/s, twin critics on two threads: best %.0f, worst %.0f", two.updates.best,
+                  two.updates.worst));
+  report.Line(
+      Fmt("updates/s, one thread: best %.0f, worst %.0f", one.updates.best, one.updates.worst));
+  report.Line(
+      Fmt("%.1f MFLOP of matrix products per update; %.1f GFLOP/s = %.0f%% of two-core peak",
+          two.flops_per_update / 1e6, gflops2, 100 * gflops2 / peak2));
+  report.Figure("sac_updates_per_s", two.updates.best, "updates/s");
+  report.Figure("sac_updates_per_s_worst", two.updates.worst, "updates/s");
+  report.Figure("sac_updates_per_s_1thread", one.updates.best, "updates/s");
+  report.Figure("sac_updates_per_s_1thread_worst", one.updates.worst, "updates/s");
+  report.Figure("act_per_s", act.best, "actions/s");
+  report.Figure("act_per_s_worst", act.worst, "actions/s");
+  report.Figure("mflop_per_update", two.flops_per_update / 1e6, "MFLOP");
+  report.Figure("gflops", gflops2, "GFLOP/s");
+  report.Figure("gflops_1thread", gflops1, "GFLOP/s");
+  report.Figure("peak_gflops", peak2, "GFLOP/s (two cores)");
+  report.Figure("peak_gflops_1core", peak1, "GFLOP/s");
+  report.Figure("fraction_of_peak", gflops2 / peak2);
+  report.Figure("fraction_of_peak_1thread", gflops1 / peak1);
+
+#ifdef BRHPO_WITH_LIBTORCH
+  // LibTorch at its best setting here: one or two intra-op threads, whichever is faster.
+  LibTorchSacResult best;
+  for (int threads : {1, 2}) {
+    const LibTorchSacResult r =
+        RunLibTorchSac(config.obs_dim, config.goal_dim, config.action_dim, hidden,
+                       config.batch_size, opts.seconds / reps, reps, threads);
+    report.Line(Fmt("LibTorch, %.0f thread(s): best %.0f, worst %.0f updates/s", threads,
+                    r.updates_per_s, r.worst_updates_per_s));
+    if (r.updates_per_s > best.updates_per_s) best = r;
+  }
+  report.Figure("libtorch_updates_per_s", best.updates_per_s, "updates/s");
+  report.Figure("libtorch_threads", best.threads);
+  report.Figure("ratio_vs_libtorch", two.updates.best / best.updates_per_s);
+#else
+  report.Note("libtorch", "not found by CMake at build time; no comparison");
+#endif
+}
+
+}  // namespace
+
+void RegisterSacBenchmarks() {
+  Register({"sac",
+            "SAC updates/s and batch-1 actions/s at the paper's sizes, GFLOP/s vs measured peak, "
+            "and the same update in LibTorch where available",
+            RunSacBenchmark});
+}
 
 }  // namespace brhpo::bench

@@ -36,7 +36,7 @@ void ExpectGradClose(double analytic, double numeric, const std::string& what) {
   EXPECT_NEAR(analytic, numeric, 2e-4 + 2e-3 * std::abs(numeric)) << what;
 }
 
-TEST(GemmTest, MatchesEigenForAllTransposesAndAccumulation) {
+TEST(SacGemmTest, MatchesEigenForAllTransposesAndAccumulation) {
   Rng rng(1);
   const int m = 37, n = 29, k = 41;
   detail::GemmWorkspace ws(m * k, k * n);
@@ -58,7 +58,7 @@ TEST(GemmTest, MatchesEigenForAllTransposesAndAccumulation) {
   EXPECT_DOUBLE_EQ(ws.flops, 8.0 * 2 * m * n * k);
 }
 
-TEST(MlpTest, XavierInitHasBoundsAndZeroBiases) {
+TEST(SacMlpTest, XavierInitHasBoundsAndZeroBiases) {
   Mlp net(20, {30}, 10);
   Rng rng(2);
   net.InitXavier(rng);
@@ -73,7 +73,7 @@ TEST(MlpTest, XavierInitHasBoundsAndZeroBiases) {
 
 // Forward against the double reference, and every parameter and input gradient of
 // L = sum(C .* Y) against central differences of the reference, for nets of 1 to 3 layers.
-TEST(MlpTest, ForwardAndBackwardMatchFiniteDifferences) {
+TEST(SacMlpTest, ForwardAndBackwardMatchFiniteDifferences) {
   for (const std::vector<int>& hidden : {std::vector<int>{}, {7}, {6, 5}}) {
     Rng rng(3);
     Mlp net(4, hidden, 3);
@@ -111,7 +111,7 @@ TEST(MlpTest, ForwardAndBackwardMatchFiniteDifferences) {
   }
 }
 
-TEST(MlpTest, BatchOneForwardMatchesBatched) {
+TEST(SacMlpTest, BatchOneForwardMatchesBatched) {
   Rng rng(4);
   Mlp net(6, {8, 8}, 4);
   net.InitXavier(rng);
@@ -136,7 +136,7 @@ detail::PolicyShape Shape(int a) {
   return s;
 }
 
-TEST(GaussianPolicyTest, SampleAndLogProbMatchTheDensityFormula) {
+TEST(SacPolicyTest, SampleAndLogProbMatchTheDensityFormula) {
   Rng rng(5);
   const int a = 3, batch = 6;
   Mlp net(4, {10}, 2 * a);
@@ -158,7 +158,7 @@ TEST(GaussianPolicyTest, SampleAndLogProbMatchTheDensityFormula) {
   }
 }
 
-TEST(GaussianPolicyTest, LogStdIsClampedWithoutGradient) {
+TEST(SacPolicyTest, LogStdIsClampedWithoutGradient) {
   Rng rng(6);
   Mlp net(2, {}, 2);  // one action: mean and log-std straight from a linear layer
   net.W(0).setZero();
@@ -181,7 +181,7 @@ TEST(GaussianPolicyTest, LogStdIsClampedWithoutGradient) {
 
 // Gradient of L = sum(Ca .* action) + sum(cl .* log_prob) through the reparameterized sample
 // and the tanh-corrected log-prob, against central differences of the density formula.
-TEST(GaussianPolicyTest, ReparameterizedGradientsMatchFiniteDifferences) {
+TEST(SacPolicyTest, ReparameterizedGradientsMatchFiniteDifferences) {
   Rng rng(7);
   const int a = 2, batch = 4;
   Mlp net(3, {6}, 2 * a);
@@ -208,7 +208,7 @@ TEST(GaussianPolicyTest, ReparameterizedGradientsMatchFiniteDifferences) {
   }
 }
 
-TEST(GaussianPolicyTest, DeterministicActionIsScaledTanhOfMean) {
+TEST(SacPolicyTest, DeterministicActionIsScaledTanhOfMean) {
   Eigen::VectorXf out(4);
   out << 0.5f, -1.0f, 0.3f, 0.1f;  // means, log-stds
   const auto shape = Shape(2);
@@ -221,7 +221,7 @@ TEST(GaussianPolicyTest, DeterministicActionIsScaledTanhOfMean) {
               1e-5);
 }
 
-TEST(AdamTest, MatchesHandComputedSteps) {
+TEST(SacAdamTest, MatchesHandComputedSteps) {
   const double lr = 0.1, b1 = 0.9, b2 = 0.999, eps = 1e-8;
   detail::Adam adam(2, lr, b1, b2, eps);
   Eigen::VectorXf p(2), g(2);
@@ -245,7 +245,7 @@ TEST(AdamTest, MatchesHandComputedSteps) {
   EXPECT_EQ(adam.step(), 2);
 }
 
-TEST(AdamTest, SplitRangesGiveTheSameResult) {
+TEST(SacAdamTest, SplitRangesGiveTheSameResult) {
   Rng rng(8);
   Eigen::VectorXf p = Normals(rng, 101, 1), g = Normals(rng, 101, 1);
   Eigen::VectorXf q = p;

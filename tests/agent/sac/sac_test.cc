@@ -422,7 +422,7 @@ TEST(SacCheckpointTest, TruncatedCorruptedAndForeignFilesAreRefused) {
   std::filesystem::remove(path);
 }
 
-TEST(CheckpointTest, SectionsRoundTripAndSaveIsAtomic) {
+TEST(SacCheckpointFileTest, SectionsRoundTripAndSaveIsAtomic) {
   const std::string path = TempPath("sections.ckpt");
   Checkpoint ck;
   SectionWriter w;
@@ -471,7 +471,7 @@ TEST(CheckpointTest, SectionsRoundTripAndSaveIsAtomic) {
 
 // ---- Replay buffer ------------------------------------------------------------------------
 
-TEST(ReplayBufferTest, RingOverwritesOldestAndSamplesUniformly) {
+TEST(SacReplayBufferTest, RingOverwritesOldestAndSamplesUniformly) {
   ReplayBuffer buf(4, 1, 1, 1, 1);
   Eigen::VectorXf v(1), e(1);
   for (int i = 0; i < 6; ++i) {
@@ -500,7 +500,7 @@ TEST(ReplayBufferTest, RingOverwritesOldestAndSamplesUniformly) {
   EXPECT_EQ(b1.obs, b2.obs);
 }
 
-TEST(ReplayBufferTest, SaveLoadRoundTripAndMismatchRefused) {
+TEST(SacReplayBufferTest, SaveLoadRoundTripAndMismatchRefused) {
   ReplayBuffer buf(5, 2, 1, 1);
   Eigen::VectorXf o(2), g(1), a(1);
   for (int i = 0; i < 3; ++i) {
@@ -531,7 +531,7 @@ TEST(ReplayBufferTest, SaveLoadRoundTripAndMismatchRefused) {
   std::filesystem::remove(path);
 }
 
-TEST(ReplayBufferTest, BadInputIsRefused) {
+TEST(SacReplayBufferTest, BadInputIsRefused) {
   EXPECT_EQ(Message([] { ReplayBuffer(0, 1, 1, 1); }),
             "error: ReplayBuffer capacity: must be >= 1, got 0");
   ReplayBuffer buf(3, 2, 0, 1);

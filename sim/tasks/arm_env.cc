@@ -11,7 +11,7 @@ namespace brhpo::tasks {
 namespace {
 
 // The tip link names the arm tasks accept, in order of preference.
-constexpr const char* kTipNames[] = {"tip", "tips_arm", "end_effector", "ee_link"};
+constexpr const char* kTipNames[] = {"end_effector", "tip", "tips_arm", "ee_link"};
 
 // Thickness of the table box under its top surface, m.
 constexpr double kTableHalfThickness = 0.05;
@@ -32,8 +32,8 @@ ArmEnv::ArmEnv(WorldSpec spec, RobotModel robot, const EnvOptions& options)
   }
   if (tip_link_ < 0) {
     throw Error(where, "robot '" + robot.name + "' (" + robot.source_file +
-                           ") has no tip link (a link named \"tip\", \"tips_arm\", "
-                           "\"end_effector\" or \"ee_link\"): psi(s) is its position");
+                           ") has no tip link (a link named \"end_effector\", \"tip\", "
+                           "\"tips_arm\" or \"ee_link\"): psi(s) is its position");
   }
   if (spec_.goal_dim != 3) {
     throw Error(

@@ -3,7 +3,7 @@
 // A fixed-base arm (RobotModel with a fixed root) reaches for a target (Reacher3D: no gravity,
 // no contacts; the target is only a marker) or pushes a puck, a cylinder sliding on x and y
 // over a table, onto a fixed target (Pusher). psi(s) is the tip position (the model's link
-// named "tip", "tips_arm", "end_effector" or "ee_link", the first found). Layouts
+// named "end_effector", "tip", "tips_arm" or "ee_link", the first found). Layouts
 // (sim/tasks/README.md):
 //   Reacher3D: q (n), target xyz (3), qd (n)            -> 17 for the 7-DOF arm
 //   Pusher:    q (n), qd (n), tip xyz (3), puck xyz (3) -> 20

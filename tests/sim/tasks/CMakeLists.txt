@@ -1,1 +1,11 @@
 # Tests of sim/tasks/ (see tests/CMakeLists.txt for brhpo_add_test).
+add_library(brhpo_tasks_test_util STATIC task_test_util.cc)
+target_link_libraries(brhpo_tasks_test_util PUBLIC brhpo_tasks brhpo_worlds)
+brhpo_target_defaults(brhpo_tasks_test_util)
+
+brhpo_add_test(tasks_env_test SOURCES task_env_test.cc physics_failure_test.cc
+  LIBS brhpo_tasks_test_util LABEL unit)
+brhpo_add_test(tasks_all_test SOURCES all_tasks_test.cc
+  LIBS brhpo_tasks_test_util LABEL smoke TIMEOUT 300)
+brhpo_add_test(tasks_scripted_test SOURCES scripted_test.cc blocks_test.cc
+  LIBS brhpo_tasks_test_util LABEL smoke TIMEOUT 300)

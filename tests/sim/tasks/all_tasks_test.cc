@@ -1,0 +1,290 @@
+// Every shipped task: runs by name and by file, sizes, determinism, finite random episodes,
+// reward/success formulas, truncation, goals (smoke: a full episode of each task).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <utility>
+
+#include "common/error.h"
+#include "sim/tasks/arm_env.h"
+#include "tests/sim/tasks/task_test_util.h"
+#include "worlds/loader/world_geometry.h"
+#include "worlds/loader/world_loader.h"
+
+namespace brhpo {
+namespace {
+
+using tasks_test::RandomAction;
+using tasks_test::RunEpisode;
+
+struct TaskCase {
+  const char* name;
+  int observation_dim;
+  int action_dim;
+  int goal_dim;
+  int episode_steps;
+  bool sparse;
+};
+
+void PrintTo(const TaskCase& c, std::ostream* os) { *os << c.name; }
+
+class AllTasksTest : public ::testing::TestWithParam<TaskCase> {};
+
+TEST_P(AllTasksTest, RunsByNameAndByFileWithTheDocumentedSizes) {
+  const TaskCase& c = GetParam();
+  auto by_name = MakeEnv(c.name);
+  auto by_file = MakeEnv(WorldsDir() + "/" + c.name + ".yaml");
+  for (const TaskEnv* env : {by_name.get(), by_file.get()}) {
+    EXPECT_EQ(env->name(), c.name);
+    EXPECT_EQ(env->observation_dim(), c.observation_dim);
+    EXPECT_EQ(env->action_dim(), c.action_dim);
+    EXPECT_EQ(env->goal_dim(), c.goal_dim);
+    EXPECT_EQ(env->max_episode_steps(), c.episode_steps);
+    EXPECT_EQ(env->subgoal_space().dim(), c.goal_dim);
+  }
+  ResetResult r;
+  Rng rng(1);
+  by_name->Reset(rng, GoalMode::kTrain, &r);
+  EXPECT_EQ(r.observation.size(), c.observation_dim);
+  EXPECT_EQ(r.achieved_goal.size(), c.goal_dim);
+  EXPECT_EQ(r.desired_goal.size(), c.goal_dim);
+}
+
+TEST_P(AllTasksTest, SameSeedSameEpisode) {
+  const TaskCase& c = GetParam();
+  auto a = MakeEnv(c.name);
+  auto b = MakeEnv(c.name);
+  const auto ea = RunEpisode(*a, 3, 40);
+  const auto eb = RunEpisode(*b, 3, 40);
+  ASSERT_EQ(ea.numbers.size(), eb.numbers.size());
+  EXPECT_EQ(0, std::memcmp(ea.numbers.data(), eb.numbers.data(), 4 * ea.numbers.size()));
+}
+
+TEST_P(AllTasksTest, FullRandomEpisodeIsFiniteWithTheRewardFormulaAndTruncation) {
+  const TaskCase& c = GetParam();
+  auto env = MakeEnv(c.name);
+  const bool pusher = std::string(c.name) == "Pusher";
+  Rng rng(21), action_rng(22);
+  ResetResult r;
+  env->Reset(rng, GoalMode::kTrain, &r);
+  StepResult s;
+  int t = 0;
+  while (true) {
+    env->Step(RandomAction(*env, action_rng), &s);
+    ++t;
+    ASSERT_TRUE(s.observation.allFinite()) << "step " << t;
+    ASSERT_TRUE(s.achieved_goal.allFinite()) << "step " << t;
+    ASSERT_FALSE(s.physics_failed) << "step " << t;
+    if (!pusher) {
+      ASSERT_FLOAT_EQ(s.distance, (s.achieved_goal - r.desired_goal).norm());
+    }
+    ASSERT_EQ(s.success, s.distance <= env->success_radius());
+    if (c.sparse) {
+      ASSERT_EQ(s.reward, s.success ? 0.0f : -1.0f);
+    } else {
+      ASSERT_FLOAT_EQ(s.reward, -s.distance);
+    }
+    ASSERT_FALSE(s.terminated);
+    if (s.truncated) break;
+    ASSERT_LT(t, c.episode_steps);
+  }
+  EXPECT_EQ(t, c.episode_steps);
+}
+
+TEST_P(AllTasksTest, TrainingGoalsAreOutsideWalls) {
+  const TaskCase& c = GetParam();
+  auto env = MakeEnv(c.name);
+  if (env->spec().kind != WorldKind::kMaze) GTEST_SKIP() << "no walls";
+  Rng rng(5);
+  ResetResult r;
+  for (int i = 0; i < 300; ++i) {
+    env->Reset(rng, GoalMode::kTrain, &r);
+    ASSERT_TRUE(IsFree(env->spec(), r.desired_goal[0], r.desired_goal[1]))
+        << r.desired_goal.transpose();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Tasks, AllTasksTest,
+                         ::testing::Values(TaskCase{"PointMaze", 4, 2, 2, 500, false},
+                                           TaskCase{"AntMaze", 29, 8, 2, 500, false},
+                                           TaskCase{"AntMazeSmall", 29, 8, 2, 500, false},
+                                           TaskCase{"AntBigMaze", 29, 8, 2, 1000, false},
+                                           TaskCase{"AntPush", 29, 8, 2, 500, false},
+                                           TaskCase{"AntFall", 29, 8, 3, 500, false},
+                                           TaskCase{"HumanoidMaze", 47, 17, 2, 1000, false},
+                                           TaskCase{"Reacher3D", 17, 7, 3, 100, true},
+                                           TaskCase{"Pusher", 20, 7, 3, 100, true}),
+                         [](const ::testing::TestParamInfo<TaskCase>& info) {
+                           return std::string(info.param.name);
+                         });
+
+// ---- Goals, task by task --------------------------------------------------------------------
+
+Eigen::VectorXf EvalGoalOf(const char* name) {
+  auto env = MakeEnv(name);
+  Rng rng(1);
+  ResetResult r;
+  env->Reset(rng, GoalMode::kEval, &r);
+  return r.desired_goal;
+}
+
+TEST(TaskGoalsTest, FixedEvalGoals) {
+  EXPECT_EQ(EvalGoalOf("AntMaze"), Eigen::Vector2f(0, 16));
+  EXPECT_EQ(EvalGoalOf("AntMazeSmall"), Eigen::Vector2f(0, 8));
+  EXPECT_EQ(EvalGoalOf("PointMaze"), Eigen::Vector2f(0, 8));
+  EXPECT_EQ(EvalGoalOf("HumanoidMaze"), Eigen::Vector2f(0, 8));
+  EXPECT_EQ(EvalGoalOf("AntPush"), Eigen::Vector2f(0, 19));
+  EXPECT_EQ(EvalGoalOf("AntFall"), Eigen::Vector3f(0, 27, 4.5));
+  EXPECT_EQ(EvalGoalOf("Pusher"), Eigen::Vector3f(0.45f, -0.05f, -0.323f));
+}
+
+TEST(TaskGoalsTest, AntPushAndAntFallTrainOnTheirTaskGoal) {
+  for (auto [name, goal] :
+       {std::pair<const char*, Eigen::VectorXf>{"AntPush", Eigen::Vector2f(0, 19)},
+        {"AntFall", Eigen::Vector3f(0, 27, 4.5)}}) {
+    auto env = MakeEnv(name);
+    Rng rng(2);
+    ResetResult r;
+    for (int i = 0; i < 5; ++i) {
+      env->Reset(rng, GoalMode::kTrain, &r);
+      EXPECT_EQ(r.desired_goal, goal) << name;
+    }
+  }
+}
+
+TEST(TaskGoalsTest, AntBigMazePicksOneOfTwoEvalGoalsAtRandom) {
+  auto env = MakeEnv("AntBigMaze");
+  Rng rng(4);
+  ResetResult r;
+  int b = 0, a = 0;
+  for (int i = 0; i < 40; ++i) {
+    env->Reset(rng, GoalMode::kEval, &r);
+    if (r.desired_goal == Eigen::Vector2f(32, 8)) {
+      ++b;
+    } else {
+      ASSERT_EQ(r.desired_goal, Eigen::Vector2f(66, 0));
+      ++a;
+    }
+  }
+  EXPECT_GT(a, 5);
+  EXPECT_GT(b, 5);
+}
+
+TEST(TaskGoalsTest, Reacher3DEvalTargetsAreAFixedList) {
+  auto one = MakeEnv("Reacher3D");
+  auto two = MakeEnv("Reacher3D");
+  const int n = static_cast<int>(one->spec().eval_goals.points.size());
+  ASSERT_EQ(n, 10);
+  ResetResult r1, r2;
+  std::set<std::vector<float>> distinct;
+  for (int i = 0; i < 2 * n; ++i) {
+    Rng a(i), b(1000 + i);  // the rng does not matter for the fixed list
+    one->Reset(a, GoalMode::kEval, &r1);
+    two->Reset(b, GoalMode::kEval, &r2);
+    ASSERT_EQ(r1.desired_goal, r2.desired_goal);
+    ASSERT_EQ(r1.desired_goal, EvalGoal(one->spec(), i).cast<float>());
+    // Drawn from (0, 0.25, 0) + N(0, 0.1^2): within 5 sigma.
+    EXPECT_LT((r1.desired_goal - Eigen::Vector3f(0, 0.25f, 0)).cwiseAbs().maxCoeff(), 0.5f);
+    distinct.insert({r1.desired_goal[0], r1.desired_goal[1], r1.desired_goal[2]});
+  }
+  EXPECT_EQ(static_cast<int>(distinct.size()), n);
+  // set_eval_episode restarts the cycle.
+  one->set_eval_episode(0);
+  Rng a(0);
+  one->Reset(a, GoalMode::kEval, &r1);
+  EXPECT_EQ(r1.desired_goal, EvalGoal(one->spec(), 0).cast<float>());
+}
+
+TEST(TaskGoalsTest, Reacher3DTrainTargetsFollowTheSpecifiedNormal) {
+  auto env = MakeEnv("Reacher3D");
+  Rng rng(8);
+  ResetResult r;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    env->Reset(rng, GoalMode::kTrain, &r);
+    const Eigen::Vector3d g = r.desired_goal.cast<double>();
+    sum += g;
+    sum2 += g.cwiseProduct(g);
+  }
+  const Eigen::Vector3d mean = sum / n;
+  const Eigen::Vector3d sd = (sum2 / n - mean.cwiseProduct(mean)).cwiseSqrt();
+  EXPECT_NEAR(mean.x(), 0.0, 0.01);
+  EXPECT_NEAR(mean.y(), 0.25, 0.01);
+  EXPECT_NEAR(mean.z(), 0.0, 0.01);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(sd[k], 0.1, 0.008);
+}
+
+// ---- Arm observations -----------------------------------------------------------------------
+
+TEST(ArmTasksTest, Reacher3DObservationAndTip) {
+  auto made = MakeEnv("Reacher3D");
+  auto* env = dynamic_cast<tasks::ArmEnv*>(made.get());
+  ASSERT_NE(env, nullptr);
+  Rng rng(3);
+  ResetResult r;
+  env->Reset(rng, GoalMode::kTrain, &r);
+  // The arm starts straight along +x: the tip at the original's (0.98928, -0.188, 0).
+  EXPECT_NEAR(r.achieved_goal[0], 0.98928f, 2e-3f);
+  EXPECT_NEAR(r.achieved_goal[1], -0.188f, 2e-3f);
+  EXPECT_NEAR(r.achieved_goal[2], 0.0f, 2e-3f);
+  EXPECT_EQ(r.observation.head<7>(), Eigen::VectorXf::Zero(7));
+  EXPECT_EQ(r.observation.segment<3>(7), r.desired_goal);  // the target, 7-9
+  StepResult s;
+  Rng action_rng(4);
+  env->Step(RandomAction(*env, action_rng), &s);
+  EXPECT_TRUE(s.achieved_goal.isApprox(env->TipPosition().cast<float>(), 1e-6f));
+  EXPECT_GT(s.observation.segment<7>(10).norm(), 0.0f);  // joint velocities, 10-16
+  EXPECT_FLOAT_EQ(env->TaskReward(Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.2f, 0, 0)), 0.0f);
+  EXPECT_FLOAT_EQ(env->TaskReward(Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.3f, 0, 0)), -1.0f);
+}
+
+TEST(ArmTasksTest, PusherObservationTipAndPuck) {
+  auto made = MakeEnv("Pusher");
+  auto* env = dynamic_cast<tasks::ArmEnv*>(made.get());
+  ASSERT_NE(env, nullptr);
+  Rng rng(3);
+  ResetResult r;
+  env->Reset(rng, GoalMode::kTrain, &r);
+  const Eigen::Vector3f puck = r.observation.segment<3>(17);
+  EXPECT_NEAR(puck.x(), 0.60f, 0.1f);
+  EXPECT_NEAR(puck.y(), -0.30f, 0.1f);
+  EXPECT_TRUE(r.observation.segment<3>(14).isApprox(r.achieved_goal, 1e-6f));  // tip, 14-16
+  StepResult s;
+  Rng action_rng(4);
+  env->Step(RandomAction(*env, action_rng), &s);
+  // Distance, reward and success judge the puck, not the tip.
+  const Eigen::Vector3f p = s.observation.segment<3>(17);
+  EXPECT_FLOAT_EQ(s.distance, (p - r.desired_goal).norm());
+  EXPECT_EQ(s.success, s.distance <= 0.25f);
+}
+
+TEST(ArmTasksTest, ArmNoiseOffsetsTheReportedTip) {
+  EnvOptions noisy;
+  noisy.noise_sigma = 0.05;
+  auto base = MakeEnv("Reacher3D");
+  auto with_noise = MakeEnv("Reacher3D", noisy);
+  double sum2 = 0;
+  int n = 0;
+  ResetResult r;
+  StepResult s0, s1;
+  for (uint64_t seed = 0; seed < 200; ++seed) {
+    Rng a(seed), b(seed);
+    base->Reset(a, GoalMode::kTrain, &r);
+    with_noise->Reset(b, GoalMode::kTrain, &r);
+    base->Step(Eigen::VectorXf::Zero(7), &s0);
+    with_noise->Step(Eigen::VectorXf::Zero(7), &s1);
+    const Eigen::Vector3f d = s1.achieved_goal - s0.achieved_goal;
+    // The observed target moves the other way (the target-relative view).
+    EXPECT_TRUE((s1.observation.segment<3>(7) - s0.observation.segment<3>(7)).isApprox(-d, 1e-4f));
+    for (int k = 0; k < 3; ++k) sum2 += d[k] * d[k];
+    n += 3;
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.05, 0.005);
+}
+
+}  // namespace
+}  // namespace brhpo

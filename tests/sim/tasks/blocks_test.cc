@@ -1,0 +1,110 @@
+// Movable blocks behave as the tasks need: AntPush's block slides when pushed and stops at
+// walls; AntFall's block drops into the chasm when pushed over it and then bears the ant.
+// The pushing is done by the point robot under a scripted controller in copies of the shipped
+// worlds (only the robot replaced), the bearing by the shipped AntFall with its ant.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "sim/tasks/maze_env.h"
+#include "tests/sim/tasks/point_controller.h"
+#include "tests/sim/tasks/task_test_util.h"
+#include "worlds/loader/world_loader.h"
+
+namespace brhpo {
+namespace {
+
+std::unique_ptr<TaskEnv> PointCopyOf(const std::string& world) {
+  std::string text = tasks_test::ReadShippedWorld(world);
+  text = tasks_test::ReplaceKey(text, "robot", "robots/models/point/point.urdf");
+  text = tasks_test::ReplaceKey(text, "episode_steps", "600");
+  return MakeEnv(LoadWorldFromString(text, world + "_point.yaml"));
+}
+
+// Drives the point along `waypoints` for `steps` control steps, calling watch() after each.
+template <typename Watch>
+void Drive(TaskEnv& env, const std::vector<Eigen::Vector2d>& waypoints, int steps, Watch watch) {
+  Rng rng(1);
+  ResetResult r;
+  env.Reset(rng, GoalMode::kEval, &r);
+  tasks_test::WaypointFollower follower(waypoints, 0.5);
+  Eigen::VectorXf obs = r.observation;
+  StepResult s;
+  for (int t = 0; t < steps; ++t) {
+    env.Step(tasks_test::PointAction(env, obs, follower.Target(obs)), &s);
+    ASSERT_FALSE(s.physics_failed);
+    obs = s.observation;
+    watch();
+  }
+}
+
+TEST(BlocksTest, AntPushBlockSlidesWhenPushedAndStopsAtTheWall) {
+  auto made = PointCopyOf("AntPush");
+  auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
+  ASSERT_NE(env, nullptr);
+  ASSERT_EQ(env->blocks().size(), 1u);
+  const int block = env->blocks()[0];
+  const Eigen::Vector3d start = env->physics().BlockPosition(block);
+  EXPECT_NEAR(start.x(), 0.0, 1e-9);
+  EXPECT_NEAR(start.y(), 8.0, 1e-9);
+  // Around the block on the left, then push it +x into the right-hand cell, against the wall
+  // at x = 12 (the block's half size is 4, so it must stop with its centre at x = 8).
+  double max_x = -1e9;
+  Drive(*env, {{0, 0}, {-8, 0}, {-8, 8}, {11, 8}}, 450,
+        [&] { max_x = std::max(max_x, env->physics().BlockPosition(block).x()); });
+  const Eigen::Vector3d end = env->physics().BlockPosition(block);
+  EXPECT_NEAR(end.x(), 8.0, 0.25) << "the block did not slide to the wall";
+  EXPECT_LE(max_x, 8.1) << "the block went into the wall";
+  EXPECT_NEAR(end.y(), 8.0, 0.5);
+  EXPECT_NEAR(end.z(), start.z(), 0.05);
+  EXPECT_LT(env->physics().BlockVelocity(block).norm(), 0.05) << "it must be at rest";
+}
+
+TEST(BlocksTest, AntFallBlockDropsIntoTheChasmWhenPushed) {
+  auto made = PointCopyOf("AntFall");
+  auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
+  ASSERT_NE(env, nullptr);
+  const int block = env->blocks()[0];
+  const Eigen::Vector3d start = env->physics().BlockPosition(block);
+  EXPECT_NEAR(start.x(), 8.0, 1e-9);
+  EXPECT_NEAR(start.y(), 8.0, 1e-9);
+  EXPECT_NEAR(start.z(), 6.0, 1e-9);  // on the platform (top at z = 4), 4 m tall
+  // From the start to the cell behind the block, then push it +y over the chasm.
+  Drive(*env, {{0, 0}, {8, 0}, {8, 15}}, 450, [] {});
+  const Eigen::Vector3d end = env->physics().BlockPosition(block);
+  EXPECT_NEAR(end.y(), 16.0, 0.1) << "the block must slide the full 8 m of its y travel";
+  EXPECT_NEAR(end.z(), 2.0, 0.1) << "the block must have dropped 4 m, its top flush at z = 4";
+  EXPECT_NEAR(end.x(), 8.0, 1e-6) << "the block has no x joint";
+}
+
+TEST(BlocksTest, AntFallBlockInTheChasmBearsTheAnt) {
+  auto made = MakeEnv("AntFall");
+  auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
+  ASSERT_NE(env, nullptr);
+  PhysicsWorld& p = env->physics();
+  const int block = env->blocks()[0];
+  Rng rng(1);
+  ResetResult r;
+  env->Reset(rng, GoalMode::kEval, &r);
+  // Slide the block over the chasm (its y joint to +8) and let it fall.
+  p.SetBlockJointPositions(block, Eigen::Vector2d(8.0, 0.0));
+  for (int t = 0; t < 20; ++t) ASSERT_EQ(p.StepControl(), StepStatus::kOk);
+  EXPECT_NEAR(p.BlockPosition(block).z(), 2.0, 0.05);
+
+  // Put the ant on top of the block, and (control) above the open pit beside it.
+  auto torso_after = [&](double x, double y) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(x, y, 4.75);
+    p.SetBasePose(env->robot(), pose);
+    p.SetBaseVelocity(env->robot(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    p.SetCommands(env->robot(), Eigen::VectorXd::Zero(8));
+    for (int t = 0; t < 30; ++t) EXPECT_EQ(p.StepControl(), StepStatus::kOk);
+    return p.BasePosition(env->robot()).z();
+  };
+  EXPECT_GT(torso_after(8.0, 16.0), 4.2) << "the block must bear the ant";
+  EXPECT_NEAR(p.BlockPosition(block).z(), 2.0, 0.05);
+  EXPECT_LT(torso_after(0.0, 16.0), 2.0) << "the open pit must not";
+}
+
+}  // namespace
+}  // namespace brhpo

@@ -40,10 +40,11 @@ class JointRowsConstraint : public btMultiBodyConstraint {
   void RecordVelocities();
 
   void finalizeMultiDof() override {}
-  // A constant island id keeps the world's sort of multibody constraints independent of the
-  // (history-dependent) island numbering, which keeps runs bit-identical after a restore.
-  int getIslandIdA() const override { return 0; }
-  int getIslandIdB() const override { return 0; }
+  // No island (-1): the world then neither merges islands through this constraint nor orders
+  // it by the history-dependent island numbering, which keeps runs bit-identical after a
+  // restore. The world solves all islands at once (split islands off).
+  int getIslandIdA() const override { return -1; }
+  int getIslandIdB() const override { return -1; }
   void debugDraw(btIDebugDraw*) override {}
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override;

@@ -52,16 +52,12 @@ void Forward(const Mlp& mlp, MlpWork& work, int batch) {
     const int in = mlp.dims()[l], out = mlp.dims()[l + 1];
     const Eigen::MatrixXf& x = work.h_[l];
     Eigen::MatrixXf& z = work.h_[l + 1];
-    // Z = W X, then + b and ReLU (not on the output layer), column by column.
-    Gemm(false, false, out, batch, in, mlp.W(l).data(), out, x.data(), in, false, z.data(), out,
-         work.ws);
+    // Z = b 1^T + W X (the product accumulates onto the bias), then ReLU below the output.
     const auto bias = mlp.b(l);
-    auto zb = z.leftCols(batch);
-    if (l + 1 < layers) {
-      zb = (zb.colwise() + bias).cwiseMax(0.0f);
-    } else {
-      zb.colwise() += bias;
-    }
+    for (int j = 0; j < batch; ++j) z.col(j) = bias;
+    Gemm(false, false, out, batch, in, mlp.W(l).data(), out, x.data(), in, true, z.data(), out,
+         work.ws);
+    if (l + 1 < layers) z.leftCols(batch) = z.leftCols(batch).cwiseMax(0.0f);
   }
 }
 

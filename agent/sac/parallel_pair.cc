@@ -3,7 +3,7 @@
 namespace brhpo::detail {
 
 namespace {
-constexpr int kSpins = 4000;  // busy-wait iterations before sleeping (~100 microseconds)
+constexpr int kSpins = 2000;  // busy-wait iterations before sleeping (~50 microseconds)
 
 inline void CpuRelax() {
 #if defined(__x86_64__) || defined(__i386__)

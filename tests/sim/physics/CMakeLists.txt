@@ -7,3 +7,10 @@ brhpo_target_defaults(brhpo_physics_test_models)
 brhpo_add_test(physics_world_test
   SOURCES physics_world_test.cc
   LIBS brhpo_physics brhpo_physics_test_models)
+
+# 100,000 control steps of random torques (about 20-30 s): smoke, not unit.
+brhpo_add_test(physics_ant_random_torque_test
+  SOURCES ant_random_torque_test.cc
+  LIBS brhpo_physics
+  LABEL smoke
+  TIMEOUT 300)

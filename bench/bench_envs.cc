@@ -1,8 +1,75 @@
-// Benchmarks of issue 4. Placeholder until that issue lands.
+// Benchmarks of issue 4: environment steps per second of every task under random actions.
+//
+// `brhpo bench envs [--world NAME_OR_FILE] [--seconds S] [--json]`: for each task (all shipped
+// worlds, or the one given), one environment takes uniform random actions from a fixed seed
+// for about S seconds, resetting at each episode end (resets are counted in the time). Before
+// the timed part a short warm-up runs. Figures: `<World>_env_steps_per_s` and
+// `<World>_us_per_step`.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
 #include "bench/bench.h"
+#include "common/rng.h"
+#include "sim/tasks/make_env.h"
+#include "worlds/loader/world_loader.h"
 
 namespace brhpo::bench {
 
-void RegisterEnvBenchmarks() {}
+namespace {
+
+// Steps env with random actions until `seconds` pass; returns steps per second.
+double MeasureSteps(GoalEnv& env, double seconds) {
+  Rng rng(12345), action_rng(54321);
+  ResetResult reset;
+  StepResult step;
+  const BoxSpace& box = env.action_space();
+  Eigen::VectorXf action(box.dim());
+  env.Reset(rng, GoalMode::kTrain, &reset);
+  auto one_step = [&]() {
+    for (int i = 0; i < box.dim(); ++i) {
+      action[i] = static_cast<float>(action_rng.Uniform(box.low[i], box.high[i]));
+    }
+    env.Step(action, &step);
+    if (step.terminated || step.truncated) env.Reset(rng, GoalMode::kTrain, &reset);
+  };
+  for (int i = 0; i < 50; ++i) one_step();  // warm-up
+  long steps = 0;
+  const double start = NowSeconds();
+  double now = start;
+  while (now - start < seconds) {
+    for (int i = 0; i < 100; ++i) one_step();
+    steps += 100;
+    now = NowSeconds();
+  }
+  return static_cast<double>(steps) / (now - start);
+}
+
+void RunEnvs(const Options& options, Report& report) {
+  std::vector<std::string> worlds;
+  if (!options.world.empty()) {
+    worlds.push_back(options.world);
+  } else {
+    for (const std::string& path : ShippedWorldFiles()) worlds.push_back(path);
+  }
+  report.Line("env steps per second, uniform random actions, " + std::to_string(options.seconds) +
+              " s per task (resets included)");
+  for (const std::string& world : worlds) {
+    auto env = MakeEnv(world);
+    const double rate = MeasureSteps(*env, options.seconds);
+    report.Line(env->name() + ": obs " + std::to_string(env->observation_dim()) + ", action " +
+                std::to_string(env->action_dim()) + ", control period " +
+                std::to_string(env->control_period()) + " s");
+    report.Figure(env->name() + "_env_steps_per_s", rate, "steps/s");
+    report.Figure(env->name() + "_us_per_step", 1e6 / rate, "us");
+  }
+}
+
+}  // namespace
+
+void RegisterEnvBenchmarks() {
+  Register(Benchmark{"envs", "env steps per second of each task (or --world) under random actions",
+                     RunEnvs});
+}
 
 }  // namespace brhpo::bench

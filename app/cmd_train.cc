@@ -1,8 +1,255 @@
-// Subcommands of issue 6 (trainer). Placeholder until that issue lands.
+// `brhpo train` and `brhpo eval` (issue 6): argument parsing and wiring of MakeEnv, the
+// trainer (agent/brhpo/trainer.h) and the run directory (agent/brhpo/run_directory.h).
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "agent/brhpo/brhpo_config.h"
+#include "agent/brhpo/evaluate.h"
+#include "agent/brhpo/run_directory.h"
+#include "agent/brhpo/trainer.h"
 #include "app/commands.h"
+#include "common/error.h"
+#include "sim/tasks/make_env.h"
+#include "worlds/loader/world_loader.h"
 
 namespace brhpo::app {
+namespace {
 
-void RegisterTrainCommands(CLI::App& app) {}
+std::atomic<bool> g_stop{false};
+
+extern "C" void OnStopSignal(int sig) {
+  // First signal: finish the episode, checkpoint, exit. Second: leave at once.
+  if (g_stop.exchange(true)) _exit(128 + sig);
+}
+
+// The world file's `agent:` block (shared/spec/brhpo.md's table, as the world declares it).
+void ApplyWorldDefaults(const AgentDefaults& a, BrhpoConfig* c) {
+  if (a.k) c->k = *a.k;
+  if (a.lambda1) c->lambda1 = static_cast<float>(*a.lambda1);
+  if (a.lambda2) c->lambda2 = static_cast<float>(*a.lambda2);
+  if (a.high_auto_entropy) c->high_auto_entropy = *a.high_auto_entropy;
+  if (a.start_steps) c->start_steps = *a.start_steps;
+  if (a.eval_every) c->eval_every = *a.eval_every;
+}
+
+std::string Duration(double s) {
+  if (!(s >= 0) || s > 1e7) return "?";
+  char buf[32];
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof(buf), "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  } else {
+    std::snprintf(buf, sizeof(buf), "%ldm%02lds", t / 60, t % 60);
+  }
+  return buf;
+}
+
+void PrintEval(const std::string& label, const EvalResult& e) {
+  const EvalMetrics& m = e.metrics;
+  std::printf(
+      "%s step %lld: success %.2f  success_final %.2f  final_distance %.3f  return %.2f"
+      "  reachability %.3f  (%d episodes)\n",
+      label.c_str(), static_cast<long long>(e.train_step), m.success, m.success_final,
+      m.final_distance, m.episode_return, m.reachability, m.episodes);
+  std::fflush(stdout);
+}
+
+struct TrainArgs {
+  std::string world;
+  std::string algo;
+  int64_t steps = 0;
+  int64_t seed = -1;
+  std::vector<std::string> sets;
+  std::string config_file;
+  std::string out;
+  std::string resume;
+};
+
+// Defaults of the world < its file's agent block < --config < flags < --set.
+BrhpoConfig ResolveConfig(const TrainArgs& a) {
+  std::string world = a.world;
+  if (world.empty() && !a.config_file.empty()) {
+    BrhpoConfig probe;
+    ApplyConfigFile(&probe, a.config_file);
+    world = probe.world;
+  }
+  if (world.empty()) world = "AntMaze";
+  BrhpoConfig c = DefaultConfigFor(world);
+  ApplyWorldDefaults(LoadWorldByNameOrPath(world).agent, &c);
+  if (!a.config_file.empty()) ApplyConfigFile(&c, a.config_file);
+  c.world = world;
+  if (!a.algo.empty()) SetConfigValue(&c, "algo", a.algo, Location{"--algo", 0, 0, ""});
+  if (a.steps > 0) c.steps = a.steps;
+  if (a.seed >= 0) c.seed = static_cast<uint64_t>(a.seed);
+  for (const std::string& s : a.sets) ApplyConfigAssignment(&c, s);
+  c.Validate();
+  return c;
+}
+
+void RunTrain(const TrainArgs& a) {
+  BrhpoConfig config;
+  std::unique_ptr<RunDirectory> dir;
+  if (!a.resume.empty()) {
+    if (!a.world.empty() || !a.algo.empty() || a.seed >= 0 || !a.config_file.empty() ||
+        !a.out.empty()) {
+      throw Error(
+          "--resume takes the run's own configuration; only --steps and --set may be "
+          "given with it");
+    }
+    dir = std::make_unique<RunDirectory>(RunDirectory::Open(a.resume));
+    config = dir->config();
+    if (a.steps > 0) config.steps = a.steps;
+    for (const std::string& s : a.sets) ApplyConfigAssignment(&config, s);
+    config.Validate();
+  } else {
+    config = ResolveConfig(a);
+  }
+
+  auto env = MakeEnv(config.world);
+  auto eval_env = MakeEnv(config.world);
+  Trainer trainer(config, env.get(), eval_env.get());
+  trainer.set_before_eval([](GoalEnv& e) { static_cast<TaskEnv&>(e).set_eval_episode(0); });
+
+  double wall_before = 0;
+  if (dir) {
+    wall_before = dir->Resume(&trainer, dir->LatestCheckpoint());
+    dir->WriteConfig(config);
+    std::printf("resuming %s at step %lld of %lld\n", dir->path().c_str(),
+                static_cast<long long>(trainer.env_steps()), static_cast<long long>(config.steps));
+  } else {
+    const std::string out = a.out.empty() ? DefaultRunDirectory(config) : a.out;
+    dir = std::make_unique<RunDirectory>(RunDirectory::Create(out, config));
+    std::printf("training %s on %s for %lld steps (seed %llu): run directory %s\n",
+                AlgoName(config.algo).c_str(), config.world.c_str(),
+                static_cast<long long>(config.steps), static_cast<unsigned long long>(config.seed),
+                dir->path().c_str());
+  }
+  std::fflush(stdout);
+
+  // Progress: a live line on a terminal, plain lines every 10 s otherwise.
+  const bool tty = isatty(fileno(stderr)) != 0;
+  int64_t start_steps = trainer.env_steps();
+  double start_wall = wall_before;
+  float last_success = -1;
+  TrainLoopOptions options;
+  options.progress_seconds = tty ? 0.5 : 10.0;
+  options.stop = &g_stop;
+  options.progress = [&](const Trainer& t, double wall) {
+    const double rate = wall > start_wall ? (t.env_steps() - start_steps) / (wall - start_wall) : 0;
+    const double eta = rate > 0 ? (t.config().steps - t.env_steps()) / rate : -1;
+    char line[256];
+    char success[16] = "-";
+    if (last_success >= 0) std::snprintf(success, sizeof(success), "%.2f", last_success);
+    std::snprintf(line, sizeof(line),
+                  "step %lld/%lld  %.0f steps/s  ETA %s  last success %s  mean R %.3f",
+                  static_cast<long long>(t.env_steps()), static_cast<long long>(t.config().steps),
+                  rate, Duration(eta).c_str(), success, t.last_episode().reachability);
+    if (tty) {
+      std::fprintf(stderr, "\r%-100s", line);
+    } else {
+      std::fprintf(stderr, "[train] %s\n", line);
+    }
+    std::fflush(stderr);
+  };
+  // Evaluations are printed as they happen, on their own line.
+  options.on_episode = [&](const Trainer& t) {
+    if (!t.eval_finished()) return;
+    last_success = t.last_eval().metrics.success;
+    if (tty) std::fprintf(stderr, "\n");
+    PrintEval("eval", t.last_eval());
+  };
+
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+  const TrainLoopResult result = TrainInRunDirectory(&trainer, dir.get(), options, wall_before);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (tty) std::fprintf(stderr, "\n");
+  if (result.interrupted) {
+    std::printf("interrupted at step %lld: checkpoint %s\nresume with: brhpo train --resume %s\n",
+                static_cast<long long>(trainer.env_steps()), result.last_checkpoint.c_str(),
+                dir->path().c_str());
+  } else {
+    std::printf("done: %lld steps in %s; checkpoint %s\n",
+                static_cast<long long>(trainer.env_steps()), Duration(result.wall_s).c_str(),
+                result.last_checkpoint.c_str());
+  }
+}
+
+struct EvalArgs {
+  std::string run;
+  std::string checkpoint;
+  int episodes = 0;
+  bool json = false;
+  bool record = false;
+};
+
+void RunEval(const EvalArgs& a) {
+  RunDirectory dir = RunDirectory::Open(a.run);
+  const BrhpoConfig& config = dir.config();
+  const std::string path = a.checkpoint.empty() ? dir.LatestCheckpoint() : a.checkpoint;
+  const Checkpoint ckpt = Checkpoint::Load(path);
+  auto env = MakeEnv(config.world);
+  Rng init(0);
+  BrhpoAgent agent(config, EnvSpec::Of(*env), init);
+  agent.Load(ckpt);
+  const int64_t step = CheckpointEnvSteps(ckpt);
+  const int episodes = a.episodes > 0 ? a.episodes : config.eval_episodes;
+  env->set_eval_episode(0);
+  Rng rng = EvalRng(config.seed);
+  const EvalResult result = Evaluate(*env, agent, episodes, a.record ? episodes : 0, rng, step);
+  if (a.record) dir.WriteTrajectories(result);
+  if (a.json) {
+    nlohmann::json j;
+    j["checkpoint"] = path;
+    j["step"] = step;
+    j["episodes"] = result.metrics.episodes;
+    j["success"] = result.metrics.success;
+    j["success_final"] = result.metrics.success_final;
+    j["final_distance"] = result.metrics.final_distance;
+    j["return"] = result.metrics.episode_return;
+    j["reachability"] = result.metrics.reachability;
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("%s\n", path.c_str());
+    PrintEval("eval", result);
+  }
+}
+
+}  // namespace
+
+void RegisterTrainCommands(CLI::App& app) {
+  auto targs = std::make_shared<TrainArgs>();
+  CLI::App* train = app.add_subcommand(
+      "train", "Train BrHPO (or a variant/baseline) on a world; writes one run directory");
+  train->add_option("--world", targs->world,
+                    "world name or .yaml file (default AntMaze, the paper's headline task)");
+  train->add_option("--algo", targs->algo, "brhpo, vanilla, noreg, nobonus, sac or released");
+  train->add_option("--steps", targs->steps, "env steps of training")->check(CLI::PositiveNumber);
+  train->add_option("--seed", targs->seed, "random seed")->check(CLI::NonNegativeNumber);
+  train->add_option("--set", targs->sets, "override a config key: --set key=value (repeatable)");
+  train->add_option("--config", targs->config_file, "config file (key = value lines)");
+  train->add_option("--out", targs->out, "run directory (default runs/<world>/<time>-s<seed>)");
+  train->add_option("--resume", targs->resume, "continue the run in this directory");
+  train->callback([targs] { RunTrain(*targs); });
+
+  auto eargs = std::make_shared<EvalArgs>();
+  CLI::App* eval = app.add_subcommand("eval", "Evaluate a run's checkpoint and print the metrics");
+  eval->add_option("run", eargs->run, "run directory")->required();
+  eval->add_option("--checkpoint", eargs->checkpoint, "checkpoint file (default: the latest)");
+  eval->add_option("--episodes", eargs->episodes, "episodes (default: the run's eval_episodes)")
+      ->check(CLI::PositiveNumber);
+  eval->add_flag("--json", eargs->json, "print one JSON object");
+  eval->add_flag("--record", eargs->record, "also write the episodes under <run>/trajectories/");
+  eval->callback([eargs] { RunEval(*eargs); });
+}
 
 }  // namespace brhpo::app

@@ -1,8 +1,115 @@
-// Benchmarks of issue 6. Placeholder until that issue lands.
+// Benchmarks of issue 6: end-to-end training throughput.
+//
+// `brhpo bench train [--world NAME_OR_FILE] [--seconds S] [--json] [--set key=value ...]`
+// builds the trainer exactly as `brhpo train` does (the world's defaults, paper-size replays,
+// both levels' updates) and runs it through the uniform start phase (start_steps, default
+// 2000 here so that the replay holds data and every update is running), then times S seconds
+// (at least 1000 steps) of training. Evaluations are pushed out of the timed window.
+// Figures: env_steps_per_s (the training rate: acting, env steps, both levels' updates),
+// env_only_steps_per_s (the same env with random actions and no learning, the comparator),
+// learning_share (fraction of the training time not spent in the env), and hours_for_3M_steps
+// against the paper's 12.75 h on AntMaze (65 steps/s on a GPU workstation).
+// --set algo=sac|brhpo|..., start_steps=N, threads=1|2 and any other config key are honoured.
+#include <Eigen/Core>
+#include <string>
+
+#include "agent/brhpo/brhpo_config.h"
+#include "agent/brhpo/trainer.h"
 #include "bench/bench.h"
+#include "common/rng.h"
+#include "sim/tasks/make_env.h"
+#include "worlds/loader/world_loader.h"
 
 namespace brhpo::bench {
+namespace {
 
-void RegisterTrainBenchmarks() {}
+double EnvOnlyRate(GoalEnv& env, double seconds) {
+  Rng rng(1), action_rng(2);
+  ResetResult reset;
+  StepResult step;
+  const BoxSpace& box = env.action_space();
+  Eigen::VectorXf action(box.dim());
+  env.Reset(rng, GoalMode::kTrain, &reset);
+  int64_t steps = 0;
+  const double start = NowSeconds();
+  while (NowSeconds() - start < seconds || steps < 200) {
+    for (int i = 0; i < 50; ++i) {
+      for (int j = 0; j < box.dim(); ++j) {
+        action[j] = static_cast<float>(action_rng.Uniform(box.low[j], box.high[j]));
+      }
+      env.Step(action, &step);
+      if (step.terminated || step.truncated || step.physics_failed) {
+        env.Reset(rng, GoalMode::kTrain, &reset);
+      }
+    }
+    steps += 50;
+  }
+  return static_cast<double>(steps) / (NowSeconds() - start);
+}
+
+void RunTrainBench(const Options& options, Report& report) {
+  const std::string world = options.world.empty() ? "AntMaze" : options.world;
+  BrhpoConfig config = DefaultConfigFor(world);
+  const AgentDefaults& a = LoadWorldByNameOrPath(world).agent;
+  if (a.k) config.k = *a.k;
+  if (a.lambda1) config.lambda1 = static_cast<float>(*a.lambda1);
+  if (a.lambda2) config.lambda2 = static_cast<float>(*a.lambda2);
+  if (a.high_auto_entropy) config.high_auto_entropy = *a.high_auto_entropy;
+  config.start_steps = 2000;
+  for (const auto& [key, value] : options.params) SetConfigValue(&config, key, value);
+  config.steps = 1LL << 40;
+  config.eval_every = 1LL << 40;  // no evaluation inside the timed window
+  config.checkpoint_every = 0;
+
+  auto env = MakeEnv(world);
+  auto eval_env = MakeEnv(world);
+  const double env_rate = EnvOnlyRate(*env, options.seconds / 2);
+  Trainer trainer(config, env.get(), eval_env.get());
+
+  // Start phase (not timed): random subgoals and actions, updates already running.
+  const double warm_start = NowSeconds();
+  while (trainer.env_steps() < config.start_steps) trainer.Step();
+  const double warm_s = NowSeconds() - warm_start;
+
+  // Timed: policy actions, env steps, low update every step, high update every k.
+  const int64_t s0 = trainer.env_steps();
+  const int64_t low0 = trainer.agent().low().update_count();
+  const int64_t high0 = trainer.agent().high() ? trainer.agent().high()->update_count() : 0;
+  const double start = NowSeconds();
+  double now = start;
+  while (now - start < options.seconds || trainer.env_steps() - s0 < 1000) {
+    for (int i = 0; i < 50; ++i) trainer.Step();
+    now = NowSeconds();
+  }
+  const double steps = static_cast<double>(trainer.env_steps() - s0);
+  const double rate = steps / (now - start);
+  const int64_t low_updates = trainer.agent().low().update_count() - low0;
+  const int64_t high_updates =
+      (trainer.agent().high() ? trainer.agent().high()->update_count() : 0) - high0;
+
+  report.Line("training throughput on " + env->name() + ", algo " + AlgoName(config.algo) + ", k " +
+              std::to_string(config.k) + ", batch " + std::to_string(config.batch_size) +
+              ", threads " + std::to_string(config.threads) + "; start phase of " +
+              std::to_string(config.start_steps) + " steps took " + std::to_string(warm_s) +
+              " s (untimed)");
+  report.Line("timed " + std::to_string(static_cast<int64_t>(steps)) +
+              " steps: " + std::to_string(low_updates) + " low-level and " +
+              std::to_string(high_updates) + " high-level updates");
+  report.Figure("env_steps_per_s", rate, "steps/s");
+  report.Figure("env_only_steps_per_s", env_rate, "steps/s");
+  report.Figure("learning_share", 1.0 - rate / env_rate, "");
+  report.Figure("low_updates_per_step", low_updates / steps, "");
+  report.Figure("hours_for_3M_steps", 3e6 / rate / 3600.0, "h");
+  report.Figure("speedup_vs_paper_65_steps_per_s", rate / 65.0, "x");
+}
+
+}  // namespace
+
+void RegisterTrainBenchmarks() {
+  Register(Benchmark{"train",
+                     "end-to-end training env steps/s after the start phase (--world, default "
+                     "AntMaze)",
+                     RunTrainBench});
+}
 
 }  // namespace brhpo::bench

@@ -254,7 +254,6 @@ void BrhpoConfig::Validate() const {
   if (threads != 1 && threads != 2) fail("threads", "must be 1 or 2");
   if (batch_size > low_replay) fail("batch_size", "must not exceed low_replay");
   if (hierarchical() && batch_size > high_replay) fail("batch_size", "must not exceed high_replay");
-  if (record_episodes > eval_episodes) fail("record_episodes", "must not exceed eval_episodes");
   if (steps < 1) fail("steps", "must be >= 1");
 }
 

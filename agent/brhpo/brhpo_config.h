@@ -66,9 +66,9 @@ struct BrhpoConfig {
   int threads = 2;                 // SAC update threads (1 or 2; results are identical)
 
   // ---- Evaluation and the run directory ----
-  int64_t eval_every = 25000;         // env steps between evaluations (mazes 25k, arms 4k)
-  int eval_episodes = 10;             // deterministic episodes per evaluation (paper: 10)
-  int record_episodes = 3;            // evaluation episodes per evaluation saved as trajectories
+  int64_t eval_every = 25000;  // env steps between evaluations (mazes 25k, arms 4k)
+  int eval_episodes = 10;      // deterministic episodes per evaluation (paper: 10)
+  int record_episodes = 3;     // evaluation episodes saved as trajectories (<= eval_episodes)
   int64_t checkpoint_every = 100000;  // env steps between numbered checkpoints (0 = only last)
 
   // Throws brhpo::Error naming the first field that is out of range.

@@ -203,6 +203,7 @@ TrainLoopResult TrainInRunDirectory(Trainer* trainer, RunDirectory* dir,
       dir->AppendEval(trainer->last_eval(), now);
       dir->WriteTrajectories(trainer->last_eval());
     }
+    if (options.on_episode) options.on_episode(*trainer);
     const bool stopping = options.stop != nullptr && options.stop->load();
     if (trainer->checkpoint_due() || stopping || trainer->done()) {
       result.last_checkpoint = dir->SaveCheckpoint(*trainer, wall(), trainer->checkpoint_due());

@@ -75,6 +75,8 @@ struct TrainLoopOptions {
   // Called about every progress_seconds of wall time (and at the end) with the trainer.
   std::function<void(const Trainer& trainer, double wall_s)> progress;
   double progress_seconds = 1.0;
+  // Called after every training episode, once its rows are written (before a checkpoint).
+  std::function<void(const Trainer& trainer)> on_episode;
   // When it becomes true, training stops at the next episode end with a checkpoint.
   const std::atomic<bool>* stop = nullptr;
 };

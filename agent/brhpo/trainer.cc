@@ -13,6 +13,16 @@ constexpr uint32_t kTrainerStateVersion = 1;
 
 Rng EvalRng(uint64_t seed) { return Rng(seed ^ 0x9E3779B97F4A7C15ULL); }
 
+int64_t CheckpointEnvSteps(const Checkpoint& checkpoint) {
+  SectionReader r(checkpoint, "trainer");
+  if (r.U32() != kTrainerStateVersion) r.Fail("unsupported trainer state version");
+  r.String();
+  r.String();
+  r.U64();
+  r.String();
+  return r.I64();
+}
+
 Trainer::Trainer(const BrhpoConfig& config, GoalEnv* env, GoalEnv* eval_env)
     : config_(config), env_(env), eval_env_(eval_env) {
   if (env == nullptr || eval_env == nullptr || env == eval_env) {

@@ -32,6 +32,10 @@ namespace brhpo {
 // step and `brhpo eval` of that step's checkpoint see the same episodes.
 Rng EvalRng(uint64_t seed);
 
+// The env steps of training a Trainer checkpoint was taken at (reads its "trainer" section;
+// brhpo::Error naming the file when it is missing or malformed).
+int64_t CheckpointEnvSteps(const Checkpoint& checkpoint);
+
 // One finished training episode.
 struct EpisodeMetrics {
   int64_t step = 0;          // env steps of training after the episode

@@ -1,5 +1,6 @@
 #include "robots/loader/mesh_loader.h"
 
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -56,6 +57,10 @@ std::shared_ptr<const TriangleMesh> LoadTriangleMesh(const std::string& path,
   }
 
   Assimp::Importer importer;
+  // URDF reads mesh coordinates in the link frame as they are (RViz and Gazebo do the same):
+  // assimp must not turn a Z_UP COLLADA file into its own Y-up convention. The file's <unit>
+  // is still applied.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_JoinIdenticalVertices | aiProcess_Triangulate | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr ||

@@ -10,8 +10,9 @@
 
 namespace brhpo {
 
-// Loads every mesh of the file at `path` into one triangle mesh, node transforms (and a DAE
-// file's unit and up axis) applied, then multiplied component-wise by `scale`. Vertices are
+// Loads every mesh of the file at `path` into one triangle mesh, node transforms and a DAE
+// file's <unit> applied (its <up_axis> ignored: URDF takes mesh coordinates as they are, like
+// RViz), then multiplied component-wise by `scale`. Vertices are
 // indexed (identical vertices joined) and faces triangulated. Throws brhpo::Error at `where`
 // (with the path in the message) if the file is missing, assimp cannot read it, or it holds no
 // triangle.

@@ -587,6 +587,43 @@ TEST(UrdfLoaderMeshTest, ObjAndStlWithScale) {
   EXPECT_EQ(lazy.links[0].visuals[0].geometry.mesh, nullptr);
 }
 
+// A minimal COLLADA file: one triangle in centimetres, Z_UP.
+constexpr char kTriangleDae[] = R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="centimeter" meter="0.01"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="tri" name="tri">
+      <mesh>
+        <source id="tri-pos">
+          <float_array id="tri-pos-array" count="9">0 0 0 100 0 0 0 0 100</float_array>
+          <technique_common><accessor source="#tri-pos-array" count="3" stride="3">
+            <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+          </accessor></technique_common>
+        </source>
+        <vertices id="tri-vtx"><input semantic="POSITION" source="#tri-pos"/></vertices>
+        <triangles count="1"><input semantic="VERTEX" source="#tri-vtx" offset="0"/><p>0 1 2</p></triangles>
+      </mesh>
+    </geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="Scene"><node id="n"><instance_geometry url="#tri"/></node></visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#Scene"/></scene>
+</COLLADA>
+)";
+
+TEST(UrdfLoaderMeshTest, DaeUnitIsAppliedAndItsUpAxisIsNot) {
+  TempDir dir;
+  dir.Write("meshes/tri.dae", kTriangleDae);
+  const RobotModel m = LoadRobot(dir.Write("dae.urdf", MeshRobot("meshes/tri.dae", "2 2 2")));
+  const auto& mesh = m.links[0].visuals[0].geometry.mesh;
+  ASSERT_TRUE(mesh);
+  ASSERT_EQ(mesh->vertices.size(), 3u);
+  // 100 cm = 1 m, times the URDF scale 2; z stays z (no Z_UP -> Y_UP rotation).
+  EXPECT_TRUE(mesh->vertices[1].isApprox(Eigen::Vector3d(2, 0, 0), 1e-6));
+  EXPECT_TRUE(mesh->vertices[2].isApprox(Eigen::Vector3d(0, 0, 2), 1e-6));
+}
+
 TEST(UrdfLoaderMeshTest, PackageUrisResolveThroughOptionEnvironmentAndParents) {
   TempDir dir;
   dir.Write("ws/src/my_pkg/package.xml", "<package><name>my_pkg</name></package>");

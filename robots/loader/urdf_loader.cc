@@ -159,6 +159,7 @@ class UrdfReader {
   PackageResolver resolver_;
   std::map<std::string, std::optional<Eigen::Vector4d>> materials_;  // name -> colour
   std::vector<Ignored> ignored_;
+  std::vector<std::pair<int, std::string>> notes_;  // (line, warning) about suspicious values
   std::map<std::string, std::shared_ptr<const TriangleMesh>> mesh_cache_;
 };
 
@@ -320,6 +321,15 @@ Inertial UrdfReader::ReadInertial(const XMLElement* e, const std::string& field)
     Fail(inertia, f,
          "inertia is not positive definite (eigenvalues " + FormatNumber(eig[0]) + ", " +
              FormatNumber(eig[1]) + ", " + FormatNumber(eig[2]) + ")");
+  }
+  // Eigenvalues come sorted: a rigid body's smallest two principal moments sum to at least
+  // the largest. Kept (the file's numbers are used as they are), but worth a warning.
+  if (eig[0] + eig[1] < eig[2] * (1.0 - 1e-6)) {
+    notes_.emplace_back(inertia->GetLineNum(),
+                        file_ + ":" + std::to_string(inertia->GetLineNum()) + ": warning: " + f +
+                            ": principal moments " + FormatNumber(eig[0]) + ", " +
+                            FormatNumber(eig[1]) + ", " + FormatNumber(eig[2]) +
+                            " break the triangle inequality (no rigid body has this inertia)");
   }
   for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
     const std::string tag = c->Name();
@@ -745,15 +755,17 @@ RobotModel UrdfReader::Read(const std::string& xml) {
     }
   }
 
-  // One warning per kind of ignored element, in the order of their first lines.
-  std::stable_sort(ignored_.begin(), ignored_.end(),
-                   [](const Ignored& a, const Ignored& b) { return a.first_line < b.first_line; });
+  // One warning per kind of ignored element, and the notes, in the order of their lines.
+  std::vector<std::pair<int, std::string>> lines = notes_;
   for (const Ignored& ig : ignored_) {
     std::string w = file_ + ":" + std::to_string(ig.first_line) + ": warning: " + ig.what +
                     " is not supported and was ignored";
     if (ig.count > 1) w += " (" + std::to_string(ig.count) + " such elements)";
-    model.warnings.push_back(std::move(w));
+    lines.emplace_back(ig.first_line, std::move(w));
   }
+  std::stable_sort(lines.begin(), lines.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& line : lines) model.warnings.push_back(std::move(line.second));
 
   // urdfdom's second opinion: a refusal is a warning (ROS tools would not load the file).
   if (options_.cross_check_urdfdom) {

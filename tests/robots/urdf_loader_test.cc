@@ -354,6 +354,21 @@ TEST(UrdfLoaderWarningTest, UnsupportedTagsAreWarnedOnceAndStrictModeRefusesThem
   EXPECT_EQ(LoadError(xml, strict), "t.urdf:8: error: <gazebo>: unsupported element (strict mode)");
 }
 
+TEST(UrdfLoaderWarningTest, ImpossibleInertiaIsKeptWithAWarning) {
+  LoadOptions quiet;
+  quiet.log_warnings = false;
+  const RobotModel m = LoadRobotFromString(R"(<robot name="r">
+  <link name="a"><inertial><mass value="1"/>
+    <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="3"/></inertial></link>
+</robot>)",
+                                           "t.urdf", quiet);
+  EXPECT_EQ(m.links[0].inertial->inertia(2, 2), 3.0);  // the file's numbers, as they are
+  EXPECT_EQ(m.warnings, (std::vector<std::string>{
+                            "t.urdf:3: warning: link 'a' <inertial> <inertia>: principal moments "
+                            "1, 1, 3 break the triangle inequality (no rigid body has this "
+                            "inertia)"}));
+}
+
 TEST(UrdfLoaderWarningTest, UrdfdomRefusalIsAWarning) {
   // A <mimic> without its joint: we ignore <mimic> (warned), urdfdom refuses the whole file.
   const std::string xml = TwoLinks(R"(  <joint name="j" type="continuous">

@@ -2,3 +2,8 @@
 brhpo_add_test(worlds_loader_test
   SOURCES world_loader_test.cc world_geometry_test.cc shipped_worlds_test.cc world_report_test.cc
   LIBS brhpo_worlds)
+
+# The `brhpo world` commands end to end, on the real executable.
+add_test(NAME worlds.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:brhpo>
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(worlds.cli PROPERTIES LABELS smoke TIMEOUT 60)

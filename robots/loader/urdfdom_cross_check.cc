@@ -4,6 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
 #include "common/error.h"
@@ -112,11 +113,17 @@ const char* TypeName(int urdfdom_type) {
 }  // namespace
 
 std::optional<std::string> CrossCheckWithUrdfdom(const std::string& xml, const RobotModel& model) {
-  // Run urdfdom with its console output captured.
+  // Run urdfdom with its console output captured. console_bridge keeps one process-wide
+  // handler (and one "previous" slot), so concurrent loads take turns here.
+  static std::mutex console_mutex;
   CaptureOutput capture;
-  console_bridge::useOutputHandler(&capture);
-  urdf::ModelInterfaceSharedPtr theirs = urdf::parseURDF(xml);
-  console_bridge::restorePreviousOutputHandler();
+  urdf::ModelInterfaceSharedPtr theirs;
+  {
+    const std::lock_guard<std::mutex> lock(console_mutex);
+    console_bridge::useOutputHandler(&capture);
+    theirs = urdf::parseURDF(xml);
+    console_bridge::restorePreviousOutputHandler();
+  }
   if (theirs == nullptr) {
     std::string reason = capture.first_error();
     while (!reason.empty() && (reason.back() == '\n' || reason.back() == ' ')) reason.pop_back();

@@ -16,8 +16,8 @@ namespace brhpo {
 // Returns urdfdom's first error message when urdfdom refuses the file (ROS tools would not
 // load it); std::nullopt when urdfdom accepts it and agrees. Throws
 // brhpo::Error when urdfdom accepts it but reads something else than `model` (a bug of ours).
-// urdfdom's console output is captured while it runs (not thread-safe: console_bridge's
-// output handler is process-wide).
+// urdfdom's console output is captured while it runs; console_bridge's output handler is
+// process-wide, so calls from several threads are serialized (safe, not parallel).
 std::optional<std::string> CrossCheckWithUrdfdom(const std::string& xml, const RobotModel& model);
 
 }  // namespace brhpo

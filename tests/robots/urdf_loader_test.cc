@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "common/error.h"
 #include "robots/loader/simulation_check.h"
@@ -677,6 +678,18 @@ TEST(UrdfLoaderMeshTest, PackageUrisResolveThroughOptionEnvironmentAndParents) {
   } else {
     ::unsetenv("ROS_PACKAGE_PATH");
   }
+}
+
+TEST(UrdfLoaderTest, ConcurrentLoadsGiveTheSameModel) {
+  const std::string ant = BRHPO_SOURCE_DIR "/robots/models/ant/ant.urdf";
+  std::vector<double> masses(4, 0.0);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 4; ++i) {
+    threads.emplace_back([&, i] { masses[i] = LoadRobot(ant).TotalMass(); });
+  }
+  for (std::thread& t : threads) t.join();
+  for (double m : masses) EXPECT_EQ(m, masses[0]);
+  EXPECT_NEAR(masses[0], 0.91088, 1e-5);
 }
 
 }  // namespace

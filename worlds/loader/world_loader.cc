@@ -134,7 +134,7 @@ class MapReader {
       ctx.Fail(node, path_, "expected a mapping of keys, got " + Describe(node));
     }
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node& key = it->first;
+      const YAML::Node key = it->first;  // a copy: it-> yields a temporary proxy
       if (!key.IsScalar()) ctx.Fail(key, path_, "keys must be plain words");
       const std::string k = key.Scalar();
       if (std::find(allowed_.begin(), allowed_.end(), k) == allowed_.end()) {

@@ -1,8 +1,433 @@
-// Subcommands of issue 7 (renderer). Placeholder until that issue lands.
+// `brhpo render`, `brhpo plot` and `brhpo world preview` (issue 7): argument parsing and wiring
+// of run directories, MakeEnv, the agent's evaluation and the renderer (render/).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agent/brhpo/brhpo.h"
+#include "agent/brhpo/brhpo_config.h"
+#include "agent/brhpo/evaluate.h"
+#include "agent/brhpo/trainer.h"
+#include "agent/sac/checkpoint.h"
 #include "app/commands.h"
+#include "common/error.h"
+#include "common/trajectory.h"
+#include "render/camera.h"
+#include "render/image.h"
+#include "render/plot.h"
+#include "render/scene_renderer.h"
+#include "render/trajectory_video.h"
+#include "render/video_writer.h"
+#include "render/world_scene.h"
+#include "sim/tasks/make_env.h"
+#include "worlds/loader/world_loader.h"
 
 namespace brhpo::app {
+namespace {
 
-void RegisterRenderCommands(CLI::App& app) {}
+namespace fs = std::filesystem;
+using render::CameraKind;
+
+// "640x480" -> (640, 480); throws brhpo::Error naming the option otherwise.
+void ParseSize(const std::string& text, const std::string& option, int* width, int* height) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 16 || h < 16 || w > 8192 || h > 8192) {
+    throw Error(Location{"", 0, 0, option}, "expected WIDTHxHEIGHT (16..8192), got '" + text + "'");
+  }
+  *width = w;
+  *height = h;
+}
+
+// Reports progress of a long render on stderr: a rewritten line on a terminal, otherwise a
+// line every 10 %.
+class Progress {
+  static double Now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+
+ public:
+  explicit Progress(std::string label)
+      : label_(std::move(label)), tty_(isatty(STDERR_FILENO) != 0), start_(Now()) {}
+  void operator()(int done, int total) {
+    const double now = Now();
+    const int decile = total > 0 ? 10 * done / total : 10;
+    const bool last = done == total;
+    if (tty_ ? (now - shown_ < 0.25 && !last) : (decile == decile_ && !last)) return;
+    shown_ = now;
+    decile_ = decile;
+    const double fps = done / std::max(now - start_, 1e-9);
+    std::fprintf(stderr, "%s%s: frame %d/%d (%.0f frames/s)%s", tty_ ? "\r" : "", label_.c_str(),
+                 done, total, fps, tty_ && !last ? "" : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  std::string label_;
+  bool tty_;
+  double start_;
+  double shown_ = -1e9;
+  int decile_ = -1;
+};
+
+// The camera a world is best seen with from above: top-down for mazes, fixed for arms.
+CameraKind OverviewCamera(const WorldSpec& spec) {
+  return spec.kind == WorldKind::kMaze ? CameraKind::kTop : CameraKind::kFixed;
+}
+
+// A picture size with the scene's aspect ratio (top-down) and `width` columns, even sizes.
+void FitSize(const Scene& scene, CameraKind camera, int width, int* w, int* h) {
+  *w = width;
+  double aspect = 4.0 / 3.0;
+  if (camera == CameraKind::kTop && !scene.bounds.isEmpty()) {
+    const Eigen::Vector3f s = scene.bounds.sizes();
+    if (s.y() > 0) aspect = std::clamp(static_cast<double>(s.x() / s.y()), 0.5, 3.0);
+  }
+  *h = static_cast<int>(width / aspect + 0.5);
+  *h += *h % 2;
+}
+
+// The resolved config of a run directory (its config.txt), without opening its logs.
+BrhpoConfig ReadRunConfig(const std::string& run) {
+  if (!fs::is_directory(run)) throw Error(Location{run, 0, 0, ""}, "no such run directory");
+  const std::string path = (fs::path(run) / "config.txt").string();
+  if (!fs::exists(path))
+    throw Error(Location{run, 0, 0, ""}, "not a run directory (no config.txt)");
+  BrhpoConfig config;
+  ApplyConfigFile(&config, path);
+  return config;
+}
+
+std::string WorldLabel(const std::string& world) { return fs::path(world).stem().string(); }
+
+// ---- world preview -------------------------------------------------------------------------
+
+struct PreviewArgs {
+  std::string world;
+  std::string out;
+  std::string size;
+  std::string camera;
+};
+
+void RunPreview(const PreviewArgs& a) {
+  const WorldSpec spec = LoadWorldByNameOrPath(a.world);
+  const Scene scene = render::WorldPreviewScene(spec);
+  const CameraKind camera =
+      a.camera.empty() ? OverviewCamera(spec) : render::ParseCameraKind(a.camera);
+  render::RenderOptions options;
+  if (a.size.empty()) {
+    FitSize(scene, camera, 800, &options.width, &options.height);
+  } else {
+    ParseSize(a.size, "--size", &options.width, &options.height);
+  }
+  options.supersample = 2;
+  render::SceneRenderer renderer(options);
+  const render::Camera cam = render::MakeCamera(camera, scene, options.width, options.height);
+  render::Overlay caption;
+  caption.caption.push_back(spec.name +
+                            (spec.kind == WorldKind::kMaze
+                                 ? "  " + std::to_string(spec.grid.cols) + "x" +
+                                       std::to_string(spec.grid.rows) + " cells of " +
+                                       std::to_string(spec.cell_size).substr(0, 4) + " m"
+                                 : std::string("  arm task")));
+  const render::Image image = renderer.Render(scene, cam, &caption);
+  const std::string out = a.out.empty() ? spec.name + "-preview.png" : a.out;
+  render::WritePng(image, out);
+  std::printf("%s (%dx%d)\n", out.c_str(), image.width, image.height);
+}
+
+// ---- plot ----------------------------------------------------------------------------------
+
+struct PlotArgs {
+  std::vector<std::string> runs;
+  std::string out = "curves.png";
+  std::string title;
+  std::string size;
+};
+
+void RunPlot(const PlotArgs& a) {
+  // Group the runs by (world, algo) from their config.txt, in the order first seen.
+  std::vector<render::CurveGroup> groups;
+  std::map<std::string, size_t> index;
+  for (const std::string& run : a.runs) {
+    std::string csv = run;
+    std::string key;
+    if (fs::is_directory(run)) {
+      csv = (fs::path(run) / "eval.csv").string();
+      if (!fs::exists(csv)) {
+        throw Error(Location{run, 0, 0, ""}, "no eval.csv (is this a run directory?)");
+      }
+      const fs::path config = fs::path(run) / "config.txt";
+      if (fs::exists(config)) {
+        const BrhpoConfig c = ReadRunConfig(run);
+        key = WorldLabel(c.world) + " " + AlgoName(c.algo);
+      }
+    } else if (!fs::exists(run)) {
+      throw Error(Location{run, 0, 0, ""}, "no such run directory or eval.csv file");
+    }
+    if (key.empty()) key = fs::path(run).lexically_normal().string();
+    auto it = index.find(key);
+    if (it == index.end()) {
+      it = index.emplace(key, groups.size()).first;
+      groups.push_back(render::CurveGroup{key, {}});
+    }
+    groups[it->second].runs.push_back(render::ReadEvalCsv(csv));
+  }
+  render::PlotOptions options;
+  options.title = a.title;
+  if (!a.size.empty()) ParseSize(a.size, "--size", &options.width, &options.height);
+  const render::Image image = render::PlotCurves(groups, options);
+  render::WritePng(image, a.out);
+  std::printf("%s (%zu runs in %zu groups)\n", a.out.c_str(), a.runs.size(), groups.size());
+}
+
+// ---- render --------------------------------------------------------------------------------
+
+struct RenderArgs {
+  std::string run;
+  std::string checkpoint;
+  int episodes = 1;
+  std::string camera;
+  std::string out;
+  bool recorded = false;
+  int64_t step = -1;
+  std::string size = "640x480";
+  double fps = 25.0;
+  int stride = 1;
+  int first = 0;  // 0 = whole episodes
+};
+
+// Keeps steps 0..last of a trajectory (subtasks that started by then, their ends clamped).
+void Truncate(int last, Trajectory* t) {
+  if (last <= 0 || static_cast<int>(t->achieved.size()) <= last + 1) return;
+  t->achieved.resize(static_cast<size_t>(last) + 1);
+  if (t->poses.size() > t->achieved.size()) t->poses.resize(t->achieved.size());
+  std::vector<SubtaskRecord> kept;
+  for (SubtaskRecord s : t->subtasks) {
+    if (s.start_step > last) continue;
+    s.end_step = std::min(s.end_step, last);
+    kept.push_back(s);
+  }
+  t->subtasks = std::move(kept);
+}
+
+// Trajectories recorded in <run>/trajectories/ at one training step (the newest by default),
+// ordered by episode.
+std::vector<Trajectory> RecordedTrajectories(const std::string& run, int64_t step, int episodes) {
+  const fs::path dir = fs::path(run) / "trajectories";
+  if (!fs::is_directory(dir)) {
+    throw Error(Location{dir.string(), 0, 0, ""},
+                "no recorded trajectories (train records them at each evaluation)");
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<Trajectory> all;
+  for (const std::string& f : files) all.push_back(ReadTrajectory(f));
+  if (all.empty()) throw Error(Location{dir.string(), 0, 0, ""}, "no *.json trajectories");
+  int64_t chosen = step;
+  if (chosen < 0) {
+    for (const Trajectory& t : all) chosen = std::max(chosen, t.train_step);
+  }
+  std::vector<Trajectory> picked;
+  for (Trajectory& t : all) {
+    if (t.train_step == chosen) picked.push_back(std::move(t));
+  }
+  if (picked.empty()) {
+    throw Error(Location{dir.string(), 0, 0, "--step"},
+                "no trajectory recorded at step " + std::to_string(step));
+  }
+  std::sort(picked.begin(), picked.end(),
+            [](const Trajectory& x, const Trajectory& y) { return x.episode < y.episode; });
+  if (episodes > 0 && static_cast<int>(picked.size()) > episodes) picked.resize(episodes);
+  return picked;
+}
+
+// Runs evaluation episodes of the run's checkpoint, recording every visual's pose per step.
+std::vector<Trajectory> EvaluateCheckpoint(const BrhpoConfig& config, const std::string& path,
+                                           int episodes, TaskEnv* env) {
+  const Checkpoint ckpt = Checkpoint::Load(path);
+  Rng init(0);
+  BrhpoAgent agent(config, EnvSpec::Of(*env), init);
+  agent.Load(ckpt);
+  const int64_t step = CheckpointEnvSteps(ckpt);
+  env->set_eval_episode(0);
+  Rng rng = EvalRng(config.seed);
+  // Poses after every step of every episode (the callback sees each step).
+  std::vector<std::vector<std::vector<float>>> poses(static_cast<size_t>(episodes));
+  Progress progress("evaluate");
+  const int total = episodes * env->max_episode_steps();
+  int done = 0;
+  const EvalResult result = Evaluate(
+      *env, agent, episodes, episodes, rng, step, [&](const GoalEnv&, const EvalStepInfo& info) {
+        const Eigen::VectorXf& p = env->visual_poses();
+        poses[static_cast<size_t>(info.episode)].emplace_back(p.data(), p.data() + p.size());
+        progress(std::min(++done, total), total);
+      });
+  std::vector<Trajectory> trajectories = result.trajectories;
+  for (size_t e = 0; e < trajectories.size(); ++e) {
+    Trajectory& t = trajectories[e];
+    std::vector<std::vector<float>>& p = poses[e];
+    if (p.empty()) continue;
+    // The state before the first step is not seen by the callback: show it at step 1's poses.
+    p.insert(p.begin(), p.front());
+    p.resize(t.achieved.size(), p.back());
+    t.visual_names = env->visual_names();
+    t.poses = std::move(p);
+  }
+  return trajectories;
+}
+
+void RunRender(const RenderArgs& a) {
+  const BrhpoConfig config = ReadRunConfig(a.run);
+  if (a.episodes < 1) throw Error(Location{"", 0, 0, "--episodes"}, "must be >= 1");
+  if (a.stride < 1) throw Error(Location{"", 0, 0, "--stride"}, "must be >= 1");
+  if (a.first < 0) throw Error(Location{"", 0, 0, "--first"}, "must be >= 0");
+  render::RenderOptions options;
+  ParseSize(a.size, "--size", &options.width, &options.height);
+  if (options.width % 2 != 0 || options.height % 2 != 0) {
+    throw Error(Location{"", 0, 0, "--size"}, "video sizes must be even, got '" + a.size + "'");
+  }
+  const std::string out = a.out.empty() ? (fs::path(a.run) / "render.mp4").string() : a.out;
+  const std::string still = (fs::path(out).parent_path() / fs::path(out).stem()).string();
+
+  // Episodes: recorded ones (no physics) or fresh ones from a checkpoint.
+  const WorldSpec spec = LoadWorldByNameOrPath(config.world);
+  std::vector<Trajectory> trajectories;
+  std::unique_ptr<TaskEnv> env;
+  if (a.recorded) {
+    trajectories = RecordedTrajectories(a.run, a.step, a.episodes);
+  } else {
+    const std::string ckpt = a.checkpoint.empty()
+                                 ? (fs::path(a.run) / "checkpoints" / "latest.ckpt").string()
+                                 : a.checkpoint;
+    if (!fs::exists(ckpt)) {
+      throw Error(Location{ckpt, 0, 0, ""},
+                  "no checkpoint (train the run first, or pass --recorded to draw the "
+                  "trajectories it recorded)");
+    }
+    EnvOptions env_options;
+    env_options.record_poses = true;
+    env = MakeEnv(spec, env_options);
+    trajectories = EvaluateCheckpoint(config, ckpt, a.episodes, env.get());
+  }
+
+  for (Trajectory& t : trajectories) Truncate(a.first, &t);
+
+  // The scene: the simulator's visuals when the trajectories carry poses, else the world alone.
+  bool with_poses = true;
+  for (const Trajectory& t : trajectories) with_poses = with_poses && !t.poses.empty();
+  Scene base;
+  if (with_poses) {
+    if (!env) env = MakeEnv(spec);
+    base = env->Snapshot();
+  } else {
+    base = render::WorldPreviewScene(spec);
+  }
+
+  render::ReplayOptions replay;
+  replay.camera = a.camera.empty() ? OverviewCamera(spec) : render::ParseCameraKind(a.camera);
+  replay.frame_stride = a.stride;
+  render::SceneRenderer renderer(options);
+  {
+    render::VideoWriter video(out, options.width, options.height, a.fps);
+    Progress progress("render");
+    const int frames =
+        render::WriteTrajectoryVideo(renderer, base, trajectories, replay, &video, progress);
+    video.Close();
+    std::printf("%s (%d frames, %dx%d, %s)\n", out.c_str(), frames, options.width, options.height,
+                video.codec().c_str());
+  }
+  // Stills of whole episodes, from above (the paper's state-subgoal picture).
+  render::RenderOptions still_options = options;
+  still_options.supersample = 2;
+  render::SceneRenderer still_renderer(still_options);
+  render::ReplayOptions overview = replay;
+  overview.camera = OverviewCamera(spec);
+  for (size_t e = 0; e < trajectories.size(); ++e) {
+    const std::string path = still + (e == 0 ? "" : "-ep" + std::to_string(e)) + ".png";
+    render::WritePng(
+        render::RenderTrajectoryFrame(still_renderer, base, trajectories[e], -1, overview), path);
+    const Trajectory& t = trajectories[e];
+    std::printf("%s (episode %d: success %s, final distance %.2f)\n", path.c_str(), t.episode,
+                t.success ? "yes" : "no", t.final_distance);
+  }
+}
+
+// The `world` group, created by cmd_world.cc when it was registered first.
+CLI::App* WorldGroup(CLI::App& app) {
+  try {
+    return app.get_subcommand("world");
+  } catch (const CLI::OptionNotFound&) {
+    CLI::App* world = app.add_subcommand("world", "Check, list, show and preview world files");
+    world->require_subcommand(1);
+    return world;
+  }
+}
+
+}  // namespace
+
+void RegisterRenderCommands(CLI::App& app) {
+  // render RUN_DIR: a video of evaluation episodes and a still of each.
+  auto rargs = std::make_shared<RenderArgs>();
+  CLI::App* render_cmd = app.add_subcommand(
+      "render",
+      "Video of a run's evaluation episodes (from a checkpoint, or --recorded) plus a still PNG "
+      "of each whole trajectory");
+  render_cmd->add_option("run", rargs->run, "run directory")->required();
+  render_cmd->add_option("--checkpoint", rargs->checkpoint,
+                         "checkpoint file (default: <run>/checkpoints/latest.ckpt)");
+  render_cmd->add_option("--episodes", rargs->episodes, "episodes to run or draw (default 1)");
+  render_cmd->add_option("--camera", rargs->camera,
+                         "top, follow or fixed (default: top for mazes, fixed for arm tasks)");
+  render_cmd->add_option(
+      "-o,--out", rargs->out,
+      "video file, .mp4 or .avi (default <run>/render.mp4); stills go next to it "
+      "as <stem>.png, <stem>-ep1.png, ...");
+  render_cmd->add_flag("--recorded", rargs->recorded,
+                       "draw the trajectories recorded in <run>/trajectories/ (no physics)");
+  render_cmd->add_option("--step", rargs->step,
+                         "with --recorded: the training step of the recording (default: newest)");
+  render_cmd->add_option("--size", rargs->size, "frame size WIDTHxHEIGHT (default 640x480)");
+  render_cmd->add_option("--fps", rargs->fps, "frames per second of the video (default 25)");
+  render_cmd->add_option("--stride", rargs->stride, "draw every n-th step (default 1)");
+  render_cmd->add_option("--first", rargs->first,
+                         "draw only the first N steps of each episode (default: all)");
+  render_cmd->callback([rargs] { RunRender(*rargs); });
+
+  // plot RUN_DIR...: learning curves.
+  auto pargs = std::make_shared<PlotArgs>();
+  CLI::App* plot = app.add_subcommand(
+      "plot",
+      "Evaluation success and mean R against env steps, one line per run; runs of the same "
+      "world and algorithm are averaged (mean +- standard error)");
+  plot->add_option("runs", pargs->runs, "run directories (or eval.csv files)")->required();
+  plot->add_option("-o,--out", pargs->out, "PNG file (default curves.png)");
+  plot->add_option("--title", pargs->title, "title above the panels");
+  plot->add_option("--size", pargs->size, "WIDTHxHEIGHT (default 1100x440)");
+  plot->callback([pargs] { RunPlot(*pargs); });
+
+  // world preview FILE: a top-down picture of a world file alone.
+  auto wargs = std::make_shared<PreviewArgs>();
+  CLI::App* preview =
+      WorldGroup(app)->add_subcommand("preview", "Draw a world from above into a PNG");
+  preview->add_option("file", wargs->world, "world file (*.yaml) or shipped world name")
+      ->required();
+  preview->add_option("-o,--out", wargs->out, "PNG file (default <world>-preview.png)");
+  preview->add_option("--size", wargs->size, "WIDTHxHEIGHT (default 800 wide, the maze's aspect)");
+  preview->add_option("--camera", wargs->camera, "top, follow or fixed (default top for mazes)");
+  preview->callback([wargs] { RunPreview(*wargs); });
+}
 
 }  // namespace brhpo::app

@@ -10,9 +10,22 @@
 
 namespace brhpo::app {
 
-void RegisterWorldCommands(CLI::App& app) {
-  CLI::App* world = app.add_subcommand("world", "Check, list and show world files");
+namespace {
+
+// The `world` group: created here, or found when another module registered it first.
+CLI::App* WorldGroup(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_name() == "world") return sub;
+  }
+  CLI::App* world = app.add_subcommand("world", "Check, list, show and preview world files");
   world->require_subcommand(1);
+  return world;
+}
+
+}  // namespace
+
+void RegisterWorldCommands(CLI::App& app) {
+  CLI::App* world = WorldGroup(app);
 
   // world check FILE...: the errors, or one summary line per file; exit 1 on any error.
   auto files = std::make_shared<std::vector<std::string>>();

@@ -16,8 +16,8 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
 
   brhpo::app::RegisterTrainCommands(app);
-  brhpo::app::RegisterRenderCommands(app);
   brhpo::app::RegisterWorldCommands(app);
+  brhpo::app::RegisterRenderCommands(app);  // adds `world preview` to the group above
   brhpo::app::RegisterRobotCommands(app);
   brhpo::app::RegisterBenchCommand(app);
 

@@ -8,3 +8,10 @@ brhpo_add_test(render_video_test SOURCES video_writer_test.cc LIBS brhpo_render
 target_include_directories(render_video_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 brhpo_add_test(render_plot_test SOURCES plot_test.cc LIBS brhpo_render)
 brhpo_add_test(render_world_preview_test SOURCES world_preview_test.cc LIBS brhpo_render brhpo_worlds)
+
+# The commands, run through the `brhpo` binary (the last test trains a few hundred steps).
+brhpo_add_test(render_cli_test SOURCES render_cli_test.cc LIBS brhpo_common
+  opencv_core opencv_imgcodecs opencv_videoio TIMEOUT 120)
+target_include_directories(render_cli_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_dependencies(render_cli_test brhpo)
+target_compile_definitions(render_cli_test PRIVATE BRHPO_BINARY="$<TARGET_FILE:brhpo>")

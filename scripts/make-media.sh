@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Regenerates the pictures and videos of media/ shown in the README's Gallery section.
+#   bash scripts/make-media.sh [BRHPO_BINARY]      (default: build/app/brhpo)
+# Steps: world previews; an ant in AntMaze (a short run, followed by the camera); BrHPO trained
+# on PointMaze (TRAIN_STEPS env steps, default 60000, as quickstart.sh demo), its trajectory as
+# a still and a video, and its learning curves. Runs go to runs/media/ (not committed).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+brhpo=${1:-build/app/brhpo}
+steps=${TRAIN_STEPS:-60000}
+[[ -x "$brhpo" ]] || { echo "make-media: no brhpo binary at $brhpo (build first)" >&2; exit 1; }
+mkdir -p media runs/media
+
+# World previews (top-down, no physics).
+"$brhpo" world preview PointMaze -o media/pointmaze-preview.png --size 480x480
+"$brhpo" world preview AntBigMaze -o media/antbigmaze-preview.png --size 800x400
+"$brhpo" world preview AntFall -o media/antfall-preview.png --size 400x560
+
+# An ant in AntMaze: a run of a few hundred (random-phase) steps, rendered with the follow camera.
+rm -rf runs/media/antmaze
+"$brhpo" train --world AntMaze --steps 1000 --seed 1 --out runs/media/antmaze
+"$brhpo" render runs/media/antmaze --camera follow --size 480x360 --first 150 --fps 20 \
+  -o media/antmaze-ant.mp4
+
+# BrHPO on PointMaze: the trained agent's trajectory and the learning curves.
+rm -rf runs/media/pointmaze
+"$brhpo" train --world PointMaze --steps "$steps" --seed 1 --out runs/media/pointmaze
+"$brhpo" render runs/media/pointmaze --size 480x480 --stride 2 --fps 25 \
+  -o media/pointmaze-trajectory.mp4
+"$brhpo" plot runs/media/pointmaze -o media/pointmaze-curves.png --size 900x360 \
+  --title "BrHPO on PointMaze (seed 1)"
+du -ch media/* | tail -1

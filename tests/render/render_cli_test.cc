@@ -1,0 +1,195 @@
+// `brhpo world preview`, `brhpo plot` and `brhpo render` run as a user runs them, on shipped
+// worlds and synthetic run directories; outputs reopened and checked.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <string>
+
+#include "common/trajectory.h"
+
+namespace brhpo {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun Brhpo(const std::string& args) {
+  const std::string cmd = std::string(BRHPO_BINARY) + " " + args + " 2>&1";
+  CliRun run;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
+    run.output.append(buffer.data(), n);
+  }
+  const int status = pclose(pipe);
+  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("brhpo_render_cli_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void WriteText(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+// A run directory as the trainer leaves it: config.txt and eval.csv (success rising to `top`).
+fs::path FakeRun(const std::string& name, int seed, double top) {
+  const fs::path run = TempDir(name);
+  WriteText(run / "config.txt",
+            "world = PointMaze\nalgo = brhpo\nseed = " + std::to_string(seed) + "\n");
+  std::string csv =
+      "step,episodes,success,success_final,final_distance,return,reachability,wall_s\n";
+  for (int i = 0; i <= 5; ++i) {
+    csv += std::to_string(10000 * i) + ",10," + std::to_string(top * i / 5.0) + ",0,2,-100,0.4,1\n";
+  }
+  WriteText(run / "eval.csv", csv);
+  return run;
+}
+
+TEST(RenderCli, WorldPreviewWritesAPicture) {
+  const fs::path out = TempDir("preview") / "pointmaze.png";
+  const CliRun run = Brhpo("world preview PointMaze -o " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  const cv::Mat image = cv::imread(out.string());
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 800);
+  EXPECT_GT(image.rows, 100);
+  EXPECT_NE(run.output.find("pointmaze.png"), std::string::npos);
+}
+
+TEST(RenderCli, WorldPreviewOfAMissingFileIsOneClearError) {
+  const CliRun run = Brhpo("world preview /nonexistent/maze.yaml -o /tmp/x.png");
+  EXPECT_EQ(run.code, 1);
+  EXPECT_NE(run.output.find("/nonexistent/maze.yaml"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("error"), std::string::npos) << run.output;
+}
+
+TEST(RenderCli, PlotAveragesSeedsOfOneConfig) {
+  const fs::path a = FakeRun("seed1", 1, 1.0);
+  const fs::path b = FakeRun("seed2", 2, 0.5);
+  const fs::path out = TempDir("plot") / "curves.png";
+  const CliRun run = Brhpo("plot " + a.string() + " " + b.string() + " -o " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("2 runs in 1 groups"), std::string::npos) << run.output;
+  const cv::Mat image = cv::imread(out.string());
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 1100);
+}
+
+TEST(RenderCli, PlotErrorsNameTheRunAndTheLine) {
+  const CliRun missing = Brhpo("plot /nonexistent/run -o /tmp/x.png");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.output.find("/nonexistent/run: error: no such run directory"),
+            std::string::npos)
+      << missing.output;
+  const fs::path bad = FakeRun("bad", 1, 1.0);
+  WriteText(bad / "eval.csv",
+            "step,episodes,success,success_final,final_distance,return,reachability,wall_s\n"
+            "0,10,zero,0,2,-100,0.4,1\n");
+  const CliRun run = Brhpo("plot " + bad.string() + " -o /tmp/x.png");
+  EXPECT_EQ(run.code, 1);
+  EXPECT_NE(run.output.find("eval.csv:2:6: error: success: expected a number, got 'zero'"),
+            std::string::npos)
+      << run.output;
+}
+
+TEST(RenderCli, RenderRecordedTrajectoriesWithoutPhysics) {
+  const fs::path run = FakeRun("recorded", 1, 1.0);
+  fs::create_directories(run / "trajectories");
+  Trajectory t;
+  t.task = "PointMaze";
+  t.algo = "brhpo";
+  t.train_step = 50000;
+  t.goal_dim = 2;
+  t.desired_goal = Eigen::Vector2f(0, 8);
+  for (int i = 0; i <= 40; ++i) {
+    const float u = i / 40.0f;
+    t.achieved.push_back(u < 0.5f ? Eigen::Vector2f(16 * u, 0)
+                                  : Eigen::Vector2f(8, 16 * (u - 0.5f)));
+  }
+  for (int s = 0; s < 40; s += 10) {
+    SubtaskRecord r;
+    r.start_step = s;
+    r.end_step = s + 10;
+    r.subgoal = t.achieved[static_cast<size_t>(s + 10)];
+    r.reachability = 0.3f;
+    t.subtasks.push_back(r);
+  }
+  WriteTrajectory(t, (run / "trajectories" / "step_000050000_ep0.json").string());
+  t.train_step = 40000;  // an older recording, not drawn by default
+  WriteTrajectory(t, (run / "trajectories" / "step_000040000_ep0.json").string());
+
+  const fs::path out = TempDir("recorded_out") / "replay.mp4";
+  const CliRun r =
+      Brhpo("render " + run.string() + " --recorded --size 320x240 --stride 2 -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  cv::VideoCapture video(out.string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(video.isOpened());
+  int frames = 0;
+  cv::Mat frame;
+  while (video.read(frame)) {
+    EXPECT_EQ(frame.cols, 320);
+    EXPECT_EQ(frame.rows, 240);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 21);  // steps 0, 2, ..., 40
+  const cv::Mat still = cv::imread((out.parent_path() / "replay.png").string());
+  ASSERT_FALSE(still.empty());
+  EXPECT_EQ(still.cols, 320);
+}
+
+TEST(RenderCli, RenderErrorsAreClear) {
+  const CliRun missing = Brhpo("render /nonexistent/run");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.output.find("/nonexistent/run: error: no such run directory"),
+            std::string::npos)
+      << missing.output;
+  const fs::path run = FakeRun("untrained", 1, 1.0);
+  const CliRun untrained = Brhpo("render " + run.string());
+  EXPECT_EQ(untrained.code, 1);
+  EXPECT_NE(untrained.output.find("no checkpoint"), std::string::npos) << untrained.output;
+  const CliRun unrecorded = Brhpo("render " + run.string() + " --recorded");
+  EXPECT_EQ(unrecorded.code, 1);
+  EXPECT_NE(unrecorded.output.find("no recorded trajectories"), std::string::npos)
+      << unrecorded.output;
+  const CliRun camera = Brhpo("render " + run.string() + " --recorded --camera sideways");
+  EXPECT_EQ(camera.code, 1);
+}
+
+// Train a few steps, then render from the checkpoint: evaluation with physics, recorded poses.
+TEST(RenderCliSmoke, RenderFromACheckpoint) {
+  const fs::path run = TempDir("trained") / "run";
+  const CliRun train = Brhpo("train --world PointMaze --steps 600 --seed 3 --out " + run.string());
+  ASSERT_EQ(train.code, 0) << train.output;
+  const fs::path out = run / "episode.mp4";
+  const CliRun r =
+      Brhpo("render " + run.string() + " --size 160x120 --stride 25 -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  cv::VideoCapture video(out.string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(video.isOpened());
+  int frames = 0;
+  cv::Mat frame;
+  while (video.read(frame)) ++frames;
+  EXPECT_GE(frames, 2);
+  EXPECT_FALSE(cv::imread((run / "episode.png").string()).empty());
+}
+
+}  // namespace
+}  // namespace brhpo

@@ -4,3 +4,8 @@ brhpo_add_test(agent_brhpo_reachability_test SOURCES reachability_test.cc LIBS b
 brhpo_add_test(agent_brhpo_config_test SOURCES config_test.cc LIBS brhpo_agent)
 brhpo_add_test(agent_brhpo_agent_test SOURCES brhpo_test.cc LIBS brhpo_agent)
 brhpo_add_test(agent_brhpo_trainer_test SOURCES trainer_test.cc LIBS brhpo_agent)
+
+# Smoke: the `brhpo train` / `brhpo eval` commands on the real PointMaze world.
+brhpo_add_test(agent_brhpo_train_cli_test SOURCES train_cli_test.cc LABEL smoke TIMEOUT 120)
+add_dependencies(agent_brhpo_train_cli_test brhpo)
+target_compile_definitions(agent_brhpo_train_cli_test PRIVATE BRHPO_BINARY="$<TARGET_FILE:brhpo>")

@@ -1,0 +1,151 @@
+// Smoke: `brhpo train` / `brhpo eval` on PointMaze (real Bullet world) as a user runs them: a
+// complete run directory, evaluation of its checkpoint, resume, SIGTERM with a checkpoint, and
+// refusal of bad config keys.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string output;
+};
+
+CliRun Brhpo(const std::string& args) {
+  const std::string cmd = std::string(BRHPO_BINARY) + " " + args + " 2>&1";
+  CliRun run;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::array<char, 4096> buffer;
+  size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    run.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+std::vector<std::string> Lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+// Small networks and batches: the point is the plumbing, not learning.
+const char* kFast =
+    "--world PointMaze --seed 3 --set start_steps=300 --set eval_every=500 --set eval_episodes=2 "
+    "--set hidden_width=32 --set batch_size=32 --set low_replay=20000 --set threads=1 "
+    "--set checkpoint_every=500";
+
+TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
+  const std::string out = ::testing::TempDir() + "/brhpo_cli_run";
+  fs::remove_all(out);
+  const CliRun train = Brhpo(std::string("train ") + kFast + " --steps 1000 --out " + out);
+  ASSERT_EQ(train.code, 0) << train.output;
+  for (const char* f : {"config.txt", "train.csv", "eval.csv", "checkpoints/latest.ckpt",
+                        "checkpoints/step_000000500.ckpt", "checkpoints/step_000001000.ckpt",
+                        "trajectories/step_000001000_ep0.json"}) {
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f << "\n" << train.output;
+  }
+  const auto eval_rows = Lines(out + "/eval.csv");
+  ASSERT_EQ(eval_rows.size(), 3u) << train.output;
+  EXPECT_EQ(eval_rows[0].rfind("step,episodes,success,success_final,final_distance,return,"
+                               "reachability",
+                               0),
+            0u);
+  EXPECT_EQ(Lines(out + "/train.csv").size(), 3u);  // header + two 500-step episodes
+
+  // `brhpo eval` of the last checkpoint reproduces the training run's last evaluation.
+  const CliRun eval = Brhpo("eval " + out + " --json");
+  ASSERT_EQ(eval.code, 0) << eval.output;
+  EXPECT_NE(eval.output.find("\"step\":1000"), std::string::npos) << eval.output;
+  std::istringstream last(eval_rows[2]);
+  std::string step, episodes, success;
+  std::getline(last, step, ',');
+  std::getline(last, episodes, ',');
+  std::getline(last, success, ',');
+  EXPECT_NE(eval.output.find("\"success\":" + success), std::string::npos)
+      << eval.output << " vs " << eval_rows[2];
+  const CliRun eval_old = Brhpo("eval " + out + " --checkpoint " + out +
+                                "/checkpoints/step_000000500.ckpt --episodes 1");
+  EXPECT_EQ(eval_old.code, 0) << eval_old.output;
+  EXPECT_NE(eval_old.output.find("step 500"), std::string::npos) << eval_old.output;
+
+  // The resolved config reads back through --config.
+  const std::string again = out + "_again";
+  fs::remove_all(again);
+  const CliRun from_config =
+      Brhpo("train --config " + out + "/config.txt --steps 500 --out " + again);
+  EXPECT_EQ(from_config.code, 0) << from_config.output;
+
+  // Resume with a larger budget continues from step 1000.
+  const CliRun resume = Brhpo("train --resume " + out + " --steps 1500");
+  ASSERT_EQ(resume.code, 0) << resume.output;
+  EXPECT_NE(resume.output.find("at step 1000 of 1500"), std::string::npos) << resume.output;
+  EXPECT_EQ(Lines(out + "/train.csv").size(), 4u);
+  EXPECT_EQ(Lines(out + "/eval.csv").size(), 4u);
+}
+
+TEST(TrainCli, SigtermWritesACheckpointAndExitsCleanly) {
+  const std::string out = ::testing::TempDir() + "/brhpo_cli_sigterm";
+  fs::remove_all(out);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string args = std::string(kFast) + " --steps 1000000 --out " + out;
+    const std::string cmd =
+        "exec " + std::string(BRHPO_BINARY) + " train " + args + " > " + out + ".log 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until the first episode is in train.csv, then stop it.
+  for (int i = 0; i < 600 && Lines(out + "/train.csv").size() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::ifstream log_file(out + ".log");
+  const std::string log((std::istreambuf_iterator<char>(log_file)), {});
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << log;
+  EXPECT_NE(log.find("interrupted at step"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(out + "/checkpoints/latest.ckpt")) << log;
+  const CliRun eval = Brhpo("eval " + out + " --episodes 1");
+  EXPECT_EQ(eval.code, 0) << eval.output;
+}
+
+TEST(TrainCli, RefusesBadKeysAndValues) {
+  const CliRun typo = Brhpo("train --world PointMaze --set lamda1=2 --out /nonexistent/x");
+  EXPECT_EQ(typo.code, 1);
+  EXPECT_NE(typo.output.find("lamda1: unknown config key (did you mean 'lambda1'?)"),
+            std::string::npos)
+      << typo.output;
+  const CliRun value = Brhpo("train --world PointMaze --set k=ten --out /nonexistent/x");
+  EXPECT_EQ(value.code, 1);
+  EXPECT_NE(value.output.find("k: 'ten' is not an integer"), std::string::npos) << value.output;
+  const CliRun algo = Brhpo("train --world PointMaze --algo hiro --out /nonexistent/x");
+  EXPECT_EQ(algo.code, 1);
+  EXPECT_NE(algo.output.find("unknown algorithm 'hiro'"), std::string::npos) << algo.output;
+  const CliRun resume = Brhpo("train --resume /nonexistent/run");
+  EXPECT_EQ(resume.code, 1);
+  EXPECT_NE(resume.output.find("not a run directory"), std::string::npos) << resume.output;
+}
+
+}  // namespace

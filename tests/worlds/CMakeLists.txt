@@ -7,3 +7,9 @@ brhpo_add_test(worlds_loader_test
 add_test(NAME worlds.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:brhpo>
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(worlds.cli PROPERTIES LABELS smoke TIMEOUT 60)
+
+# Acceptance: a maze written by hand from worlds/README.md trains with `brhpo train --world`.
+add_test(NAME worlds.train_hand_written_maze
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_hand_maze_test.sh $<TARGET_FILE:brhpo>
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(worlds.train_hand_written_maze PROPERTIES LABELS smoke TIMEOUT 60)

@@ -6,10 +6,13 @@
 #include <cmath>
 #include <cstring>
 #include <set>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "common/error.h"
 #include "sim/tasks/arm_env.h"
+#include "sim/tasks/maze_env.h"
 #include "tests/sim/tasks/task_test_util.h"
 #include "worlds/loader/world_geometry.h"
 #include "worlds/loader/world_loader.h"
@@ -120,6 +123,87 @@ INSTANTIATE_TEST_SUITE_P(Tasks, AllTasksTest,
                          [](const ::testing::TestParamInfo<TaskCase>& info) {
                            return std::string(info.param.name);
                          });
+
+// ---- Observation contents, maze task by maze task --------------------------------------------
+
+struct MazeObsCase {
+  const char* name;
+  int moving_joints;                      // n of the layout
+  double start_z;                         // torso z at reset (floating base), or NaN for the point
+  std::vector<std::string> first_joints;  // the model's first moving joints, observation order
+};
+
+void PrintTo(const MazeObsCase& c, std::ostream* os) { *os << c.name; }
+
+class MazeObservationTest : public ::testing::TestWithParam<MazeObsCase> {};
+
+// Every entry of the observation and psi(s) against the physics state it documents
+// (sim/tasks/README.md: the floating-base layout, the point layout).
+TEST_P(MazeObservationTest, ContentsAreTheDocumentedPhysicsState) {
+  const MazeObsCase& c = GetParam();
+  auto made = MakeEnv(c.name);
+  auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
+  ASSERT_NE(env, nullptr);
+  const PhysicsWorld& p = env->physics();
+  const int robot = env->robot();
+  const RobotModel& model = p.Model(robot);
+  const std::vector<int>& joints = p.JointIndices(robot);
+  const int n = c.moving_joints;
+  ASSERT_EQ(static_cast<int>(joints.size()), n);
+  for (size_t i = 0; i < c.first_joints.size(); ++i) {
+    EXPECT_EQ(model.joints[static_cast<size_t>(joints[i])].name, c.first_joints[i]) << i;
+  }
+  Rng rng(6), action_rng(7);
+  ResetResult r;
+  env->Reset(rng, GoalMode::kTrain, &r);
+  const int gd = env->goal_dim();
+  if (env->floating_base()) {
+    ASSERT_EQ(env->observation_dim(), 13 + 2 * n);
+    EXPECT_NEAR(r.observation[2], c.start_z, 0.1) << "torso z at reset";
+  } else {
+    ASSERT_EQ(env->observation_dim(), 2 * n);
+  }
+  StepResult s;
+  for (int t = 0; t < 5; ++t) env->Step(RandomAction(*env, action_rng), &s);
+  const Eigen::VectorXf& o = s.observation;
+  Eigen::VectorXd q(n), qd(n);
+  p.GetJointPositions(robot, q);
+  p.GetJointVelocities(robot, qd);
+  if (env->floating_base()) {
+    EXPECT_TRUE(o.segment<3>(0).isApprox(p.BasePosition(robot).cast<float>(), 1e-6f));
+    EXPECT_TRUE(o.segment<4>(3).isApprox(p.BaseQuaternionWxyz(robot).cast<float>(), 1e-6f));
+    EXPECT_NEAR(o.segment<4>(3).norm(), 1.0f, 1e-5f);
+    EXPECT_TRUE(o.segment(7, n).isApprox(q.cast<float>(), 1e-6f));
+    EXPECT_TRUE(o.segment<3>(7 + n).isApprox(p.BaseLinearVelocity(robot).cast<float>(), 1e-6f));
+    EXPECT_TRUE(
+        o.segment<3>(10 + n).isApprox(p.BaseAngularVelocityBody(robot).cast<float>(), 1e-6f));
+    EXPECT_TRUE(o.segment(13 + n, n).isApprox(qd.cast<float>(), 1e-6f));
+    // psi(s): the torso's (x, y) or (x, y, z).
+    EXPECT_EQ(s.achieved_goal, o.head(gd));
+  } else {
+    // The point: ball (x, y) = its last link's world position, then the joint velocities.
+    const int ball = model.joints[static_cast<size_t>(joints.back())].child_link;
+    const Eigen::Vector3d at = p.LinkTransform(robot, ball).translation();
+    EXPECT_NEAR(o[0], at.x(), 1e-5);
+    EXPECT_NEAR(o[1], at.y(), 1e-5);
+    EXPECT_TRUE(o.segment(n, n).isApprox(qd.cast<float>(), 1e-6f));
+    EXPECT_EQ(s.achieved_goal, o.head(gd));
+  }
+  EXPECT_GT(o.tail(n).norm(), 0.0f) << "joint velocities after random actions";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Tasks, MazeObservationTest,
+    ::testing::Values(
+        MazeObsCase{"PointMaze", 2, std::nan(""), {}},
+        MazeObsCase{"AntMazeSmall", 8, 0.75, {"hip_1", "ankle_1", "hip_2", "ankle_2"}},
+        MazeObsCase{"AntBigMaze", 8, 0.75, {"hip_1", "ankle_1", "hip_2", "ankle_2"}},
+        MazeObsCase{"AntPush", 8, 0.75, {"hip_1", "ankle_1", "hip_2", "ankle_2"}},
+        // Elevated by 4 m: the torso stands on the platform, and psi(s) is 3-D.
+        MazeObsCase{"AntFall", 8, 4.75, {"hip_1", "ankle_1", "hip_2", "ankle_2"}},
+        MazeObsCase{
+            "HumanoidMaze", 17, 1.4, {"abdomen_z", "abdomen_y", "abdomen_x", "right_hip_x"}}),
+    [](const ::testing::TestParamInfo<MazeObsCase>& info) { return std::string(info.param.name); });
 
 // ---- Goals, task by task --------------------------------------------------------------------
 

@@ -188,6 +188,28 @@ TEST(TaskEnvTest, RewardAndSuccessFormulas) {
   EXPECT_THROW(env->TaskReward(Eigen::Vector3f(0, 0, 0), Eigen::Vector2f(3, 4)), Error);
 }
 
+TEST(TaskEnvTest, SparseRewardInAMazeWorld) {
+  // `reward: sparse` and `success_radius` of the world file: 0 within the radius, else -1.
+  std::string text = tasks_test::ReadShippedWorld("PointMaze");
+  text = tasks_test::ReplaceKey(text, "reward", "sparse");
+  text = tasks_test::ReplaceKey(text, "success_radius", "1.5");
+  auto env = MakeEnv(LoadWorldFromString(text, "sparse.yaml"));
+  EXPECT_FLOAT_EQ(env->success_radius(), 1.5f);
+  EXPECT_FLOAT_EQ(env->TaskReward(Eigen::Vector2f(0, 0), Eigen::Vector2f(0.0f, 1.5f)), 0.0f);
+  EXPECT_FLOAT_EQ(env->TaskReward(Eigen::Vector2f(0, 0), Eigen::Vector2f(0.0f, 1.501f)), -1.0f);
+  Rng rng(9), action_rng(10);
+  ResetResult r;
+  env->Reset(rng, GoalMode::kTrain, &r);
+  StepResult s;
+  for (int t = 0; t < 50; ++t) {
+    env->Step(RandomAction(*env, action_rng), &s);
+    const float d = (s.achieved_goal - r.desired_goal).norm();
+    EXPECT_FLOAT_EQ(s.distance, d);
+    EXPECT_EQ(s.success, d <= 1.5f);
+    EXPECT_EQ(s.reward, s.success ? 0.0f : -1.0f);
+  }
+}
+
 TEST(TaskEnvTest, SuccessAtTheStepTheRobotIsWithinTheRadius) {
   // Teleport-free check: put the goal where the robot is (a one-point training list).
   std::string text = tasks_test::ReadShippedWorld("PointMaze");

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,8 +55,11 @@ class Progress {
   }
 
  public:
-  explicit Progress(std::string label)
-      : label_(std::move(label)), tty_(isatty(STDERR_FILENO) != 0), start_(Now()) {}
+  Progress(std::string label, std::string unit)
+      : label_(std::move(label)),
+        unit_(std::move(unit)),
+        tty_(isatty(STDERR_FILENO) != 0),
+        start_(Now()) {}
   void operator()(int done, int total) {
     const double now = Now();
     const int decile = total > 0 ? 10 * done / total : 10;
@@ -65,15 +67,23 @@ class Progress {
     if (tty_ ? (now - shown_ < 0.25 && !last) : (decile == decile_ && !last)) return;
     shown_ = now;
     decile_ = decile;
-    const double fps = done / std::max(now - start_, 1e-9);
-    std::fprintf(stderr, "%s%s: frame %d/%d (%.0f frames/s)%s", tty_ ? "\r" : "", label_.c_str(),
-                 done, total, fps, tty_ && !last ? "" : "\n");
+    const double rate = done / std::max(now - start_, 1e-9);
+    open_ = tty_ && !last;
+    std::fprintf(stderr, "%s%s: %s %d/%d (%.0f %ss/s)%s", tty_ ? "\r" : "", label_.c_str(),
+                 unit_.c_str(), done, total, rate, unit_.c_str(), open_ ? "" : "\n");
     std::fflush(stderr);
+  }
+  // Ends a rewritten terminal line that stopped short of `total` (an episode ended early).
+  void Finish() {
+    if (open_) std::fputc('\n', stderr);
+    open_ = false;
   }
 
  private:
   std::string label_;
+  std::string unit_;
   bool tty_;
+  bool open_ = false;
   double start_;
   double shown_ = -1e9;
   int decile_ = -1;
@@ -154,40 +164,88 @@ struct PlotArgs {
   std::string size;
 };
 
+// Config keys that do not change what a run learns, or only how long it runs: runs that differ
+// only in these are seeds of one config.
+bool SeedOnlyKey(const std::string& key) {
+  return key == "seed" || key == "threads" || key == "steps" || key == "checkpoint_every" ||
+         key == "record_episodes";
+}
+
 void RunPlot(const PlotArgs& a) {
-  // Group the runs by (world, algo) from their config.txt, in the order first seen.
-  std::vector<render::CurveGroup> groups;
-  std::map<std::string, size_t> index;
+  // Group the runs by their whole config.txt except the seed (and keys like it), in the order
+  // first seen. A file, or a folder without config.txt, is a group of its own.
+  struct Group {
+    std::string key;
+    bool has_config = false;
+    BrhpoConfig config;
+    render::CurveGroup curves;
+  };
+  std::vector<Group> groups;
   for (const std::string& run : a.runs) {
     std::string csv = run;
-    std::string key;
+    Group g;
     if (fs::is_directory(run)) {
       csv = (fs::path(run) / "eval.csv").string();
       if (!fs::exists(csv)) {
         throw Error(Location{run, 0, 0, ""}, "no eval.csv (is this a run directory?)");
       }
-      const fs::path config = fs::path(run) / "config.txt";
-      if (fs::exists(config)) {
-        const BrhpoConfig c = ReadRunConfig(run);
-        key = WorldLabel(c.world) + " " + AlgoName(c.algo);
+      if (fs::exists(fs::path(run) / "config.txt")) {
+        g.has_config = true;
+        g.config = ReadRunConfig(run);
+        for (const std::string& k : ConfigKeys()) {
+          if (!SeedOnlyKey(k)) g.key += k + "=" + GetConfigValue(g.config, k) + "\n";
+        }
+        g.curves.label = WorldLabel(g.config.world) + " " + AlgoName(g.config.algo);
       }
     } else if (!fs::exists(run)) {
       throw Error(Location{run, 0, 0, ""}, "no such run directory or eval.csv file");
     }
-    if (key.empty()) key = fs::path(run).lexically_normal().string();
-    auto it = index.find(key);
-    if (it == index.end()) {
-      it = index.emplace(key, groups.size()).first;
-      groups.push_back(render::CurveGroup{key, {}});
+    if (!g.has_config) {
+      g.key = "file:" + fs::path(run).lexically_normal().string();
+      g.curves.label = fs::path(run).lexically_normal().string();
     }
-    groups[it->second].runs.push_back(render::ReadEvalCsv(csv));
+    auto it =
+        std::find_if(groups.begin(), groups.end(), [&](const Group& x) { return x.key == g.key; });
+    if (it == groups.end()) {
+      groups.push_back(std::move(g));
+      it = groups.end() - 1;
+    }
+    it->curves.runs.push_back(render::ReadEvalCsv(csv));
+  }
+  // Groups of one world and algorithm that differ in other keys: name those keys in the label.
+  std::vector<std::string> labels;
+  for (const Group& g : groups) labels.push_back(g.curves.label);
+  for (size_t i = 0; i < groups.size(); ++i) {
+    if (!groups[i].has_config) continue;
+    std::string extra;
+    for (const std::string& k : ConfigKeys()) {
+      if (SeedOnlyKey(k) || k == "world" || k == "algo") continue;
+      const std::string value = GetConfigValue(groups[i].config, k);
+      bool differs = false;
+      for (size_t j = 0; j < groups.size(); ++j) {
+        differs = differs || (j != i && groups[j].has_config && labels[j] == labels[i] &&
+                              GetConfigValue(groups[j].config, k) != value);
+      }
+      if (differs) extra += " " + k + "=" + value;
+    }
+    groups[i].curves.label += extra;
+  }
+  std::vector<render::CurveGroup> curves;
+  for (Group& g : groups) {
+    if (g.curves.runs.size() > 1) {
+      g.curves.label += " (" + std::to_string(g.curves.runs.size()) + " seeds)";
+    }
+    curves.push_back(std::move(g.curves));
   }
   render::PlotOptions options;
   options.title = a.title;
   if (!a.size.empty()) ParseSize(a.size, "--size", &options.width, &options.height);
-  const render::Image image = render::PlotCurves(groups, options);
+  const render::Image image = render::PlotCurves(curves, options);
   render::WritePng(image, a.out);
-  std::printf("%s (%zu runs in %zu groups)\n", a.out.c_str(), a.runs.size(), groups.size());
+  std::printf("%s (%zu runs in %zu groups)\n", a.out.c_str(), a.runs.size(), curves.size());
+  for (const render::CurveGroup& g : curves) {
+    std::printf("  %s: %zu run%s\n", g.label.c_str(), g.runs.size(), g.runs.size() == 1 ? "" : "s");
+  }
 }
 
 // ---- render --------------------------------------------------------------------------------
@@ -254,7 +312,57 @@ std::vector<Trajectory> RecordedTrajectories(const std::string& run, int64_t ste
   return picked;
 }
 
-// Runs evaluation episodes of the run's checkpoint, recording every visual's pose per step.
+// A GoalEnv that forwards to a TaskEnv built with record_poses and keeps every visual's pose
+// after each Reset and Step, one list per episode: the frames of a video of the evaluation.
+class PoseRecorder final : public GoalEnv {
+ public:
+  PoseRecorder(TaskEnv* env, Progress* progress, int total_steps)
+      : env_(env), progress_(progress), total_(total_steps) {}
+
+  std::string name() const override { return env_->name(); }
+  int observation_dim() const override { return env_->observation_dim(); }
+  int action_dim() const override { return env_->action_dim(); }
+  int goal_dim() const override { return env_->goal_dim(); }
+  const BoxSpace& action_space() const override { return env_->action_space(); }
+  const BoxSpace& subgoal_space() const override { return env_->subgoal_space(); }
+  int max_episode_steps() const override { return env_->max_episode_steps(); }
+  float success_radius() const override { return env_->success_radius(); }
+  double control_period() const override { return env_->control_period(); }
+  float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& achieved,
+                   const Eigen::Ref<const Eigen::VectorXf>& desired) const override {
+    return env_->TaskReward(achieved, desired);
+  }
+  Scene Snapshot() const override { return env_->Snapshot(); }
+
+  void Reset(Rng& rng, GoalMode mode, ResetResult* out) override {
+    env_->Reset(rng, mode, out);
+    poses_.emplace_back();
+    Keep();
+  }
+  void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) override {
+    env_->Step(action, out);
+    Keep();
+    (*progress_)(std::min(++steps_, total_), total_);
+  }
+
+  // Poses of episode e: one per recorded point (the state after Reset, then after each Step).
+  std::vector<std::vector<float>>& episode(size_t e) { return poses_.at(e); }
+
+ private:
+  void Keep() {
+    const Eigen::VectorXf& p = env_->visual_poses();
+    poses_.back().emplace_back(p.data(), p.data() + p.size());
+  }
+
+  TaskEnv* env_;
+  Progress* progress_;
+  int total_;
+  int steps_ = 0;
+  std::vector<std::vector<std::vector<float>>> poses_;
+};
+
+// Runs evaluation episodes of the run's checkpoint (the trainer's evaluation protocol, seed and
+// goals), recording every visual's pose per step.
 std::vector<Trajectory> EvaluateCheckpoint(const BrhpoConfig& config, const std::string& path,
                                            int episodes, TaskEnv* env) {
   const Checkpoint ckpt = Checkpoint::Load(path);
@@ -264,25 +372,19 @@ std::vector<Trajectory> EvaluateCheckpoint(const BrhpoConfig& config, const std:
   const int64_t step = CheckpointEnvSteps(ckpt);
   env->set_eval_episode(0);
   Rng rng = EvalRng(config.seed);
-  // Poses after every step of every episode (the callback sees each step).
-  std::vector<std::vector<std::vector<float>>> poses(static_cast<size_t>(episodes));
-  Progress progress("evaluate");
-  const int total = episodes * env->max_episode_steps();
-  int done = 0;
-  const EvalResult result = Evaluate(
-      *env, agent, episodes, episodes, rng, step, [&](const GoalEnv&, const EvalStepInfo& info) {
-        const Eigen::VectorXf& p = env->visual_poses();
-        poses[static_cast<size_t>(info.episode)].emplace_back(p.data(), p.data() + p.size());
-        progress(std::min(++done, total), total);
-      });
+  Progress progress("evaluate", "step");
+  PoseRecorder recorder(env, &progress, episodes * env->max_episode_steps());
+  const EvalResult result = Evaluate(recorder, agent, episodes, episodes, rng, step);
+  progress.Finish();
   std::vector<Trajectory> trajectories = result.trajectories;
   for (size_t e = 0; e < trajectories.size(); ++e) {
     Trajectory& t = trajectories[e];
-    std::vector<std::vector<float>>& p = poses[e];
-    if (p.empty()) continue;
-    // The state before the first step is not seen by the callback: show it at step 1's poses.
-    p.insert(p.begin(), p.front());
-    p.resize(t.achieved.size(), p.back());
+    std::vector<std::vector<float>>& p = recorder.episode(e);
+    if (p.size() != t.achieved.size()) {
+      throw Error(Location{path, 0, 0, ""}, "evaluation recorded " + std::to_string(p.size()) +
+                                                " poses for " + std::to_string(t.achieved.size()) +
+                                                " trajectory points");
+    }
     t.visual_names = env->visual_names();
     t.poses = std::move(p);
   }
@@ -342,7 +444,7 @@ void RunRender(const RenderArgs& a) {
   render::SceneRenderer renderer(options);
   {
     render::VideoWriter video(out, options.width, options.height, a.fps);
-    Progress progress("render");
+    Progress progress("render", "frame");
     const int frames =
         render::WriteTrajectoryVideo(renderer, base, trajectories, replay, &video, progress);
     video.Close();
@@ -410,8 +512,8 @@ void RegisterRenderCommands(CLI::App& app) {
   auto pargs = std::make_shared<PlotArgs>();
   CLI::App* plot = app.add_subcommand(
       "plot",
-      "Evaluation success and mean R against env steps, one line per run; runs of the same "
-      "world and algorithm are averaged (mean +- standard error)");
+      "Evaluation success and mean R against env steps, one line per run; runs whose "
+      "config.txt differ only in the seed are averaged (mean +- standard error)");
   plot->add_option("runs", pargs->runs, "run directories (or eval.csv files)")->required();
   plot->add_option("-o,--out", pargs->out, "PNG file (default curves.png)");
   plot->add_option("--title", pargs->title, "title above the panels");

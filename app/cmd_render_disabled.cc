@@ -1,16 +1,24 @@
-// Built when BRHPO_WITH_RENDER is OFF: the render commands say why they are missing.
+// Built when BRHPO_WITH_RENDER is OFF: the render commands exist and say why they cannot run.
 #include "app/commands.h"
 #include "common/error.h"
 
 namespace brhpo::app {
+namespace {
+
+void Unavailable(CLI::App* cmd) {
+  cmd->allow_extras();
+  cmd->callback(
+      [] { throw brhpo::Error("this brhpo was built without rendering (BRHPO_WITH_RENDER=OFF)"); });
+}
+
+}  // namespace
 
 void RegisterRenderCommands(CLI::App& app) {
-  for (const char* name : {"render", "plot"}) {
-    auto* cmd = app.add_subcommand(name, "(unavailable: built with BRHPO_WITH_RENDER=OFF)");
-    cmd->allow_extras();
-    cmd->callback([] {
-      throw brhpo::Error("this brhpo was built without rendering (BRHPO_WITH_RENDER=OFF)");
-    });
+  const char* why = "(unavailable: built with BRHPO_WITH_RENDER=OFF)";
+  for (const char* name : {"render", "plot"}) Unavailable(app.add_subcommand(name, why));
+  // `world preview` joins the `world` group (registered before this by main.cc).
+  for (CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_name() == "world") Unavailable(sub->add_subcommand("preview", why));
   }
 }
 

@@ -50,10 +50,10 @@ fs::path TempDir(const std::string& name) {
 void WriteText(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
 // A run directory as the trainer leaves it: config.txt and eval.csv (success rising to `top`).
-fs::path FakeRun(const std::string& name, int seed, double top) {
+fs::path FakeRun(const std::string& name, int seed, double top, const std::string& extra = "") {
   const fs::path run = TempDir(name);
   WriteText(run / "config.txt",
-            "world = PointMaze\nalgo = brhpo\nseed = " + std::to_string(seed) + "\n");
+            "world = PointMaze\nalgo = brhpo\nseed = " + std::to_string(seed) + "\n" + extra);
   std::string csv =
       "step,episodes,success,success_final,final_distance,return,reachability,wall_s\n";
   for (int i = 0; i <= 5; ++i) {
@@ -91,6 +91,21 @@ TEST(RenderCli, PlotAveragesSeedsOfOneConfig) {
   const cv::Mat image = cv::imread(out.string());
   ASSERT_FALSE(image.empty());
   EXPECT_EQ(image.cols, 1100);
+  EXPECT_NE(run.output.find("PointMaze brhpo (2 seeds): 2 runs"), std::string::npos) << run.output;
+}
+
+TEST(RenderCli, PlotKeepsRunsOfDifferentConfigsApart) {
+  const fs::path a = FakeRun("k20_seed1", 1, 1.0, "k = 20\n");
+  const fs::path b = FakeRun("k20_seed2", 2, 0.8, "k = 20\nsteps = 20000\n");
+  const fs::path c = FakeRun("k10_seed1", 1, 0.5, "k = 10\n");
+  const fs::path out = TempDir("plot_apart") / "curves.png";
+  const CliRun run =
+      Brhpo("plot " + a.string() + " " + b.string() + " " + c.string() + " -o " + out.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("3 runs in 2 groups"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("PointMaze brhpo k=20 (2 seeds): 2 runs"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("PointMaze brhpo k=10: 1 run"), std::string::npos) << run.output;
 }
 
 TEST(RenderCli, PlotErrorsNameTheRunAndTheLine) {
@@ -150,6 +165,7 @@ TEST(RenderCli, RenderRecordedTrajectoriesWithoutPhysics) {
     ++frames;
   }
   EXPECT_EQ(frames, 21);  // steps 0, 2, ..., 40
+  EXPECT_NE(r.output.find("render: frame 21/21"), std::string::npos) << r.output;  // progress
   const cv::Mat still = cv::imread((out.parent_path() / "replay.png").string());
   ASSERT_FALSE(still.empty());
   EXPECT_EQ(still.cols, 320);
@@ -188,6 +204,12 @@ TEST(RenderCliSmoke, RenderFromACheckpoint) {
   cv::Mat frame;
   while (video.read(frame)) ++frames;
   EXPECT_GE(frames, 2);
+  // As many frames as the command reports, and progress of the evaluation and the render.
+  EXPECT_NE(r.output.find("episode.mp4 (" + std::to_string(frames) + " frames, 160x120"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("evaluate: step "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("render: frame "), std::string::npos) << r.output;
   EXPECT_FALSE(cv::imread((run / "episode.png").string()).empty());
 }
 

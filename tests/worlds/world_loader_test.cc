@@ -336,6 +336,93 @@ TEST(WorldLoaderErrors, FileLevelProblems) {
   }
 }
 
+// The arm worlds' keys and a few forms of the shared ones.
+const std::string kArm = "kind: arm\nrobot: r.urdf\n";
+const std::string kArmGoals =
+    "train_goals: {sample: normal, mean: [0, 0, 0], sigma: 0.1}\neval_goals: [[0, 0, 0]]\n";
+
+TEST(WorldLoaderErrors, BlockKeys) {
+  EXPECT_EQ(ErrorOf(kGrid + "blocks: 3\n"),
+            "w.yaml:5:9: error: blocks: expected a mapping of block letters");
+  EXPECT_EQ(ErrorOf(kGrid + "blocks: {G: {mass: 1}}\n"),
+            "w.yaml:5:10: error: blocks.G: missing key 'axes' (the axes it slides on, e.g. xy)");
+  EXPECT_EQ(ErrorOf(kGrid + "blocks: {G: {axes: xx}}\n"),
+            "w.yaml:5:20: error: blocks.G.axes: axis 'x' given twice in 'xx'");
+  EXPECT_EQ(ErrorOf(kGrid + "blocks: {G: {axes: x, shrink: 1.5}}\n"),
+            "w.yaml:5:31: error: blocks.G.shrink: must be in (0, 1], got 1.5");
+  EXPECT_EQ(ErrorOf(kGrid + "blocks: {G: {axes: x, travel: {x: 3}}}\n"),
+            "w.yaml:5:35: error: blocks.G.travel.x: expected [low, high] in m or 'unlimited', "
+            "got '3'");
+  const std::string elevated =
+      "cell_size: 8\nelevation: 4\nlayout: |\n  ####\n  #S.#\n  #.B#\n  #~~#\n  #G.#\n  ####\n";
+  EXPECT_EQ(ErrorOf(elevated + "blocks: {B: {axes: yz, travel: {z: unlimited}}}\n"),
+            "w.yaml:10:36: error: blocks.B.travel.z: z travel must be limited: [low, high] with "
+            "low < 0");
+}
+
+TEST(WorldLoaderErrors, GoalListForms) {
+  EXPECT_EQ(ErrorOf(kGrid + "eval_goals: []\n"),
+            "w.yaml:5:13: error: eval_goals: expected a non-empty list of points, got a list");
+  EXPECT_EQ(ErrorOf(kGrid + "eval_goals: {points: 3}\n"),
+            "w.yaml:5:22: error: eval_goals.points: expected a non-empty list of points, got '3'");
+  EXPECT_EQ(ErrorOf("eval_goals: {points: [G], seed: 3}\n" + kGrid),
+            "w.yaml:1:27: error: eval_goals.seed: only with 'draw'");
+  EXPECT_EQ(ErrorOf("eval_goals: {draw: 0, seed: 1}\n" + kGrid),
+            "w.yaml:1:20: error: eval_goals.draw: must be in [1, 100000], got 0");
+  EXPECT_EQ(ErrorOf("eval_goals: {draw: 3}\n" + kGrid),
+            "w.yaml:1:13: error: eval_goals: 'draw' needs 'seed'");
+  EXPECT_EQ(ErrorOf("eval_goals: {draw: 3, seed: -1}\n" + kGrid),
+            "w.yaml:1:29: error: eval_goals.seed: must be >= 0");
+  EXPECT_EQ(ErrorOf("train_goals: {low: [0, 0]}\n" + kGrid),
+            "w.yaml:1:14: error: train_goals: missing key 'sample' (free, box, list or normal)");
+  EXPECT_EQ(ErrorOf("train_goals: {sample: free, z: 1}\n" + kGrid),
+            "w.yaml:1:29: error: train_goals.z: only for 3-D goals (goal_dim is 2)");
+  EXPECT_EQ(ErrorOf("goal_dim: 3\neval_goals: [[16, 0, 0]]\n" + kGrid),
+            "w.yaml:1:1: error: train_goals: missing key 'train_goals' (3-D goals need 'sample: "
+            "free' with 'z', a box or a list)");
+  EXPECT_EQ(ErrorOf("goal_dim: 3\ntrain_goals: free\neval_goals: [[16, 0, 0]]\n" + kGrid),
+            "w.yaml:2:14: error: train_goals: 3-D goals need 'z' with 'sample: free'");
+}
+
+TEST(WorldLoaderErrors, RobotAndSubgoalBox) {
+  EXPECT_EQ(ErrorOf("robot: {position: [0, 0, 0]}\n" + kGrid),
+            "w.yaml:1:8: error: robot: missing key 'urdf' (the robot's URDF path)");
+  EXPECT_EQ(ErrorOf("robot: ''\n" + kGrid),
+            "w.yaml:1:8: error: robot.urdf: the URDF path is empty");
+  EXPECT_EQ(ErrorOf("subgoal_box: {low: [-1, -1]}\n" + kGrid),
+            "w.yaml:1:14: error: subgoal_box: expected a half-width or both 'low' and 'high'");
+  EXPECT_EQ(ErrorOf("[a]: 1\n" + kGrid), "w.yaml:1:1: error: keys must be plain words");
+}
+
+TEST(WorldLoaderErrors, ArmWorldKeys) {
+  EXPECT_EQ(ErrorOf(kArm + kArmGoals + "puck: {start: [0, 0]}\n"),
+            "w.yaml:5:1: error: puck: a puck needs a table (add 'table:')");
+  EXPECT_EQ(ErrorOf(kArm + kArmGoals + "table: {top_z: 0}\npuck: {radius: 0.1}\n"),
+            "w.yaml:6:7: error: puck: missing key 'start' ([x, y])");
+  EXPECT_EQ(ErrorOf(kArm + "train_goals: {sample: normal, mean: [0, 0, 0], sigma: 0.1}\n"
+                           "eval_goals: [G]\n"),
+            "w.yaml:4:14: error: eval_goals[0]: expected a point [x, y, z], got 'G'");
+  EXPECT_EQ(ErrorOf(kArm + "train_goals: {sample: free}\neval_goals: [[0, 0, 0]]\n"),
+            "w.yaml:3:23: error: train_goals.sample: 'free' needs a maze grid");
+  EXPECT_EQ(ErrorOf(kArm + "train_goals: free\neval_goals: [[0, 0, 0]]\n"),
+            "w.yaml:3:14: error: train_goals: 'free' needs a maze grid");
+}
+
+// Regression: the robot key once rebound a YAML::Node handle with operator=, which overwrote the
+// document's root node with the robot's, so later errors located at the file were reported at
+// the robot's URDF path instead.
+TEST(WorldLoaderErrors, ErrorsAtTheFileStayThereAfterTheRobotKey) {
+  EXPECT_EQ(ErrorOf(kArm + "eval_goals: [[0, 0, 0]]\n"),
+            "w.yaml:1:1: error: train_goals: missing key 'train_goals' (arm worlds need one)");
+  EXPECT_EQ(ErrorOf("robot: {urdf: r.urdf}\nlayout: |\n  ###\n  #S#\n  ###\n"),
+            "w.yaml:1:1: error: eval_goals: missing key 'eval_goals' (or mark goal cells 'A'-'Z' "
+            "in the layout)");
+  // The loaded world is intact too.
+  const WorldSpec w = LoadWorldFromString("robot: r.urdf\n" + kGrid, "w.yaml");
+  EXPECT_EQ(w.robot.urdf_as_written, "r.urdf");
+  EXPECT_EQ(w.grid.cols, 5);
+}
+
 TEST(WorldLoaderErrors, InvisibleCharactersAreNamed) {
   EXPECT_EQ(ErrorOf("layout: |\n  #####\n  #S\tG#\n  #####\n").substr(0, 64),
             "w.yaml:3:5: error: layout: unknown cell character '\\t' (a tab) (");

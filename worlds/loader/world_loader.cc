@@ -680,18 +680,20 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
   // ---- Robot --------------------------------------------------------------------------------
   {
     std::string urdf = maze ? "robots/models/ant/ant.urdf" : "";
+    // Rebound with reset(): YAML::Node's operator= on a bound node overwrites the node it
+    // refers to (here the whole document) instead of rebinding the handle.
     YAML::Node urdf_node = root;
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
     if (top.Has("robot")) {
       const YAML::Node& r = top.Get("robot");
       if (r.IsScalar()) {
         urdf = r.Scalar();
-        urdf_node = r;
+        urdf_node.reset(r);
       } else {
         MapReader m(ctx, r, "robot", {"urdf", "position", "yaw"});
         if (!m.Has("urdf")) ctx.Fail(r, "robot", "missing key 'urdf' (the robot's URDF path)");
         urdf = ParseString(ctx, m.Get("urdf"), "robot.urdf");
-        urdf_node = m.Get("urdf");
+        urdf_node.reset(m.Get("urdf"));
         if (m.Has("position")) {
           position = ParseVector(ctx, m.Get("position"), "robot.position", 3);
         }
@@ -837,8 +839,8 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
       if (n.IsScalar()) {
         ParseChoice(ctx, n, "train_goals", {"free"});
         t.kind = GoalSampling::kFreeCells;
-        if (d == 3) ctx.Fail(n, "train_goals", "3-D goals need 'z' with 'sample: free'");
         if (!maze) ctx.Fail(n, "train_goals", "'free' needs a maze grid");
+        if (d == 3) ctx.Fail(n, "train_goals", "3-D goals need 'z' with 'sample: free'");
       } else {
         MapReader m(ctx, n, "train_goals",
                     {"sample", "low", "high", "points", "mean", "sigma", "z"});

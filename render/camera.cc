@@ -120,7 +120,7 @@ Camera FollowCamera(const Scene& scene, float aspect, const FollowOptions& optio
   const Eigen::AlignedBox3f bounds = NonEmpty(scene.bounds);
   float distance = options.distance;
   if (distance <= 0.0f) {
-    distance = std::clamp(0.25f * bounds.sizes().head<2>().maxCoeff(), 1.5f, 12.0f);
+    distance = std::clamp(0.15f * bounds.sizes().head<2>().maxCoeff(), 1.5f, 8.0f);
   }
   const float el = options.elevation_deg * kPi / 180.0f;
   const float az = options.azimuth_deg * kPi / 180.0f;

@@ -47,8 +47,10 @@ Camera TopDownCamera(const Eigen::AlignedBox3f& bounds, float floor_z, float asp
                      float margin = 0.04f);
 
 struct FollowOptions {
-  float distance = 0.0f;        // m from the focus; 0 = auto (a quarter of the bounds, 1.5..12)
-  float elevation_deg = 35.0f;  // above the horizon
+  // m from the focus; 0 = auto (0.15 of the bounds' larger side, 1.5..8: close enough to see
+  // the robot; with the elevation, steep enough to look over a maze's walls)
+  float distance = 0.0f;
+  float elevation_deg = 60.0f;  // above the horizon
   float azimuth_deg = -90.0f;   // direction from the focus to the camera; -90 = from -y
   float fov_y_deg = 50.0f;
 };

@@ -67,5 +67,49 @@ TEST(WorldPreview, EveryShippedWorldRenders) {
   }
 }
 
+// In every shipped maze the follow camera looks over the walls: a robot-sized magenta ball on
+// the start cell (the ant's torso is 0.25 m) shows whole in the middle of the picture, the walls
+// around the start hide none of it.
+TEST(WorldPreview, FollowCameraSeesTheRobotOverTheWalls) {
+  RenderOptions options;
+  options.width = 240;
+  options.height = 180;
+  options.draw_goal = false;
+  SceneRenderer renderer(options);
+  for (const std::string& file : ShippedWorldFiles()) {
+    const WorldSpec spec = LoadWorld(file);
+    if (spec.kind != WorldKind::kMaze) continue;
+    SCOPED_TRACE(file);
+    Scene scene = WorldPreviewScene(spec);
+    SceneVisual ball;
+    ball.name = "robot";
+    ball.kind = ShapeKind::kSphere;
+    ball.radius = 0.25f;
+    ball.rgba = Eigen::Vector4f(0.9f, 0.1f, 0.9f, 1.0f);
+    ball.pose.translation() = Eigen::Vector3f(0, 0, static_cast<float>(spec.elevation) + 0.6f);
+    scene.visuals.push_back(ball);
+    scene.focus = ball.pose.translation();
+    const Camera camera = MakeCamera(CameraKind::kFollow, scene, options.width, options.height);
+    const Image image = renderer.Render(scene, camera);
+    int magenta = 0;
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) {
+        const auto c = image.Pixel(x, y);
+        const bool m = c[0] > 2 * c[1] && c[2] > 2 * c[1];
+        magenta += m;
+        if (m) {
+          EXPECT_TRUE(std::abs(x - 120) < 40 && std::abs(y - 90) < 40) << x << "," << y;
+        }
+      }
+    }
+    // The ball's projected disc: radius r * f / distance pixels, f the focal length in pixels.
+    const float distance = (camera.eye - scene.focus).norm();
+    const float f = 0.5f * options.height / std::tan(0.5f * 50.0f * 3.14159265f / 180.0f);
+    const float disc = 3.14159265f * std::pow(ball.radius * f / distance, 2.0f);
+    EXPECT_GT(magenta, 0.7f * disc) << "of a disc of " << disc << " px";
+    EXPECT_GT(disc, 80.0f) << "the robot is too small to see";
+  }
+}
+
 }  // namespace
 }  // namespace brhpo::render

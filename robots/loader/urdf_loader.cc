@@ -662,7 +662,8 @@ RobotModel UrdfReader::Read(const std::string& xml) {
        e = e->NextSiblingElement("material")) {
     Eigen::Vector4d unused;
     std::string unused_name;
-    ReadMaterial(e, "material " + Quote(e->Attribute("name") ? e->Attribute("name") : ""), true,
+    const char* name = e->Attribute("name");
+    ReadMaterial(e, name != nullptr ? "material " + Quote(name) : std::string("<material>"), true,
                  &unused, &unused_name);
   }
 

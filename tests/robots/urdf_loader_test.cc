@@ -330,6 +330,141 @@ TEST(UrdfLoaderErrorTest, DuplicateNamesAndOwnElements) {
             "<brhpo:actuators>, <brhpo:initial_base>)");
 }
 
+// The remaining refusals of links, materials, geometry, limits, dynamics and our own elements.
+// `body` sits on line 2 of the document.
+std::string OneLine(const std::string& body) {
+  return "<robot name=\"r\">\n  " + body + "\n</robot>\n";
+}
+const std::string kI = kInertial;
+const std::string kB = "<link name=\"b\">" + kI + "</link>";
+std::string Hinge(const std::string& inner) {
+  return "<link name=\"a\">" + kI + "</link>" + kB +
+         "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>" + inner +
+         "</joint>";
+}
+
+TEST(UrdfLoaderErrorTest, LinkMaterialAndGeometryDetails) {
+  const auto visual = [](const std::string& geometry) {
+    return OneLine("<link name=\"a\"><visual>" + geometry + "</visual></link>");
+  };
+  EXPECT_EQ(LoadError(visual("<origin/><origin/><geometry><sphere radius=\"1\"/></geometry>")),
+            "t.urdf:2: error: link 'a' <visual> <origin>: more than one <origin>");
+  EXPECT_EQ(LoadError(visual("<geometry><sphere radius=\"1\"/></geometry>"
+                             "<geometry><sphere radius=\"1\"/></geometry>")),
+            "t.urdf:2: error: link 'a' <visual>: more than one <geometry>");
+  EXPECT_EQ(LoadError(visual("<geometry></geometry>")),
+            "t.urdf:2: error: link 'a' <visual> <geometry>: no shape inside <geometry>");
+  EXPECT_EQ(LoadError(visual("<geometry><sphere radius=\"1\"/><box size=\"1 1 1\"/></geometry>")),
+            "t.urdf:2: error: link 'a' <visual> <geometry>: more than one shape; one expected");
+  EXPECT_EQ(LoadError(visual("<geometry><box size=\"1 0 1\"/></geometry>")),
+            "t.urdf:2: error: link 'a' <visual> <box>: size components must be > 0");
+  EXPECT_EQ(LoadError(visual("<geometry><capsule radius=\"1\" length=\"-1\"/></geometry>")),
+            "t.urdf:2: error: link 'a' <visual> <capsule>: length must be >= 0, got -1");
+  EXPECT_EQ(LoadError(visual("<geometry><mesh filename=\"m.obj\" scale=\"1 0 1\"/></geometry>")),
+            "t.urdf:2: error: link 'a' <visual> <mesh>: scale components must be non-zero");
+  EXPECT_EQ(LoadError(visual("<geometry><mesh filename=\"\"/></geometry>")),
+            "t.urdf:2: error: link 'a' <visual> <mesh>: empty filename");
+  EXPECT_EQ(LoadError(visual("<geometry><mesh filename=\"package://onlyname\"/></geometry>")),
+            "t.urdf:2: error: link 'a' <visual> <mesh>: 'package://onlyname' does not name a "
+            "package and a file (package://NAME/FILE)");
+  EXPECT_EQ(LoadError(visual("<geometry><sphere radius=\"1\"/></geometry><material/>")),
+            "t.urdf:2: error: link 'a' <visual> <material>: a <material> needs a name or a "
+            "<color>");
+  EXPECT_EQ(LoadError(OneLine("<material><color rgba=\"1 0 0 1\"/></material><link name=\"a\"/>")),
+            "t.urdf:2: error: <material>: missing attribute 'name'");
+  EXPECT_EQ(LoadError(OneLine(
+                "<material name=\"m\"><color rgba=\"1 0 2 1\"/></material><link name=\"a\"/>")),
+            "t.urdf:2: error: material 'm' <color>: rgba components must lie in [0, 1]");
+  EXPECT_EQ(LoadError(OneLine("<material name=\"m\"/><material name=\"m\"/><link name=\"a\"/>")),
+            "t.urdf:2: error: material 'm': material 'm' defined twice");
+  EXPECT_EQ(LoadError(OneLine("<link name=\"a\"><inertial><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
+                              "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>")),
+            "t.urdf:2: error: link 'a' <inertial>: missing <mass>");
+  EXPECT_EQ(LoadError(OneLine("<link name=\"a\"><inertial><mass value=\"1\"/></inertial></link>")),
+            "t.urdf:2: error: link 'a' <inertial>: missing <inertia>");
+  EXPECT_EQ(LoadError(OneLine("<link name=\"a\">" + kI + kI + "</link>")),
+            "t.urdf:2: error: link 'a' <inertial>: more than one <inertial>");
+}
+
+TEST(UrdfLoaderErrorTest, LimitsDynamicsAndActuatorDetails) {
+  EXPECT_EQ(LoadError(OneLine(Hinge("<limit effort=\"-1\" velocity=\"1\"/>"))),
+            "t.urdf:2: error: joint 'j' <limit>: effort must be >= 0, got -1");
+  EXPECT_EQ(LoadError(OneLine(Hinge("<limit effort=\"1\" velocity=\"-1\"/>"))),
+            "t.urdf:2: error: joint 'j' <limit>: velocity must be >= 0, got -1");
+  EXPECT_EQ(LoadError(OneLine(Hinge("<dynamics friction=\"-1\"/>"))),
+            "t.urdf:2: error: joint 'j' <dynamics>: friction must be >= 0, got -1");
+  EXPECT_EQ(LoadError(OneLine(Hinge("<dynamics brhpo:armature=\"-1\"/>"))),
+            "t.urdf:2: error: joint 'j' <dynamics>: brhpo:armature must be >= 0, got -1");
+  const std::string limited = Hinge("<limit effort=\"1\" velocity=\"1\"/>");
+  EXPECT_EQ(LoadError(OneLine(limited + "<brhpo:actuators><motor joint=\"j\"/></brhpo:actuators>")),
+            "t.urdf:2: error: <brhpo:actuators>: unexpected <motor> (only <brhpo:actuator "
+            "joint=...> belongs here)");
+  EXPECT_EQ(
+      LoadError(OneLine(limited + "<brhpo:actuators><brhpo:actuator joint=\"j\"/><brhpo:actuator "
+                                  "joint=\"j\"/></brhpo:actuators>")),
+      "t.urdf:2: error: <brhpo:actuator>: joint 'j' is actuated twice");
+  EXPECT_EQ(LoadError(OneLine(limited + "<brhpo:actuators/>")),
+            "t.urdf:2: error: <brhpo:actuators>: no <brhpo:actuator> inside");
+  EXPECT_EQ(LoadError(OneLine("<link name=\"a\"/><brhpo:actuators/><brhpo:actuators/>")),
+            "t.urdf:2: error: <brhpo:actuators>: appears twice (first at line 2)");
+  EXPECT_EQ(LoadError(OneLine("")), "t.urdf:1: error: <robot>: no <link>");
+  EXPECT_EQ(LoadError("<?xml version=\"1.0\"?>\n"),
+            "t.urdf: error: malformed XML: no root element");
+  EXPECT_EQ(LoadError(OneLine("<link name=\"a\"/>" + kB +
+                              "<link name=\"c\"/>"
+                              "<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child "
+                              "link=\"b\"/></joint><joint name=\"j\" type=\"fixed\"><parent "
+                              "link=\"a\"/><child link=\"c\"/></joint>")),
+            "t.urdf:2: error: joint 'j': duplicate joint name (first at line 2)");
+}
+
+TEST(UrdfLoaderErrorTest, DirectoriesAndUnreadableFiles) {
+  TempDir dir;
+  fs::create_directories(dir.path() / "robot.urdf");
+  fs::create_directories(dir.path() / "meshes/m.stl");
+  try {
+    LoadRobot((dir.path() / "robot.urdf").string());
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (dir.path() / "robot.urdf").string() + ": error: is a directory, not a URDF file");
+  }
+  const std::string urdf = dir.Write("r.urdf", OneLine("<link name=\"a\"><visual><geometry><mesh "
+                                                       "filename=\"meshes/m.stl\"/></geometry>"
+                                                       "</visual></link>"));
+  try {
+    LoadRobot(urdf);
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), urdf + ":2: error: link 'a' <visual> <mesh>: mesh file '" +
+                                         (dir.path() / "meshes/m.stl").string() +
+                                         "' is a directory");
+  }
+  // Files without read permission (root reads them anyway, so only checked for other users).
+  if (::geteuid() == 0) return;
+  const std::string locked_mesh = dir.Write("meshes/locked.stl", "solid x\nendsolid x\n");
+  fs::permissions(locked_mesh, fs::perms::none);
+  const std::string with_locked = dir.Write(
+      "l.urdf", OneLine("<link name=\"a\"><visual><geometry><mesh filename=\"meshes/locked.stl\"/>"
+                        "</geometry></visual></link>"));
+  try {
+    LoadRobot(with_locked);
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), with_locked +
+                                         ":2: error: link 'a' <visual> <mesh>: mesh file '" +
+                                         locked_mesh + "' cannot be opened for reading");
+  }
+  const std::string locked = dir.Write("locked.urdf", OneLine("<link name=\"a\"/>"));
+  fs::permissions(locked, fs::perms::none);
+  try {
+    LoadRobot(locked);
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), locked + ": error: cannot open the file for reading");
+  }
+}
+
 // ---- unsupported elements: one warning per kind, or errors in strict mode -----------------
 
 TEST(UrdfLoaderWarningTest, UnsupportedTagsAreWarnedOnceAndStrictModeRefusesThem) {

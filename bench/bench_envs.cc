@@ -4,8 +4,10 @@
 // worlds, or the one given), one environment takes uniform random actions from a fixed seed
 // for about S seconds, resetting at each episode end (resets are counted in the time). Before
 // the timed part a short warm-up runs. Figures: `<World>_env_steps_per_s` and
-// `<World>_us_per_step`.
+// `<World>_us_per_step` and `<World>_sim_s_per_wall_s` (simulated seconds per wall-clock second:
+// steps/s times the control period).
 #include <Eigen/Core>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,12 @@
 namespace brhpo::bench {
 
 namespace {
+
+std::string Num(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
 
 // Steps env with random actions until `seconds` pass; returns steps per second.
 double MeasureSteps(GoalEnv& env, double seconds) {
@@ -52,16 +60,17 @@ void RunEnvs(const Options& options, Report& report) {
   } else {
     for (const std::string& path : ShippedWorldFiles()) worlds.push_back(path);
   }
-  report.Line("env steps per second, uniform random actions, " + std::to_string(options.seconds) +
+  report.Line("env steps per second, uniform random actions, " + Num(options.seconds) +
               " s per task (resets included)");
   for (const std::string& world : worlds) {
     auto env = MakeEnv(world);
     const double rate = MeasureSteps(*env, options.seconds);
     report.Line(env->name() + ": obs " + std::to_string(env->observation_dim()) + ", action " +
                 std::to_string(env->action_dim()) + ", control period " +
-                std::to_string(env->control_period()) + " s");
+                Num(env->control_period()) + " s");
     report.Figure(env->name() + "_env_steps_per_s", rate, "steps/s");
     report.Figure(env->name() + "_us_per_step", 1e6 / rate, "us");
+    report.Figure(env->name() + "_sim_s_per_wall_s", rate * env->control_period(), "x");
   }
 }
 

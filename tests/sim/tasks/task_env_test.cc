@@ -321,6 +321,42 @@ TEST(TaskEnvTest, NoiseHasTheGivenSigmaAndZeroChangesNothing) {
   EXPECT_THROW(MakeEnv("PointMaze", bad), Error);
 }
 
+TEST(TaskEnvTest, WorldFileNoiseSigmaIsUsedAndEnvOptionsOverrideIt) {
+  // The paper's stochastic variants written in the world file (`noise_sigma: 0.05`).
+  std::string text = tasks_test::ReadShippedWorld("PointMaze");
+  text = tasks_test::ReplaceKey(text, "noise_sigma", "0.05");
+  const WorldSpec noisy_world = LoadWorldFromString(text, "noisy.yaml");
+  auto from_file = MakeEnv(noisy_world);
+  EXPECT_DOUBLE_EQ(from_file->noise_sigma(), 0.05);
+  EnvOptions off;
+  off.noise_sigma = 0.0;
+  auto overridden = MakeEnv(noisy_world, off);
+  EXPECT_DOUBLE_EQ(overridden->noise_sigma(), 0.0);
+  auto base = MakeEnv("PointMaze");
+  EXPECT_DOUBLE_EQ(base->noise_sigma(), 0.0);
+  double sum2 = 0;
+  int n = 0;
+  ResetResult r;
+  StepResult s0, s1, s2;
+  const Eigen::VectorXf zero_action = Eigen::VectorXf::Zero(2);
+  for (uint64_t seed = 0; seed < 200; ++seed) {
+    Rng a(seed), b(seed), c(seed);
+    base->Reset(a, GoalMode::kTrain, &r);
+    from_file->Reset(b, GoalMode::kTrain, &r);
+    overridden->Reset(c, GoalMode::kTrain, &r);
+    base->Step(zero_action, &s0);
+    from_file->Step(zero_action, &s1);
+    overridden->Step(zero_action, &s2);
+    ASSERT_EQ(s0.observation, s2.observation) << "the override to 0 must change nothing";
+    for (int k = 0; k < 2; ++k) {
+      const double d = s1.achieved_goal[k] - s0.achieved_goal[k];
+      sum2 += d * d;
+      ++n;
+    }
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.05, 0.006);
+}
+
 TEST(TaskEnvTest, AntNoiseMovesTheTorsoByTheSample) {
   EnvOptions noisy;
   noisy.noise_sigma = 0.05;

@@ -46,6 +46,8 @@ const char* StepStatusName(StepStatus status) {
   return "unknown";
 }
 
+const char* BulletPrecisionName() { return sizeof(btScalar) == 8 ? "double" : "float"; }
+
 namespace {
 
 // ---- Conversions between Eigen (double) and Bullet (btScalar) -------------------------------
@@ -182,6 +184,44 @@ class EmptyConstraint : public btTypedConstraint {
   btScalar getParam(int, int) const override { return 0; }
 };
 
+// Works around Bullet 3.24 stopping the solver after its first iteration for the whole world
+// when one contact row has no effective mass, i.e. a body that cannot move along the contact
+// normal (a block on x and y slide joints resting on the ground, the Pusher puck on its table).
+// Bullet "disables" such a row with m_jacDiagABInv = 0; the row's residual is then 0 / 0 = NaN,
+// btMax(r, NaN) is NaN and btMax(NaN, r) is r, so the iteration's residual can come out as 0,
+// which passes the residual test even with a threshold of 0: every other body (the ant far
+// away) got one Gauss-Seidel sweep instead of solver_iterations. Here such a row is made inert
+// with a finite residual: unit scaling, no target, impulse fixed at 0. A normal row with zero
+// impulse also zeroes its friction rows' bounds, so the contact does nothing, as Bullet meant.
+class MultiBodySolver : public btMultiBodyConstraintSolver {
+ protected:
+  btScalar solveGroupCacheFriendlySetup(btCollisionObject** bodies, int num_bodies,
+                                        btPersistentManifold** manifolds, int num_manifolds,
+                                        btTypedConstraint** constraints, int num_constraints,
+                                        const btContactSolverInfo& info,
+                                        btIDebugDraw* debug_drawer) override {
+    const btScalar r = btMultiBodyConstraintSolver::solveGroupCacheFriendlySetup(
+        bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info,
+        debug_drawer);
+    for (btMultiBodyConstraintArray* rows :
+         {&m_multiBodyNonContactConstraints, &m_multiBodyNormalContactConstraints,
+          &m_multiBodyFrictionContactConstraints, &m_multiBodyTorsionalFrictionContactConstraints,
+          &m_multiBodySpinningFrictionContactConstraints}) {
+      for (int i = 0; i < rows->size(); ++i) {
+        btMultiBodySolverConstraint& row = (*rows)[i];
+        if (row.m_jacDiagABInv != btScalar(0)) continue;
+        row.m_jacDiagABInv = 1;
+        row.m_rhs = 0;
+        row.m_cfm = 0;
+        row.m_lowerLimit = 0;
+        row.m_upperLimit = 0;
+        row.m_appliedImpulse = 0;
+      }
+    }
+    return r;
+  }
+};
+
 // Bullet shape for a URDF geometry (collision).
 std::unique_ptr<btCollisionShape> MakeShape(const Geometry& g, const std::string& field) {
   switch (g.type) {
@@ -311,6 +351,9 @@ struct PhysicsWorld::Impl {
       throw ArgError("substeps_per_control", "must be at least 1");
     }
     if (config.solver_iterations < 1) throw ArgError("solver_iterations", "must be at least 1");
+    if (!(config.solver_residual_threshold >= 0.0)) {
+      throw ArgError("solver_residual_threshold", "must be >= 0");
+    }
     if (!config.gravity.allFinite()) throw ArgError("gravity", "must be finite");
     if (!(config.world_half_extent > 0.0)) {
       throw ArgError("world_half_extent", "must be positive");
@@ -319,13 +362,15 @@ struct PhysicsWorld::Impl {
     collision_config = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher = std::make_unique<CanonicalDispatcher>(collision_config.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
-    solver = std::make_unique<btMultiBodyConstraintSolver>();
+    solver = std::make_unique<MultiBodySolver>();
     world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(),
                                                        solver.get(), collision_config.get());
     world->setGravity(ToBt(config.gravity));
+    // Static boxes never move: their bounding boxes are computed once when added.
+    world->setForceUpdateAllAabbs(false);
     btContactSolverInfo& info = world->getSolverInfo();
     info.m_numIterations = config.solver_iterations;
-    info.m_leastSquaresResidualThreshold = 0;
+    info.m_leastSquaresResidualThreshold = btScalar(config.solver_residual_threshold);
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
     info.m_solverMode &= ~SOLVER_USE_ARTICULATED_WARMSTARTING;
     // One solver call for everything: island numbering depends on history (see
@@ -558,7 +603,7 @@ struct PhysicsWorld::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   std::unique_ptr<CanonicalDispatcher> dispatcher;
   std::unique_ptr<btBroadphaseInterface> broadphase;
-  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<MultiBodySolver> solver;
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
   ContactFilter filter;
   std::vector<ColliderTag> tags;

@@ -41,6 +41,9 @@ struct PhysicsConfig {
   double substep = 0.02;         // s, one Bullet step; 0.02 with 30 iterations matches MuJoCo's ant
   int substeps_per_control = 5;  // control period = substep * substeps_per_control (ant: 0.1 s)
   int solver_iterations = 30;    // fewer than 30 lets the ant flip under random torques
+  // The solver stops early once the largest squared velocity correction of an iteration is
+  // below this, (m/s)^2; 0 always runs solver_iterations. Deterministic either way.
+  double solver_residual_threshold = 0.0;
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};  // m/s^2
   // A body whose centre of mass leaves the box |x|,|y|,|z| <= world_half_extent ends the
   // episode (StepStatus::kOutOfWorld), m.
@@ -58,6 +61,9 @@ enum class StepStatus {
   kTooFast,     // a body exceeded PhysicsConfig::max_linear_speed
 };
 const char* StepStatusName(StepStatus status);
+
+// "float" or "double": the Bullet build this library links (README.md, "Physics").
+const char* BulletPrecisionName();
 
 // A fixed box (a wall, a platform). Always collides with every robot that has contacts.
 struct StaticBoxSpec {

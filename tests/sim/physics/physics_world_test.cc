@@ -332,6 +332,63 @@ TEST(PhysicsWorld, BlockSlidesWhenPushedAndStopsAtAWall) {
   EXPECT_TRUE(scene.visuals[1].pose.translation().isApprox(p.cast<float>(), 1e-5f));
 }
 
+// A block on x and y slide joints resting on the floor cannot move along the contact normal:
+// Bullet gives that contact row no effective mass. Such a row once stopped the solver after
+// its first iteration for the whole world (AntPush: the ant far away flew off after a few
+// seconds of random torques). The ant must move exactly as in a world without the blocks.
+TEST(PhysicsWorld, BlocksRestingOnTheFloorLeaveOtherBodiesAlone) {
+  const RobotModel model = LoadRobot(kAntUrdf);
+  auto build = [&](PhysicsWorld& world, bool blocks) {
+    world.AddGroundPlane();
+    if (blocks) {
+      MovableBlockSpec box;
+      box.name = "box";
+      box.center = Eigen::Vector3d(0, 8, 2);  // resting on the floor, AntPush's block
+      box.half_extents = Eigen::Vector3d(4, 4, 2);
+      box.mass = 0.5;
+      box.friction = 0.1;
+      box.joints = {BlockJointSpec{BlockAxis::kX}, BlockJointSpec{BlockAxis::kY}};
+      world.AddMovableBlock(box);
+      StaticBoxSpec table;
+      table.name = "table";
+      table.center = Eigen::Vector3d(-8, 0, 0.25);
+      table.half_extents = Eigen::Vector3d(1, 1, 0.25);
+      world.AddStaticBox(table);
+      MovableBlockSpec puck;  // Pusher's puck: damped, with armature, on the table
+      puck.name = "puck";
+      puck.shape = BlockShape::kCylinder;
+      puck.center = Eigen::Vector3d(-8, 0, 0.55);
+      puck.half_extents = Eigen::Vector3d(0.1, 0.1, 0.05);
+      BlockJointSpec jx{BlockAxis::kX};
+      jx.damping = 0.5;
+      jx.armature = 0.04;
+      BlockJointSpec jy = jx;
+      jy.axis = BlockAxis::kY;
+      puck.joints = {jx, jy};
+      world.AddMovableBlock(puck);
+    }
+    return world.AddRobot(model);
+  };
+  PhysicsWorld plain, with_blocks;
+  const int a = build(plain, false);
+  const int b = build(with_blocks, true);
+  Rng rng(39);
+  Eigen::VectorXd qa(8), qb(8);
+  for (int i = 0; i < 60; ++i) {
+    const Eigen::VectorXd u = RandomCommands(rng, 8, 30.0);
+    plain.SetCommands(a, u);
+    with_blocks.SetCommands(b, u);
+    ASSERT_EQ(plain.StepControl(), StepStatus::kOk);
+    ASSERT_EQ(with_blocks.StepControl(), StepStatus::kOk) << "step " << i;
+    plain.GetJointVelocities(a, qa);
+    with_blocks.GetJointVelocities(b, qb);
+    ASSERT_EQ(plain.BasePosition(a), with_blocks.BasePosition(b)) << "step " << i;
+    ASSERT_EQ(qa, qb) << "step " << i;
+  }
+  EXPECT_EQ(with_blocks.BlockPosition(0), Eigen::Vector3d(0, 8, 2));
+  EXPECT_EQ(with_blocks.BlockPosition(1), Eigen::Vector3d(-8, 0, 0.55));
+}
+
 TEST(PhysicsWorld, LimitedBlockFallsIntoAChasmAndBearsTheAnt) {
   // AntFall in small: a platform with a gap; the block slides in y into the gap, drops in z
   // (limited to [-1, 0]) and then carries the ant's weight.

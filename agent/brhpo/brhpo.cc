@@ -187,7 +187,8 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn) {
   // Flat SAC: one transition per step on the task reward, conditioned on the task goal.
   if (!hierarchical()) {
     if (learn) {
-      low_replay_->Add(obs_, desired_, action_, result.reward, result.observation, desired_, mask);
+      low_replay_->Add(obs_, desired_, action_, config_.low_reward_scale * result.reward,
+                       result.observation, desired_, mask);
     }
     return false;
   }
@@ -231,8 +232,9 @@ void BrhpoAgent::EndSubtask(bool learn) {
   if (!learn) return;
 
   // Eq. 8, low-level bonus: every transition of the subtask is stored with
-  // r^_l = r_l - lambda2 * R_i. The released code instead stores 2 r_l + lambda2 * R' with
-  // R' = r_l(last) / r_l(first), i.e. its denominator is taken after the first step.
+  // r^_l = r_l - lambda2 * R_i (times low_reward_scale, 1 in the paper). The released code instead
+  // stores 2 r_l + lambda2 * R' with R' = r_l(last) / r_l(first), i.e. its denominator is taken
+  // after the first step.
   const float lambda2 = config_.EffectiveLambda2();
   for (int j = 0; j < n; ++j) {
     float reward;
@@ -243,16 +245,17 @@ void BrhpoAgent::EndSubtask(bool learn) {
     } else {
       reward = held_reward_[j] - lambda2 * reachability;
     }
-    low_replay_->Add(held_obs_.col(j), subgoal_, held_action_.col(j), reward, held_next_obs_.col(j),
-                     subgoal_, held_mask_[j]);
+    low_replay_->Add(held_obs_.col(j), subgoal_, held_action_.col(j),
+                     config_.low_reward_scale * reward, held_next_obs_.col(j), subgoal_,
+                     held_mask_[j]);
   }
 
   // D_h: (s_ik, g-hat, g_rel, r_h, s_end), with [psi(s_ik); psi(s_end)] for Eq. 7's R~.
   const int d = spec_.goal_dim;
   extra_.head(d) = subtask_start_;
   extra_.tail(d) = subtask_end_;
-  high_replay_->Add(subtask_obs_, desired_, relative_, high_reward_, end_obs_, desired_,
-                    subtask_terminated_ ? 0.0f : 1.0f, extra_);
+  high_replay_->Add(subtask_obs_, desired_, relative_, config_.high_reward_scale * high_reward_,
+                    end_obs_, desired_, subtask_terminated_ ? 0.0f : 1.0f, extra_);
 }
 
 // ---- Update schedule ----

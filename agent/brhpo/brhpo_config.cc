@@ -172,6 +172,8 @@ const std::vector<Key>& Keys() {
     k.push_back(Int64Key("start_steps", &BrhpoConfig::start_steps, 0));
     k.push_back(IntKey("high_update_every", &BrhpoConfig::high_update_every, 0));
     k.push_back(IntKey("low_update_every", &BrhpoConfig::low_update_every, 1));
+    k.push_back(FloatKey("high_reward_scale", &BrhpoConfig::high_reward_scale, 0.0f));
+    k.push_back(FloatKey("low_reward_scale", &BrhpoConfig::low_reward_scale, 0.0f));
     k.push_back(IntKey("batch_size", &BrhpoConfig::batch_size, 1));
     k.push_back(Int64Key("high_replay", &BrhpoConfig::high_replay, 1));
     k.push_back(Int64Key("low_replay", &BrhpoConfig::low_replay, 1));
@@ -255,6 +257,8 @@ void BrhpoConfig::Validate() const {
   if (batch_size > low_replay) fail("batch_size", "must not exceed low_replay");
   if (hierarchical() && batch_size > high_replay) fail("batch_size", "must not exceed high_replay");
   if (steps < 1) fail("steps", "must be >= 1");
+  if (!(high_reward_scale > 0)) fail("high_reward_scale", "must be > 0");
+  if (!(low_reward_scale > 0)) fail("low_reward_scale", "must be > 0");
 }
 
 float BrhpoConfig::EffectiveLambda1() const {

@@ -46,6 +46,12 @@ struct BrhpoConfig {
   int64_t start_steps = 5000;  // uniform random subgoals and actions first (paper: 5e3)
   int high_update_every = 0;   // env steps per high-level update; 0 = k (one per subtask)
   int low_update_every = 1;    // env steps per low-level update (paper: 1)
+  // Multipliers of the reward each level learns from (the released code's high_reward_scale
+  // and low_reward_scale, 1 in the paper and in every released config). Low: the stored
+  // s_l * (r_l - lambda2 R_i); high: s_h * r_h. The flat `sac` agent uses low_reward_scale.
+  // They change no metric (returns are always the task's own rewards).
+  float high_reward_scale = 1.0f;
+  float low_reward_scale = 1.0f;
 
   // ---- SAC, both levels (paper appendix) ----
   int batch_size = 128;            // samples per update (paper)

@@ -235,6 +235,29 @@ TEST_F(AgentTest, EachVariantSwitchesExactlyItsTerms) {
   EXPECT_TRUE(outcomes[Algo::kNoBonus].high_action.isApprox(outcomes[Algo::kBrhpo].high_action));
 }
 
+TEST_F(AgentTest, RewardScalesMultiplyOnlyTheStoredRewards) {
+  BrhpoConfig c = SmallConfig(Algo::kBrhpo);
+  c.low_reward_scale = 0.1f;
+  c.high_reward_scale = 0.05f;
+  BrhpoAgent agent(c, spec_, init_);
+  const Eigen::VectorXf ag0 = Eigen::Vector2f(0.5f, -0.5f);
+  agent.BeginEpisode(StartAt(ag0));
+  const Scripted s = RunSubtask(&agent, ag0, 4, 0.5f, false, false, rng_);
+  ASSERT_TRUE(s.ended);
+  // R and the subtask's own record are unscaled; D_l holds 0.1 (r_l - lambda2 R), D_h 0.05 r_h.
+  const float r = agent.last_subtask().reachability;
+  EXPECT_NEAR(r, 0.5f, 1e-5);
+  EXPECT_FLOAT_EQ(agent.last_subtask().high_reward, -10.0f);
+  const auto stored = StoredLow(agent, rng_);
+  for (int j = 0; j < 4; ++j) {
+    const float rl = -(s.achieved[j + 1] - s.subgoal).norm();
+    EXPECT_NEAR(stored.at(j).first, 0.1f * (rl - 10.0f * r), 1e-5) << "step " << j;
+  }
+  Batch hb = agent.high_replay()->MakeBatch(1);
+  agent.high_replay()->Sample(rng_, &hb);
+  EXPECT_FLOAT_EQ(hb.reward[0], -0.5f);
+}
+
 TEST_F(AgentTest, FlatSacLearnsFromTheTaskRewardOnTheTaskGoal) {
   BrhpoAgent agent(SmallConfig(Algo::kSac), spec_, init_);
   EXPECT_EQ(agent.high(), nullptr);

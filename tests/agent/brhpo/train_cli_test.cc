@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -58,6 +59,10 @@ TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
   fs::remove_all(out);
   const CliRun train = Brhpo(std::string("train ") + kFast + " --steps 1000 --out " + out);
   ASSERT_EQ(train.code, 0) << train.output;
+  // Not a terminal: plain progress lines, the last one at the end of the run.
+  EXPECT_NE(train.output.find("[train] step 1000/1000"), std::string::npos) << train.output;
+  EXPECT_NE(train.output.find("steps/s  ETA"), std::string::npos) << train.output;
+  EXPECT_NE(train.output.find("mean R"), std::string::npos) << train.output;
   for (const char* f : {"config.txt", "train.csv", "eval.csv", "checkpoints/latest.ckpt",
                         "checkpoints/step_000000500.ckpt", "checkpoints/step_000001000.ckpt",
                         "trajectories/step_000001000_ep0.json"}) {
@@ -102,11 +107,12 @@ TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
   EXPECT_EQ(Lines(out + "/eval.csv").size(), 4u);
 }
 
-TEST(TrainCli, SigtermWritesACheckpointAndExitsCleanly) {
-  const std::string out = ::testing::TempDir() + "/brhpo_cli_sigterm";
+// Ctrl-C (SIGINT) and SIGTERM both finish the episode, write a checkpoint and exit 0.
+void StopWithSignalWritesACheckpoint(int sig, const std::string& name) {
+  const std::string out = ::testing::TempDir() + "/brhpo_cli_" + name;
   fs::remove_all(out);
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
+  if (pid < 0) FAIL() << "fork failed";
   if (pid == 0) {
     const std::string args = std::string(kFast) + " --steps 1000000 --out " + out;
     const std::string cmd =
@@ -118,17 +124,29 @@ TEST(TrainCli, SigtermWritesACheckpointAndExitsCleanly) {
   for (int i = 0; i < 600 && Lines(out + "/train.csv").size() < 2; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  kill(pid, SIGTERM);
+  kill(pid, sig);
   int status = 0;
   waitpid(pid, &status, 0);
   std::ifstream log_file(out + ".log");
   const std::string log((std::istreambuf_iterator<char>(log_file)), {});
-  ASSERT_TRUE(WIFEXITED(status)) << log;
+  if (!WIFEXITED(status)) FAIL() << "killed by a signal\n" << log;
   EXPECT_EQ(WEXITSTATUS(status), 0) << log;
   EXPECT_NE(log.find("interrupted at step"), std::string::npos) << log;
   EXPECT_TRUE(fs::exists(out + "/checkpoints/latest.ckpt")) << log;
   const CliRun eval = Brhpo("eval " + out + " --episodes 1");
   EXPECT_EQ(eval.code, 0) << eval.output;
+  // And the run resumes from that checkpoint.
+  const CliRun resume = Brhpo("train --resume " + out + " --steps 1000");
+  EXPECT_EQ(resume.code, 0) << resume.output;
+  EXPECT_NE(resume.output.find("resuming"), std::string::npos) << resume.output;
+}
+
+TEST(TrainCli, SigtermWritesACheckpointAndExitsCleanly) {
+  StopWithSignalWritesACheckpoint(SIGTERM, "sigterm");
+}
+
+TEST(TrainCli, SigintWritesACheckpointAndExitsCleanly) {
+  StopWithSignalWritesACheckpoint(SIGINT, "sigint");
 }
 
 TEST(TrainCli, RefusesBadKeysAndValues) {
@@ -148,4 +166,23 @@ TEST(TrainCli, RefusesBadKeysAndValues) {
   EXPECT_NE(resume.output.find("not a run directory"), std::string::npos) << resume.output;
 }
 
+}  // namespace
+
+namespace {
+// `brhpo train` without --world trains the paper's headline task, AntMaze.
+TEST(TrainCli, NoWorldTrainsAntMaze) {
+  const std::string out = ::testing::TempDir() + "/brhpo_cli_default_world";
+  fs::remove_all(out);
+  const CliRun train = Brhpo(
+      "train --steps 1 --set start_steps=500 --set eval_episodes=1 --set record_episodes=0 "
+      "--set hidden_width=16 --set batch_size=16 --set low_replay=1000 --set high_replay=100 "
+      "--set threads=1 --out " +
+      out);
+  ASSERT_EQ(train.code, 0) << train.output;
+  EXPECT_NE(train.output.find("training brhpo on AntMaze"), std::string::npos) << train.output;
+  const auto config = Lines(out + "/config.txt");
+  EXPECT_NE(std::find(config.begin(), config.end(), "world = AntMaze"), config.end());
+  EXPECT_NE(std::find(config.begin(), config.end(), "k = 20"), config.end());
+  EXPECT_EQ(Lines(out + "/train.csv").size(), 2u);  // one 500-step episode
+}
 }  // namespace

@@ -259,6 +259,8 @@ struct RenderArgs {
   bool recorded = false;
   int64_t step = -1;
   std::string size = "640x480";
+  int msaa = 4;
+  int supersample = 1;
   double fps = 25.0;
   int stride = 1;
   int first = 0;  // 0 = whole episodes
@@ -396,8 +398,14 @@ void RunRender(const RenderArgs& a) {
   if (a.episodes < 1) throw Error(Location{"", 0, 0, "--episodes"}, "must be >= 1");
   if (a.stride < 1) throw Error(Location{"", 0, 0, "--stride"}, "must be >= 1");
   if (a.first < 0) throw Error(Location{"", 0, 0, "--first"}, "must be >= 0");
+  if (a.msaa < 1 || a.msaa > 64) throw Error(Location{"", 0, 0, "--msaa"}, "must be in 1..64");
+  if (a.supersample < 1 || a.supersample > 4) {
+    throw Error(Location{"", 0, 0, "--supersample"}, "must be in 1..4");
+  }
   render::RenderOptions options;
   ParseSize(a.size, "--size", &options.width, &options.height);
+  options.msaa_samples = a.msaa;
+  options.supersample = a.supersample;
   if (options.width % 2 != 0 || options.height % 2 != 0) {
     throw Error(Location{"", 0, 0, "--size"}, "video sizes must be even, got '" + a.size + "'");
   }
@@ -453,7 +461,7 @@ void RunRender(const RenderArgs& a) {
   }
   // Stills of whole episodes, from above (the paper's state-subgoal picture).
   render::RenderOptions still_options = options;
-  still_options.supersample = 2;
+  still_options.supersample = std::max(a.supersample, 2);
   render::SceneRenderer still_renderer(still_options);
   render::ReplayOptions overview = replay;
   overview.camera = OverviewCamera(spec);
@@ -502,6 +510,11 @@ void RegisterRenderCommands(CLI::App& app) {
   render_cmd->add_option("--step", rargs->step,
                          "with --recorded: the training step of the recording (default: newest)");
   render_cmd->add_option("--size", rargs->size, "frame size WIDTHxHEIGHT (default 640x480)");
+  render_cmd->add_option("--msaa", rargs->msaa,
+                         "anti-aliasing samples per pixel, 1 = off (default 4)");
+  render_cmd->add_option(
+      "--supersample", rargs->supersample,
+      "render at N times the size and average down (default 1; stills at least 2)");
   render_cmd->add_option("--fps", rargs->fps, "frames per second of the video (default 25)");
   render_cmd->add_option("--stride", rargs->stride, "draw every n-th step (default 1)");
   render_cmd->add_option("--first", rargs->first,

@@ -153,7 +153,8 @@ TEST(RenderCli, RenderRecordedTrajectoriesWithoutPhysics) {
 
   const fs::path out = TempDir("recorded_out") / "replay.mp4";
   const CliRun r =
-      Brhpo("render " + run.string() + " --recorded --size 320x240 --stride 2 -o " + out.string());
+      Brhpo("render " + run.string() + " --recorded --size 320x240 --msaa 1 --supersample 2 " +
+            "--stride 2 -o " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   cv::VideoCapture video(out.string(), cv::CAP_FFMPEG);
   ASSERT_TRUE(video.isOpened());
@@ -187,6 +188,9 @@ TEST(RenderCli, RenderErrorsAreClear) {
       << unrecorded.output;
   const CliRun camera = Brhpo("render " + run.string() + " --recorded --camera sideways");
   EXPECT_EQ(camera.code, 1);
+  const CliRun msaa = Brhpo("render " + run.string() + " --recorded --msaa 0");
+  EXPECT_EQ(msaa.code, 1);
+  EXPECT_NE(msaa.output.find("--msaa: must be in 1..64"), std::string::npos) << msaa.output;
 }
 
 // Train a few steps, then render from the checkpoint: evaluation with physics, recorded poses.

@@ -52,17 +52,17 @@ void Forward(const Mlp& mlp, MlpWork& work, int batch) {
     const int in = mlp.dims()[l], out = mlp.dims()[l + 1];
     const Eigen::MatrixXf& x = work.h_[l];
     Eigen::MatrixXf& z = work.h_[l + 1];
-    // Z = b 1^T + W X (the product accumulates onto the bias), then ReLU below the output.
-    const auto bias = mlp.b(l);
-    for (int j = 0; j < batch; ++j) z.col(j) = bias;
-    Gemm(false, false, out, batch, in, mlp.W(l).data(), out, x.data(), in, true, z.data(), out,
-         work.ws);
-    if (l + 1 < layers) z.leftCols(batch) = z.leftCols(batch).cwiseMax(0.0f);
+    // Z = b 1^T + W X, then ReLU below the output (both fused into the product).
+    GemmEpilogue epi;
+    epi.row_bias = mlp.b(l).data();
+    epi.relu = l + 1 < layers;
+    Gemm(false, false, out, batch, in, mlp.W(l).data(), out, x.data(), in, false, z.data(), out,
+         work.ws, epi);
   }
 }
 
 void Backward(Mlp& mlp, MlpWork& work, int batch, bool param_grads, bool input_grad,
-              ParallelPair* pair, MlpWork* helper) {
+              ParallelPair* pair, MlpWork* helper, int input_grad_from) {
   const int layers = mlp.num_layers();
   for (int l = layers - 1; l >= 0; --l) {
     const int in = mlp.dims()[l], out = mlp.dims()[l + 1];
@@ -77,15 +77,18 @@ void Backward(Mlp& mlp, MlpWork& work, int batch, bool param_grads, bool input_g
            ws);
       mlp.db(l) = g.leftCols(batch).rowwise().sum();
     };
-    // dX = W^T G, then through the ReLU of the layer below.
+    // dX = W^T G, then through the ReLU of the layer below (gated by H_{l-1} > 0, fused into
+    // the product); at the input only rows input_grad_from .. in-1.
     auto input_task = [&, l, in, out]() {
       if (!need_dx) return;
-      Gemm(true, false, in, batch, out, mlp.W(l).data(), out, g.data(), out, false, gx.data(), in,
-           work.ws);
+      const int from = l == 0 ? input_grad_from : 0;
+      GemmEpilogue epi;
       if (l > 0) {
-        auto gb = gx.leftCols(batch);
-        gb = (x.leftCols(batch).array() > 0.0f).select(gb, 0.0f);
+        epi.gate = x.data();
+        epi.ldg = in;
       }
+      Gemm(true, false, in - from, batch, out, mlp.W(l).data() + static_cast<int64_t>(from) * out,
+           out, g.data(), out, false, gx.data() + from, in, work.ws, epi);
     };
     if (pair != nullptr && helper != nullptr && param_grads && need_dx) {
       pair->Run(input_task, [&] { param_task(helper->ws); });

@@ -88,7 +88,7 @@ class MlpWork {
 
  private:
   friend void Forward(const Mlp&, MlpWork&, int);
-  friend void Backward(Mlp&, MlpWork&, int, bool, bool, ParallelPair*, MlpWork*);
+  friend void Backward(Mlp&, MlpWork&, int, bool, bool, ParallelPair*, MlpWork*, int);
   int max_batch_ = 0;
   std::vector<Eigen::MatrixXf> h_;  // H_0 = input ... H_L = output, (dims[l] x max_batch)
   std::vector<Eigen::MatrixXf> g_;  // G_l = dLoss/dZ_l (dims[l] x max_batch); g_[0] = dLoss/dX
@@ -101,8 +101,10 @@ void Forward(const Mlp& mlp, MlpWork& work, int batch);
 // param_grads: overwrite mlp.grads() with dLoss/dparams. input_grad: compute dLoss/dX.
 // pair (optional, with a second work `helper` of the same Mlp for its workspace): runs each
 // layer's dW product on the worker while this thread computes dH, bit-identical to serial.
+// input_grad_from: compute only rows input_grad_from .. input_dim-1 of dLoss/dX (the rest of
+// input_grad() is left as it was), e.g. only the action rows of a critic's input.
 void Backward(Mlp& mlp, MlpWork& work, int batch, bool param_grads, bool input_grad,
-              ParallelPair* pair = nullptr, MlpWork* helper = nullptr);
+              ParallelPair* pair = nullptr, MlpWork* helper = nullptr, int input_grad_from = 0);
 
 // Batch-1 forward with Eigen matrix-vector products (no allocation): x (input_dim) -> y
 // (output_dim), using scratch (one vector per hidden layer, sized by MakeScratch).

@@ -147,7 +147,8 @@ void SacImpl::CriticPhase(int j, const Batch& b, bool apply) {
   Forward(critic[j], w, batch);
   q_pi[j] = w.output().row(0);
   w.output_grad().row(0).setOnes();
-  Backward(critic[j], w, batch, /*param_grads=*/false, /*input_grad=*/true);
+  Backward(critic[j], w, batch, /*param_grads=*/false, /*input_grad=*/true, nullptr, nullptr,
+           /*input_grad_from=*/in_policy);
   dq_da[j] = w.input_grad().bottomRows(a_dim);
 }
 

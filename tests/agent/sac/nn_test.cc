@@ -58,6 +58,88 @@ TEST(SacGemmTest, MatchesEigenForAllTransposesAndAccumulation) {
   EXPECT_DOUBLE_EQ(ws.flops, 8.0 * 2 * m * n * k);
 }
 
+// Every kernel path (row tails of 1-3 vectors, column tails, m == 1, all transposes) with
+// leading dimensions larger than the matrices, overwrite and accumulate, and each epilogue,
+// against a double-precision product. C's padding rows must stay untouched.
+TEST(SacGemmTest, KernelShapesStridesAndEpiloguesMatchDoubleReference) {
+  Rng rng(9);
+  for (int m : {1, 5, 16, 17, 48, 64, 65, 130}) {
+    for (int n : {1, 2, 6, 7, 13}) {
+      for (int k : {1, 3, 16, 39, 70}) {
+        detail::GemmWorkspace ws(m * k, k * n);
+        for (int t = 0; t < 4; ++t) {
+          const bool ta = t & 1, tb = t & 2;
+          const int ar = ta ? k : m, ac = ta ? m : k, br = tb ? n : k, bc = tb ? k : n;
+          const Eigen::MatrixXf a = Normals(rng, ar + 3, ac), b = Normals(rng, br + 2, bc);
+          const Eigen::MatrixXd opa = ta ? Eigen::MatrixXd(a.topRows(ar).cast<double>().transpose())
+                                         : Eigen::MatrixXd(a.topRows(ar).cast<double>());
+          const Eigen::MatrixXd opb = tb ? Eigen::MatrixXd(b.topRows(br).cast<double>().transpose())
+                                         : Eigen::MatrixXd(b.topRows(br).cast<double>());
+          const Eigen::MatrixXd prod = opa * opb;
+          const Eigen::VectorXf bias = Normals(rng, m, 1);
+          const Eigen::MatrixXf gate = Normals(rng, m + 1, n);
+          const Eigen::MatrixXf c0 = Normals(rng, m + 4, n);
+          const std::string what = std::to_string(m) + "x" + std::to_string(n) + "x" +
+                                   std::to_string(k) + " ta " + std::to_string(ta) + " tb " +
+                                   std::to_string(tb);
+          for (int mode = 0; mode < 4; ++mode) {
+            // 0: overwrite, 1: accumulate, 2: bias + ReLU, 3: gate.
+            detail::GemmEpilogue epi;
+            if (mode == 2) {
+              epi.row_bias = bias.data();
+              epi.relu = true;
+            }
+            if (mode == 3) {
+              epi.gate = gate.data();
+              epi.ldg = gate.rows();
+            }
+            Eigen::MatrixXf c = c0;
+            detail::Gemm(ta, tb, m, n, k, a.data(), a.rows(), b.data(), b.rows(), mode == 1,
+                         c.data(), c.rows(), ws, epi);
+            Eigen::MatrixXd want = prod;
+            if (mode == 1) want += c0.topRows(m).cast<double>();
+            if (mode == 2) {
+              want = (want.colwise() + bias.cast<double>()).cwiseMax(0.0);
+            }
+            if (mode == 3) {
+              want = (gate.topRows(m).array() > 0.0f).select(want, 0.0);
+            }
+            const double err = (c.topRows(m).cast<double>() - want).cwiseAbs().maxCoeff();
+            ASSERT_LT(err, 1e-5 * (k + 1)) << what << " mode " << mode;
+            ASSERT_EQ(c.bottomRows(4), c0.bottomRows(4)) << what << " mode " << mode;
+          }
+        }
+      }
+    }
+  }
+}
+
+// input_grad_from computes only the bottom rows of dLoss/dX, equal to the full computation's
+// and leaves the rows above as they were.
+TEST(SacMlpTest, PartialInputGradientMatchesTheFullOne) {
+  Rng rng(10);
+  Mlp net(39, {70}, 1);
+  net.InitXavier(rng);
+  const int batch = 13;
+  MlpWork full(net, batch), part(net, batch);
+  full.input() = Normals(rng, 39, batch);
+  part.input() = full.input();
+  detail::Forward(net, full, batch);
+  detail::Forward(net, part, batch);
+  EXPECT_EQ(full.output(), part.output());
+  full.output_grad().setOnes();
+  part.output_grad().setOnes();
+  detail::Backward(net, full, batch, false, true);
+  const Eigen::MatrixXf before = part.input_grad();
+  detail::Backward(net, part, batch, false, true, nullptr, nullptr, /*input_grad_from=*/31);
+  // (Equal up to rounding: Eigen's kernel, used without AVX-512, sums in an order that depends
+  // on the product's size.)
+  EXPECT_LT(
+      (part.input_grad().bottomRows(8) - full.input_grad().bottomRows(8)).cwiseAbs().maxCoeff(),
+      1e-6f);
+  EXPECT_EQ(part.input_grad().topRows(31), before.topRows(31));
+}
+
 TEST(SacMlpTest, XavierInitHasBoundsAndZeroBiases) {
   Mlp net(20, {30}, 10);
   Rng rng(2);

@@ -255,6 +255,7 @@ struct RenderArgs {
   std::string checkpoint;
   int episodes = 1;
   std::string camera;
+  std::string still_camera;
   std::string out;
   bool recorded = false;
   int64_t step = -1;
@@ -398,6 +399,9 @@ void RunRender(const RenderArgs& a) {
   if (a.episodes < 1) throw Error(Location{"", 0, 0, "--episodes"}, "must be >= 1");
   if (a.stride < 1) throw Error(Location{"", 0, 0, "--stride"}, "must be >= 1");
   if (a.first < 0) throw Error(Location{"", 0, 0, "--first"}, "must be >= 0");
+  // Camera names are checked before an evaluation that may take minutes.
+  if (!a.camera.empty()) render::ParseCameraKind(a.camera);
+  if (!a.still_camera.empty()) render::ParseCameraKind(a.still_camera, "--still-camera");
   if (a.msaa < 1 || a.msaa > 64) throw Error(Location{"", 0, 0, "--msaa"}, "must be in 1..64");
   if (a.supersample < 1 || a.supersample > 4) {
     throw Error(Location{"", 0, 0, "--supersample"}, "must be in 1..4");
@@ -459,12 +463,14 @@ void RunRender(const RenderArgs& a) {
     std::printf("%s (%d frames, %dx%d, %s)\n", out.c_str(), frames, options.width, options.height,
                 video.codec().c_str());
   }
-  // Stills of whole episodes, from above (the paper's state-subgoal picture).
+  // Stills of whole episodes, from above by default (the paper's state-subgoal picture).
   render::RenderOptions still_options = options;
   still_options.supersample = std::max(a.supersample, 2);
   render::SceneRenderer still_renderer(still_options);
   render::ReplayOptions overview = replay;
-  overview.camera = OverviewCamera(spec);
+  overview.camera = a.still_camera.empty()
+                        ? OverviewCamera(spec)
+                        : render::ParseCameraKind(a.still_camera, "--still-camera");
   for (size_t e = 0; e < trajectories.size(); ++e) {
     const std::string path = still + (e == 0 ? "" : "-ep" + std::to_string(e)) + ".png";
     render::WritePng(
@@ -501,6 +507,8 @@ void RegisterRenderCommands(CLI::App& app) {
   render_cmd->add_option("--episodes", rargs->episodes, "episodes to run or draw (default 1)");
   render_cmd->add_option("--camera", rargs->camera,
                          "top, follow or fixed (default: top for mazes, fixed for arm tasks)");
+  render_cmd->add_option("--still-camera", rargs->still_camera,
+                         "camera of the stills (default: top for mazes, fixed for arm tasks)");
   render_cmd->add_option(
       "-o,--out", rargs->out,
       "video file, .mp4 or .avi (default <run>/render.mp4); stills go next to it "

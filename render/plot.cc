@@ -217,7 +217,7 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
   const int title_h = options.title.empty() ? 0 : 28;
   const int legend_h = 22 * static_cast<int>((groups.size() + 2) / 3);
   const int margin_l = 70, margin_r = 20, gap = 80, margin_b = 50;
-  const int top = 16 + title_h + legend_h + 10;
+  const int top = 16 + title_h + legend_h + 26;  // room for the panel titles above the boxes
   const int panel_w = (options.width - margin_l - margin_r - gap) / 2;
   for (int p = 0; p < 2; ++p) {
     PlotPanel panel;

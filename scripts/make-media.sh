@@ -2,8 +2,9 @@
 # Regenerates the pictures and videos of media/ shown in the README's Gallery section.
 #   bash scripts/make-media.sh [BRHPO_BINARY]      (default: build/app/brhpo)
 # Steps: world previews; an ant in AntMaze (a short run, followed by the camera); BrHPO trained
-# on PointMaze (TRAIN_STEPS env steps, default 60000, as quickstart.sh demo), its trajectory as
-# a still and a video, and its learning curves. Runs go to runs/media/ (not committed).
+# on PointMaze (TRAIN_STEPS env steps, default 60000: about 10 minutes on two cores), its
+# evaluation trajectory as a still (the paper's state-subgoal picture) and a video, and its
+# learning curves. Runs go to runs/media/ (not committed); media/ stays a few hundred KB.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 brhpo=${1:-build/app/brhpo}
@@ -19,8 +20,8 @@ mkdir -p media runs/media
 # An ant in AntMaze: a run of a few hundred (random-phase) steps, rendered with the follow camera.
 rm -rf runs/media/antmaze
 "$brhpo" train --world AntMaze --steps 1000 --seed 1 --out runs/media/antmaze
-"$brhpo" render runs/media/antmaze --camera follow --size 480x360 --first 150 --fps 20 \
-  -o media/antmaze-ant.mp4
+"$brhpo" render runs/media/antmaze --camera follow --still-camera follow --size 480x360 \
+  --first 150 --fps 20 -o media/antmaze-ant.mp4
 
 # BrHPO on PointMaze: the trained agent's trajectory and the learning curves.
 rm -rf runs/media/pointmaze

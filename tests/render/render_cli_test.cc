@@ -188,6 +188,13 @@ TEST(RenderCli, RenderErrorsAreClear) {
       << unrecorded.output;
   const CliRun camera = Brhpo("render " + run.string() + " --recorded --camera sideways");
   EXPECT_EQ(camera.code, 1);
+  EXPECT_NE(camera.output.find("--camera: unknown camera 'sideways'"), std::string::npos)
+      << camera.output;
+  // Checked before the checkpoint is looked for (an evaluation may take minutes).
+  const CliRun still = Brhpo("render " + run.string() + " --still-camera up");
+  EXPECT_EQ(still.code, 1);
+  EXPECT_NE(still.output.find("--still-camera: unknown camera 'up'"), std::string::npos)
+      << still.output;
   const CliRun msaa = Brhpo("render " + run.string() + " --recorded --msaa 0");
   EXPECT_EQ(msaa.code, 1);
   EXPECT_NE(msaa.output.find("--msaa: must be in 1..64"), std::string::npos) << msaa.output;

@@ -3,10 +3,12 @@
 //
 // Measures, each as `reps` repetitions of seconds/reps (best and worst reported, since other
 // processes share the cores): SAC updates per second with the twin critics on two threads and on
-// one; batch-1 stochastic actions per second; the matrix-product GFLOP/s the update achieves
-// (counted in the GEMM calls) against a measured peak of this machine (a large Eigen product,
-// one core and both cores at once); and, where CMake found LibTorch, the same update written
-// with LibTorch run in this process, with the ratio ours / LibTorch.
+// one (the headline `sac_updates_per_s` is the better setting, `sac_threads` says which); batch-1
+// stochastic actions per second; the matrix-product GFLOP/s the update achieves (counted in the
+// GEMM calls) against a measured peak of this machine (the best of a large Eigen product and our
+// kernel at 256^3, one core and both cores at once); and, where CMake found LibTorch, the same
+// update written with LibTorch run in this process at its better thread setting, with the ratio
+// ours / LibTorch.
 // --set reps=N (default 5), --set obs=29, goal=2, action=8, hidden=256, batch=128.
 #include <Eigen/Core>
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "agent/sac/detail_sac.h"
+#include "agent/sac/gemm.h"
 #include "agent/sac/sac.h"
 #include "bench/bench.h"
 #ifdef BRHPO_WITH_LIBTORCH
@@ -39,27 +42,51 @@ std::string Fmt(const char* format, double a, double b = 0, double c = 0) {
   return buf;
 }
 
-// GFLOP/s of an n x n x n single-precision Eigen product on `threads` threads at once (each
-// thread its own product; Eigen itself single-threaded).
+// GFLOP/s of single-precision products on `threads` threads at once (each thread its own
+// products, each product single-threaded): the best of a 1024^3 Eigen product and of a 256^3
+// product (the networks' largest, in cache) with the GEMM kernel the networks use.
 double PeakGflops(int threads, double seconds) {
-  const int n = 1024;
   std::vector<double> rates(threads);
   auto work = [&](int t) {
     Rng rng(t + 1);
-    Eigen::MatrixXf a(n, n), b(n, n), c(n, n);
-    for (int64_t i = 0; i < a.size(); ++i) {
-      a.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
-      b.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
-    }
-    c.noalias() = a * b;  // warm-up
+    auto random = [&](int n) {
+      Eigen::MatrixXf m(n, n);
+      for (int64_t i = 0; i < m.size(); ++i) m.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+      return m;
+    };
     double best = 0;
-    const double start = NowSeconds();
-    while (NowSeconds() - start < seconds) {
-      const double t0 = NowSeconds();
-      c.noalias() = a * b;
-      best = std::max(best, 2.0 * n * n * n / (NowSeconds() - t0) / 1e9);
+    // Eigen, 1024^3.
+    {
+      const int n = 1024;
+      const Eigen::MatrixXf a = random(n), b = random(n);
+      Eigen::MatrixXf c(n, n);
+      c.noalias() = a * b;  // warm-up
+      const double start = NowSeconds();
+      while (NowSeconds() - start < 0.5 * seconds) {
+        const double t0 = NowSeconds();
+        c.noalias() = a * b;
+        best = std::max(best, 2.0 * n * n * n / (NowSeconds() - t0) / 1e9);
+      }
+      best += 0 * c(0, 0);
     }
-    rates[t] = best + 0 * c(0, 0);
+    // The networks' kernel, 256^3, 20 products per timing.
+    {
+      const int n = 256;
+      const Eigen::MatrixXf a = random(n), b = random(n);
+      Eigen::MatrixXf c(n, n);
+      detail::GemmWorkspace ws(n * n, n * n);
+      detail::Gemm(false, false, n, n, n, a.data(), n, b.data(), n, false, c.data(), n, ws);
+      const double start = NowSeconds();
+      while (NowSeconds() - start < 0.5 * seconds) {
+        const double t0 = NowSeconds();
+        for (int r = 0; r < 20; ++r) {
+          detail::Gemm(false, false, n, n, n, a.data(), n, b.data(), n, true, c.data(), n, ws);
+        }
+        best = std::max(best, 20 * 2.0 * n * n * n / (NowSeconds() - t0) / 1e9);
+      }
+      best += 0 * c(0, 0);
+    }
+    rates[t] = best;
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
@@ -147,8 +174,10 @@ void RunSacBenchmark(const Options& opts, Report& report) {
 
   const double peak1 = PeakGflops(1, 0.3 * opts.seconds);
   const double peak2 = PeakGflops(2, 0.3 * opts.seconds);
-  report.Line(
-      Fmt("peak 1024^3 Eigen product: %.1f GFLOP/s on one core, %.1f on two", peak1, peak2));
+  report.Line(Fmt(
+      "peak product rate (best of Eigen 1024^3 and our kernel 256^3): %.1f GFLOP/s on one core, "
+      "%.1f on two",
+      peak1, peak2));
 
   config.threads = 2;
   const SacRun two = MeasureUpdates(config, opts.seconds, reps);
@@ -157,41 +186,52 @@ void RunSacBenchmark(const Options& opts, Report& report) {
   const Rate act = MeasureAct(config, 0.5 * opts.seconds, reps);
   const double gflops2 = two.updates.best * two.flops_per_update / 1e9;
   const double gflops1 = one.updates.best * one.flops_per_update / 1e9;
+  // The headline figure is the better of the two settings (as for LibTorch below): with other
+  // processes on the cores, the two-thread split can lose to one thread.
+  const bool two_better = two.updates.best >= one.updates.best;
+  const SacRun& best = two_better ? two : one;
+  const double gflops = two_better ? gflops2 : gflops1;
+  const double peak = two_better ? peak2 : peak1;
   report.Line(Fmt("updates/s, twin critics on two threads: best %.0f, worst %.0f", two.updates.best,
                   two.updates.worst));
   report.Line(
       Fmt("updates/s, one thread: best %.0f, worst %.0f", one.updates.best, one.updates.worst));
-  report.Line(
-      Fmt("%.1f MFLOP of matrix products per update; %.1f GFLOP/s = %.0f%% of two-core peak",
-          two.flops_per_update / 1e6, gflops2, 100 * gflops2 / peak2));
-  report.Figure("sac_updates_per_s", two.updates.best, "updates/s");
-  report.Figure("sac_updates_per_s_worst", two.updates.worst, "updates/s");
+  report.Line(Fmt("batch-1 stochastic actions/s: best %.0f, worst %.0f", act.best, act.worst));
+  report.Line(Fmt("%.1f MFLOP of matrix products per update; %.1f GFLOP/s = %.0f%% of peak",
+                  best.flops_per_update / 1e6, gflops, 100 * gflops / peak));
+  report.Figure("sac_updates_per_s", best.updates.best, "updates/s");
+  report.Figure("sac_threads", two_better ? 2 : 1);
+  report.Figure("sac_updates_per_s_2threads", two.updates.best, "updates/s");
+  report.Figure("sac_updates_per_s_2threads_worst", two.updates.worst, "updates/s");
   report.Figure("sac_updates_per_s_1thread", one.updates.best, "updates/s");
   report.Figure("sac_updates_per_s_1thread_worst", one.updates.worst, "updates/s");
   report.Figure("act_per_s", act.best, "actions/s");
   report.Figure("act_per_s_worst", act.worst, "actions/s");
-  report.Figure("mflop_per_update", two.flops_per_update / 1e6, "MFLOP");
-  report.Figure("gflops", gflops2, "GFLOP/s");
+  report.Figure("mflop_per_update", best.flops_per_update / 1e6, "MFLOP");
+  report.Figure("gflops", gflops, "GFLOP/s");
+  report.Figure("gflops_2threads", gflops2, "GFLOP/s");
   report.Figure("gflops_1thread", gflops1, "GFLOP/s");
-  report.Figure("peak_gflops", peak2, "GFLOP/s (two cores)");
+  report.Figure("peak_gflops", peak, two_better ? "GFLOP/s (two cores)" : "GFLOP/s (one core)");
+  report.Figure("peak_gflops_2cores", peak2, "GFLOP/s");
   report.Figure("peak_gflops_1core", peak1, "GFLOP/s");
-  report.Figure("fraction_of_peak", gflops2 / peak2);
+  report.Figure("fraction_of_peak", gflops / peak);
+  report.Figure("fraction_of_peak_2threads", gflops2 / peak2);
   report.Figure("fraction_of_peak_1thread", gflops1 / peak1);
 
 #ifdef BRHPO_WITH_LIBTORCH
   // LibTorch at its best setting here: one or two intra-op threads, whichever is faster.
-  LibTorchSacResult best;
+  LibTorchSacResult torch_best;
   for (int threads : {1, 2}) {
     const LibTorchSacResult r =
         RunLibTorchSac(config.obs_dim, config.goal_dim, config.action_dim, hidden,
                        config.batch_size, opts.seconds / reps, reps, threads);
     report.Line(Fmt("LibTorch, %.0f thread(s): best %.0f, worst %.0f updates/s", threads,
                     r.updates_per_s, r.worst_updates_per_s));
-    if (r.updates_per_s > best.updates_per_s) best = r;
+    if (r.updates_per_s > torch_best.updates_per_s) torch_best = r;
   }
-  report.Figure("libtorch_updates_per_s", best.updates_per_s, "updates/s");
-  report.Figure("libtorch_threads", best.threads);
-  report.Figure("ratio_vs_libtorch", two.updates.best / best.updates_per_s);
+  report.Figure("libtorch_updates_per_s", torch_best.updates_per_s, "updates/s");
+  report.Figure("libtorch_threads", torch_best.threads);
+  report.Figure("ratio_vs_libtorch", best.updates.best / torch_best.updates_per_s);
 #else
   report.Note("libtorch", "not found by CMake at build time; no comparison");
 #endif

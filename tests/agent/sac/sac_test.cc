@@ -167,6 +167,59 @@ TEST(SacTest, TargetUpdateIsPolyakEverySecondStep) {
   EXPECT_EQ(sac.update_count(), 2);
 }
 
+// Truncation-aware targets: mask 0 (a real termination) gives y = r exactly, whatever the target
+// critics say; mask 1 (an ordinary step or a time-limit truncation) bootstraps from them.
+TEST(SacTest, MaskZeroStopsTheBootstrapAndMaskOneBootstraps) {
+  Rng rng(18);
+  SacConfig c = SmallConfig();
+  c.threads = 1;
+  Sac sac(c, rng);
+  auto& m = sac.impl();
+  Scramble(m, rng);
+  const Batch batch = RandomBatch(c, rng);  // mask 0 at samples 0 and 3
+  m.DrawNoise(rng);
+  m.Step(batch, nullptr, /*apply=*/false);
+  const Eigen::RowVectorXf y0 = m.y;
+  const float alpha = sac.alpha();
+  for (int s = 0; s < batch.size(); ++s) {
+    const float q1 = m.target_work[0].output()(0, s), q2 = m.target_work[1].output()(0, s);
+    const float boot = std::min(q1, q2) - alpha * m.sample_next.log_prob[s];
+    if (batch.mask[s] == 0.0f) {
+      EXPECT_EQ(y0[s], batch.reward[s]) << s;
+    } else {
+      EXPECT_NEAR(y0[s], batch.reward[s] + c.gamma * boot, 1e-5f) << s;
+      EXPECT_GT(std::abs(y0[s] - batch.reward[s]), 1e-3f) << s;
+    }
+  }
+  // Other target critics move y only where the mask is 1.
+  for (int j = 0; j < 2; ++j) m.target[j].params().array() += 0.05f;
+  m.Step(batch, nullptr, /*apply=*/false);
+  for (int s = 0; s < batch.size(); ++s) {
+    if (batch.mask[s] == 0.0f) {
+      EXPECT_EQ(m.y[s], y0[s]) << s;
+    } else {
+      EXPECT_NE(m.y[s], y0[s]) << s;
+    }
+  }
+}
+
+// The targets move on updates 2, 4, 6 (interval 2, the paper) or 3, 6 (interval 3) only.
+TEST(SacTest, TargetUpdatesFollowTheInterval) {
+  for (int interval : {2, 3}) {
+    Rng rng(19);
+    SacConfig c = SmallConfig();
+    c.target_update_interval = interval;
+    Sac sac(c, rng);
+    const Batch batch = RandomBatch(c, rng);
+    for (int u = 1; u <= 6; ++u) {
+      const Eigen::VectorXf before = sac.impl().target[1].params();
+      sac.Update(batch, rng);
+      const bool moved = sac.impl().target[1].params() != before;
+      EXPECT_EQ(moved, u % interval == 0) << "interval " << interval << " update " << u;
+    }
+  }
+}
+
 TEST(SacTest, AutoEntropyMovesLogAlphaByOneAdamStep) {
   Rng rng(14);
   SacConfig c = SmallConfig();

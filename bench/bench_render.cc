@@ -1,7 +1,9 @@
 // Benchmarks of issue 7: `brhpo bench render` measures frames per second of the headless
 // renderer at 640x480 on a real task scene (the simulator's snapshot of a world, default
 // AntMaze, with a 500-step trajectory overlay and caption), for rendering alone and for
-// rendering plus video encoding (H.264 where available).
+// rendering plus video encoding (H.264 where available). As in `brhpo render`, frame i draws the
+// trajectory up to step i (its overlay rebuilt each frame), so consecutive frames differ and the
+// encoder has real work.
 #include <unistd.h>
 
 #include <cmath>
@@ -55,8 +57,11 @@ void RunRenderBenchmark(const Options& opt, Report& report) {
   ResetResult reset;
   env->Reset(rng, GoalMode::kEval, &reset);
   const Scene scene = env->Snapshot();
-  const Trajectory trajectory = SyntheticTrajectory(scene, 500);
-  const render::Overlay overlay = render::TrajectoryOverlay(trajectory, -1, 0.05f);
+  constexpr int kSteps = 500;
+  const Trajectory trajectory = SyntheticTrajectory(scene, kSteps);
+  auto frame_overlay = [&](int i) {
+    return render::TrajectoryOverlay(trajectory, 1 + i % kSteps, scene.floor_height + 0.05f);
+  };
 
   render::RenderOptions options;
   options.width = width;
@@ -72,10 +77,12 @@ void RunRenderBenchmark(const Options& opt, Report& report) {
 
   // Rendering alone (frame read back into memory), after one warm-up frame.
   render::Image frame;
+  render::Overlay overlay = frame_overlay(0);
   renderer.Render(scene, camera, &overlay, &frame);
   int frames = 0;
   double start = NowSeconds();
   while (NowSeconds() - start < opt.seconds || frames < 5) {
+    overlay = frame_overlay(frames);
     renderer.Render(scene, camera, &overlay, &frame);
     ++frames;
   }
@@ -90,6 +97,7 @@ void RunRenderBenchmark(const Options& opt, Report& report) {
     frames = 0;
     start = NowSeconds();
     while (NowSeconds() - start < opt.seconds || frames < 5) {
+      overlay = frame_overlay(frames);
       renderer.Render(scene, camera, &overlay, &frame);
       video.Write(frame);
       ++frames;

@@ -1,33 +1,46 @@
 #!/usr/bin/env bash
 # Regenerates the pictures and videos of media/ shown in the README's Gallery section.
-#   bash scripts/make-media.sh [BRHPO_BINARY]      (default: build/app/brhpo)
-# Steps: world previews; an ant in AntMaze (a short run, followed by the camera); BrHPO trained
-# on PointMaze (TRAIN_STEPS env steps, default 60000: about 10 minutes on two cores), its
-# evaluation trajectory as a still (the paper's state-subgoal picture) and a video, and its
-# learning curves. Runs go to runs/media/ (not committed); media/ stays a few hundred KB.
+#   bash scripts/make-media.sh [BRHPO_BINARY [PART...]]   (default: build/app/brhpo, every part)
+# Parts: previews (world previews, no physics); ant (an ant in AntMaze: a 1000-step run, random
+# actions throughout since start_steps is 5000, evaluated and filmed by the follow camera);
+# pointmaze (BrHPO trained on PointMaze for TRAIN_STEPS env steps, default 60000: about 10
+# minutes on two cores; its evaluation trajectory as a still, the paper's state-subgoal picture,
+# and a video; its learning curves). Runs go to runs/media/ (not committed); media/ stays a few
+# hundred KB.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 brhpo=${1:-build/app/brhpo}
+shift || true
+parts=${*:-previews ant pointmaze}
 steps=${TRAIN_STEPS:-60000}
 [[ -x "$brhpo" ]] || { echo "make-media: no brhpo binary at $brhpo (build first)" >&2; exit 1; }
 mkdir -p media runs/media
 
-# World previews (top-down, no physics).
-"$brhpo" world preview PointMaze -o media/pointmaze-preview.png --size 480x480
-"$brhpo" world preview AntBigMaze -o media/antbigmaze-preview.png --size 800x400
-"$brhpo" world preview AntFall -o media/antfall-preview.png --size 400x560
-
-# An ant in AntMaze: a run of a few hundred (random-phase) steps, rendered with the follow camera.
-rm -rf runs/media/antmaze
-"$brhpo" train --world AntMaze --steps 1000 --seed 1 --out runs/media/antmaze
-"$brhpo" render runs/media/antmaze --camera follow --still-camera follow --size 480x360 \
-  --first 150 --fps 20 -o media/antmaze-ant.mp4
-
-# BrHPO on PointMaze: the trained agent's trajectory and the learning curves.
-rm -rf runs/media/pointmaze
-"$brhpo" train --world PointMaze --steps "$steps" --seed 1 --out runs/media/pointmaze
-"$brhpo" render runs/media/pointmaze --size 480x480 --stride 2 --fps 25 \
-  -o media/pointmaze-trajectory.mp4
-"$brhpo" plot runs/media/pointmaze -o media/pointmaze-curves.png --size 900x360 \
-  --title "BrHPO on PointMaze (seed 1)"
+for part in $parts; do
+  case "$part" in
+    previews)
+      "$brhpo" world preview PointMaze -o media/pointmaze-preview.png --size 480x480
+      "$brhpo" world preview AntBigMaze -o media/antbigmaze-preview.png --size 800x400
+      "$brhpo" world preview AntFall -o media/antfall-preview.png --size 400x560
+      ;;
+    ant)
+      rm -rf runs/media/antmaze
+      "$brhpo" train --world AntMaze --steps 1000 --seed 1 --out runs/media/antmaze
+      "$brhpo" render runs/media/antmaze --camera follow --still-camera follow --size 480x360 \
+        --first 150 --fps 20 -o media/antmaze-ant.mp4
+      ;;
+    pointmaze)
+      rm -rf runs/media/pointmaze
+      "$brhpo" train --world PointMaze --steps "$steps" --seed 1 --out runs/media/pointmaze
+      "$brhpo" render runs/media/pointmaze --size 480x480 --stride 2 --fps 25 \
+        -o media/pointmaze-trajectory.mp4
+      "$brhpo" plot runs/media/pointmaze -o media/pointmaze-curves.png --size 900x360 \
+        --title "BrHPO on PointMaze (seed 1, $steps env steps)"
+      ;;
+    *)
+      echo "make-media: unknown part '$part' (previews, ant, pointmaze)" >&2
+      exit 1
+      ;;
+  esac
+done
 du -ch media/* | tail -1

@@ -10,6 +10,8 @@
 // update written with LibTorch run in this process at its better thread setting, with the ratio
 // ours / LibTorch.
 // --set reps=N (default 5), --set obs=29, goal=2, action=8, hidden=256, batch=128.
+#include <time.h>
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdio>
@@ -97,8 +99,17 @@ double PeakGflops(int threads, double seconds) {
   return total;
 }
 
+// CPU seconds used by this process so far (all threads): rates per CPU-second hardly depend on
+// what else runs on the machine, unlike wall-clock rates.
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 struct SacRun {
   Rate updates;
+  Rate per_cpu_second;  // updates per CPU-second of the process
   double flops_per_update = 0;
 };
 
@@ -119,7 +130,7 @@ SacRun MeasureUpdates(const SacConfig& config, double seconds, int reps) {
   int64_t total = 0;
   for (int r = 0; r < reps; ++r) {
     int n = 0;
-    const double t0 = NowSeconds();
+    const double t0 = NowSeconds(), cpu0 = ProcessCpuSeconds();
     double elapsed = 0;
     while (elapsed < seconds / reps) {
       sac.Update(batch, noise);
@@ -128,6 +139,7 @@ SacRun MeasureUpdates(const SacConfig& config, double seconds, int reps) {
     }
     total += n;
     run.updates.Add(n / elapsed);
+    run.per_cpu_second.Add(n / (ProcessCpuSeconds() - cpu0));
   }
   run.flops_per_update = (sac.impl().TotalFlops() - flops0) / total;
   return run;
@@ -196,6 +208,8 @@ void RunSacBenchmark(const Options& opts, Report& report) {
                   two.updates.worst));
   report.Line(
       Fmt("updates/s, one thread: best %.0f, worst %.0f", one.updates.best, one.updates.worst));
+  report.Line(Fmt("updates per CPU-second (load-independent): one thread %.0f, two threads %.0f",
+                  one.per_cpu_second.best, two.per_cpu_second.best));
   report.Line(Fmt("batch-1 stochastic actions/s: best %.0f, worst %.0f", act.best, act.worst));
   report.Line(Fmt("%.1f MFLOP of matrix products per update; %.1f GFLOP/s = %.0f%% of peak",
                   best.flops_per_update / 1e6, gflops, 100 * gflops / peak));
@@ -205,6 +219,8 @@ void RunSacBenchmark(const Options& opts, Report& report) {
   report.Figure("sac_updates_per_s_2threads_worst", two.updates.worst, "updates/s");
   report.Figure("sac_updates_per_s_1thread", one.updates.best, "updates/s");
   report.Figure("sac_updates_per_s_1thread_worst", one.updates.worst, "updates/s");
+  report.Figure("sac_updates_per_cpu_s_1thread", one.per_cpu_second.best, "updates/CPU-s");
+  report.Figure("sac_updates_per_cpu_s_2threads", two.per_cpu_second.best, "updates/CPU-s");
   report.Figure("act_per_s", act.best, "actions/s");
   report.Figure("act_per_s_worst", act.worst, "actions/s");
   report.Figure("mflop_per_update", best.flops_per_update / 1e6, "MFLOP");
@@ -220,7 +236,7 @@ void RunSacBenchmark(const Options& opts, Report& report) {
 
 #ifdef BRHPO_WITH_LIBTORCH
   // LibTorch at its best setting here: one or two intra-op threads, whichever is faster.
-  LibTorchSacResult torch_best;
+  LibTorchSacResult torch_best, torch_one;
   for (int threads : {1, 2}) {
     const LibTorchSacResult r =
         RunLibTorchSac(config.obs_dim, config.goal_dim, config.action_dim, hidden,
@@ -228,10 +244,18 @@ void RunSacBenchmark(const Options& opts, Report& report) {
     report.Line(Fmt("LibTorch, %.0f thread(s): best %.0f, worst %.0f updates/s", threads,
                     r.updates_per_s, r.worst_updates_per_s));
     if (r.updates_per_s > torch_best.updates_per_s) torch_best = r;
+    if (threads == 1) torch_one = r;
   }
+  report.Line(
+      Fmt("LibTorch, one thread: %.0f updates per CPU-second; ours/LibTorch per CPU-second "
+          "%.2f",
+          torch_one.updates_per_cpu_s, one.per_cpu_second.best / torch_one.updates_per_cpu_s));
   report.Figure("libtorch_updates_per_s", torch_best.updates_per_s, "updates/s");
   report.Figure("libtorch_threads", torch_best.threads);
   report.Figure("ratio_vs_libtorch", best.updates.best / torch_best.updates_per_s);
+  report.Figure("libtorch_updates_per_cpu_s_1thread", torch_one.updates_per_cpu_s, "updates/CPU-s");
+  report.Figure("ratio_vs_libtorch_per_cpu_s_1thread",
+                one.per_cpu_second.best / torch_one.updates_per_cpu_s);
 #else
   report.Note("libtorch", "not found by CMake at build time; no comparison");
 #endif

@@ -2,6 +2,7 @@
 // because including torch/torch.h costs ~23 s and 1.2 GB to compile.
 #include "bench/bench_sac_libtorch.h"
 
+#include <time.h>
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -9,6 +10,12 @@
 
 namespace brhpo::bench {
 namespace {
+
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 torch::nn::Sequential MakeMlp(int in, int hidden, int out) {
   torch::nn::Sequential net(torch::nn::Linear(in, hidden), torch::nn::ReLU(),
@@ -114,6 +121,7 @@ LibTorchSacResult RunLibTorchSac(int obs_dim, int goal_dim, int action_dim, int 
   using Clock = std::chrono::steady_clock;
   for (int rep = 0; rep < reps; ++rep) {
     const auto t0 = Clock::now();
+    const double cpu0 = ProcessCpuSeconds();
     int n = 0;
     double elapsed = 0;
     while (elapsed < seconds) {
@@ -123,6 +131,7 @@ LibTorchSacResult RunLibTorchSac(int obs_dim, int goal_dim, int action_dim, int 
     }
     res.updates_per_s = std::max(res.updates_per_s, n / elapsed);
     res.worst_updates_per_s = std::min(res.worst_updates_per_s, n / elapsed);
+    res.updates_per_cpu_s = std::max(res.updates_per_cpu_s, n / (ProcessCpuSeconds() - cpu0));
   }
   return res;
 }

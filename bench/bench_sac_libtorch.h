@@ -8,7 +8,8 @@ namespace brhpo::bench {
 struct LibTorchSacResult {
   double updates_per_s = 0;  // best over the repetitions
   double worst_updates_per_s = 0;
-  int threads = 1;  // torch intra-op threads used
+  double updates_per_cpu_s = 0;  // best over the repetitions, per CPU-second of the process
+  int threads = 1;               // torch intra-op threads used
 };
 
 // Runs `reps` timed repetitions of about `seconds` each at the given sizes, with `threads`

@@ -39,3 +39,18 @@ if(BRHPO_BUILD_BENCH AND BRHPO_BENCH_LIBTORCH)
     target_compile_definitions(brhpo_bench PRIVATE BRHPO_WITH_LIBTORCH)
   endif()
 endif()
+
+# MuJoCo comparator of `brhpo bench physics` (issue 3): optional, used only where CMake finds
+# MuJoCo (Debian libmujoco-dev); its CMake package needs libqhull-dev at generate time.
+option(BRHPO_BENCH_MUJOCO "Compare `brhpo bench physics` against MuJoCo when it is installed" ON)
+if(BRHPO_BUILD_BENCH AND BRHPO_BENCH_MUJOCO)
+  find_path(BRHPO_QHULL_INCLUDE libqhull_r/libqhull_r.h)
+  if(BRHPO_QHULL_INCLUDE)
+    find_package(mujoco QUIET)
+  endif()
+  if(mujoco_FOUND AND TARGET mujoco::mujoco)
+    target_link_libraries(brhpo_bench PRIVATE mujoco::mujoco)
+    target_compile_definitions(brhpo_bench PRIVATE BRHPO_HAVE_MUJOCO
+      BRHPO_MUJOCO_ANT_XML="${PROJECT_SOURCE_DIR}/../shared/testdata/mujoco/ant.xml")
+  endif()
+endif()

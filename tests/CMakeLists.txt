@@ -29,7 +29,5 @@ add_subdirectory(robots)
 add_subdirectory(worlds)
 add_subdirectory(sim)
 add_subdirectory(agent)
-if(BRHPO_WITH_RENDER)
-  add_subdirectory(render)
-endif()
+add_subdirectory(render)  # without rendering it reports its tests as skipped
 add_subdirectory(app)

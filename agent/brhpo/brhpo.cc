@@ -84,8 +84,12 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
     : config_(config), spec_(spec) {
   config_.Validate();
   const int d = spec.goal_dim;
-  if (spec.subgoal_space.dim() != d && config_.hierarchical()) {
-    throw Error("environment's subgoal box has " + std::to_string(spec.subgoal_space.dim()) +
+  if (config_.subgoal_range > 0.0f) {  // the config's box replaces the world's
+    spec_.subgoal_space.low = Eigen::VectorXf::Constant(d, -config_.subgoal_range);
+    spec_.subgoal_space.high = Eigen::VectorXf::Constant(d, config_.subgoal_range);
+  }
+  if (spec_.subgoal_space.dim() != d && config_.hierarchical()) {
+    throw Error("environment's subgoal box has " + std::to_string(spec_.subgoal_space.dim()) +
                 " dimensions, its goal " + std::to_string(d));
   }
   low_ = std::make_unique<Sac>(LevelConfig(config_, spec.obs_dim, d, spec.action_space,
@@ -95,14 +99,17 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
       std::make_unique<ReplayBuffer>(config_.low_replay, spec.obs_dim, d, spec.action_dim);
   low_batch_ = low_replay_->MakeBatch(config_.batch_size);
   if (config_.hierarchical()) {
-    high_ = std::make_unique<Sac>(LevelConfig(config_, spec.obs_dim, d, spec.subgoal_space,
+    high_ = std::make_unique<Sac>(LevelConfig(config_, spec.obs_dim, d, spec_.subgoal_space,
                                               config_.high_alpha, config_.high_auto_entropy),
                                   init_rng);
     high_replay_ = std::make_unique<ReplayBuffer>(config_.high_replay, spec.obs_dim, d, d, 2 * d);
     high_batch_ = high_replay_->MakeBatch(config_.batch_size);
     if (config_.EffectiveLambda1() > 0.0f) {
-      reachability_term_ = std::make_unique<ReachabilityTerm>(
-          config_.EffectiveLambda1(), config_.distance, config_.reachability_eps, d);
+      // The term is weighed against the (scaled) critic, so it takes the reward scale too:
+      // the scale then changes only the balance with the entropy term.
+      reachability_term_ =
+          std::make_unique<ReachabilityTerm>(config_.high_reward_scale * config_.EffectiveLambda1(),
+                                             config_.distance, config_.reachability_eps, d);
     }
   }
   // Episode and subtask storage, sized once.

@@ -170,6 +170,7 @@ const std::vector<Key>& Keys() {
                  }});
     k.push_back(FloatKey("reachability_eps", &BrhpoConfig::reachability_eps, 0.0f));
     k.push_back(Int64Key("start_steps", &BrhpoConfig::start_steps, 0));
+    k.push_back(FloatKey("subgoal_range", &BrhpoConfig::subgoal_range, 0.0f));
     k.push_back(IntKey("high_update_every", &BrhpoConfig::high_update_every, 0));
     k.push_back(IntKey("low_update_every", &BrhpoConfig::low_update_every, 1));
     k.push_back(FloatKey("high_reward_scale", &BrhpoConfig::high_reward_scale, 0.0f));

@@ -44,12 +44,17 @@ struct BrhpoConfig {
   DistanceKind distance = DistanceKind::kL2;  // D of Eqs. 3-4 (paper ablates L1, L2, Linf)
   float reachability_eps = 1e-6f;             // a denominator below this counts as 0 (R = 0)
   int64_t start_steps = 5000;  // uniform random subgoals and actions first (paper: 5e3)
-  int high_update_every = 0;   // env steps per high-level update; 0 = k (one per subtask)
-  int low_update_every = 1;    // env steps per low-level update (paper: 1)
+  // Relative subgoal box: 0 = the world's (mazes [-10, 10]^d, sized for S = 8 ant mazes);
+  // r > 0 = [-r, r]^d.
+  float subgoal_range = 0.0f;
+  int high_update_every = 0;  // env steps per high-level update; 0 = k (one per subtask)
+  int low_update_every = 1;   // env steps per low-level update (paper: 1)
   // Multipliers of the reward each level learns from (the released code's high_reward_scale
   // and low_reward_scale, 1 in the paper and in every released config). Low: the stored
-  // s_l * (r_l - lambda2 R_i); high: s_h * r_h. The flat `sac` agent uses low_reward_scale.
-  // They change no metric (returns are always the task's own rewards).
+  // s_l * (r_l - lambda2 R_i); high: s_h * r_h and the actor's term s_h * lambda1 * R~, so that
+  // a scale keeps the paper's lambda ratios and changes only the weight of the entropy terms
+  // (and the critics' magnitude). The flat `sac` agent uses low_reward_scale. No metric
+  // changes (returns are always the task's own rewards).
   float high_reward_scale = 1.0f;
   float low_reward_scale = 1.0f;
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "tests/agent/brhpo/point_env.h"
@@ -256,6 +257,27 @@ TEST_F(AgentTest, RewardScalesMultiplyOnlyTheStoredRewards) {
   Batch hb = agent.high_replay()->MakeBatch(1);
   agent.high_replay()->Sample(rng_, &hb);
   EXPECT_FLOAT_EQ(hb.reward[0], -0.5f);
+}
+
+TEST_F(AgentTest, SubgoalRangeReplacesTheWorldsBox) {
+  BrhpoConfig c = SmallConfig(Algo::kBrhpo);
+  c.subgoal_range = 0.25f;
+  BrhpoAgent agent(c, spec_, init_);
+  EXPECT_TRUE(agent.spec().subgoal_space.high.isApprox(Eigen::Vector2f(0.25f, 0.25f)));
+  EXPECT_TRUE(agent.spec().subgoal_space.low.isApprox(Eigen::Vector2f(-0.25f, -0.25f)));
+  Eigen::VectorXf ag = Eigen::Vector2f(0.5f, -0.5f);
+  agent.BeginEpisode(StartAt(ag));
+  float largest = 0;
+  for (int i = 0; i < 20; ++i) {
+    const Scripted s = RunSubtask(&agent, ag, 4, 0.5f, false, false, rng_, 10 * i);
+    largest = std::max(largest, agent.last_subtask().relative.cwiseAbs().maxCoeff());
+    ag = s.achieved.back();
+  }
+  EXPECT_LE(largest, 0.25f);
+  EXPECT_GT(largest, 0.1f);
+  // The world's own box when the key is 0.
+  BrhpoAgent world_box(SmallConfig(Algo::kBrhpo), spec_, init_);
+  EXPECT_TRUE(world_box.spec().subgoal_space.high.isApprox(spec_.subgoal_space.high));
 }
 
 TEST_F(AgentTest, FlatSacLearnsFromTheTaskRewardOnTheTaskGoal) {

@@ -50,8 +50,8 @@ class SacImpl {
   // Batched scratch (batch columns).
   PolicySample sample_next;                // policy at s' (main thread)
   PolicySample sample_cur;                 // policy at s (worker, then main for the backward)
-  std::array<MlpWork, 2> target_work;      // target critic j on [s'; g'; a'] (thread j)
-  std::array<MlpWork, 2> critic_work;      // critic j on [s; g; a] then [s; g; a~] (thread j)
+  std::array<MlpWork, 2> target_work;      // target critic j on [s'; g'; a'] (main thread)
+  std::array<MlpWork, 2> critic_work;      // critic j on [s; g; a] (worker) then [s; g; a~] (j)
   Eigen::RowVectorXf y;                    // TD target (B)
   std::array<Eigen::RowVectorXf, 2> q_pi;  // Q_j(s, a~) (B)
   std::array<Eigen::MatrixXf, 2> dq_da;    // dQ_j(s, a~)/da~ (A x B)
@@ -69,7 +69,8 @@ class SacImpl {
   std::vector<Eigen::VectorXf> q_scratch;
 
  private:
-  void CriticPhase(int j, const Batch& batch, bool apply);
+  void CriticForward(int j, const Batch& batch);
+  void CriticPhase(int j, bool apply);
 };
 
 }  // namespace brhpo::detail

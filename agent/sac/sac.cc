@@ -122,16 +122,22 @@ double SacImpl::TotalFlops() const {
   return f;
 }
 
-// Critic j's share of the update (runs on thread j): its TD loss, gradient and Adam step, then
-// its value and action-gradient at the policy's sample for the actor loss.
-void SacImpl::CriticPhase(int j, const Batch& b, bool apply) {
+// Critic j's value at the batch's (s, a), before its step: Q_j(s, a) in critic_work[j].
+void SacImpl::CriticForward(int j, const Batch& b) {
   const int o = config.obs_dim, g = config.goal_dim, a_dim = config.action_dim;
-  MlpWork& w = critic_work[j];
-  Eigen::MatrixXf& in = w.input();
+  Eigen::MatrixXf& in = critic_work[j].input();
   in.topRows(o) = b.obs;
   in.middleRows(o, g) = b.goal;
   in.bottomRows(a_dim) = b.action;
-  Forward(critic[j], w, batch);
+  Forward(critic[j], critic_work[j], batch);
+}
+
+// Critic j's share of the update (runs on thread j) after CriticForward(j): its TD loss,
+// gradient and Adam step, then its value and action-gradient at the policy's sample for the
+// actor loss.
+void SacImpl::CriticPhase(int j, bool apply) {
+  const int a_dim = config.action_dim;
+  MlpWork& w = critic_work[j];
 
   // L_Qj = mean_b (Q_j(s, a) - y)^2, dL/dQ_j = 2 (Q_j - y) / B.
   const auto q = w.output().row(0);
@@ -143,7 +149,7 @@ void SacImpl::CriticPhase(int j, const Batch& b, bool apply) {
   if (apply) critic_adam[j].Step(critic[j].params(), critic[j].grads());
 
   // Q_j(s, a~) and dQ_j/da~ (the critic's weights get no gradient from the actor loss).
-  in.bottomRows(a_dim) = sample_cur.action;
+  w.input().bottomRows(a_dim) = sample_cur.action;
   Forward(critic[j], w, batch);
   q_pi[j] = w.output().row(0);
   w.output_grad().row(0).setOnes();
@@ -158,41 +164,40 @@ SacUpdateStats SacImpl::Step(const Batch& b, ActorExtraTerm* extra, bool apply) 
   SacUpdateStats stats;
   stats.alpha = alpha;
 
-  // Policy samples at s' (for the critic target) and at s (for the actor loss), in parallel.
-  pair->Run(
-      [&] {
-        Eigen::MatrixXf& in = sample_next.work.input();
-        in.topRows(o) = b.next_obs;
-        in.bottomRows(g) = b.next_goal;
-        SampleForward(policy, shape, sample_next, batch);
-      },
-      [&] {
-        Eigen::MatrixXf& in = sample_cur.work.input();
-        in.topRows(o) = b.obs;
-        in.bottomRows(g) = b.goal;
-        SampleForward(policy, shape, sample_cur, batch);
-      });
-
-  // Critic target: y = r + gamma * mask * (min_j Q'_j(s', a') - alpha log pi(a'|s')).
-  auto target_forward = [&](int j) {
-    Eigen::MatrixXf& in = target_work[j].input();
+  // Critic target: y = r + gamma * mask * (min_j Q'_j(s', a') - alpha log pi(a'|s')) with
+  // a' ~ pi(.|s'), on this thread; meanwhile, on the worker, the policy sample a~ at s (for
+  // the actor loss) and both critics' Q_j(s, a) (for the critic loss), which need no y.
+  auto target_side = [&] {
+    Eigen::MatrixXf& in = sample_next.work.input();
     in.topRows(o) = b.next_obs;
-    in.middleRows(o, g) = b.next_goal;
-    in.bottomRows(config.action_dim) = sample_next.action;
-    Forward(target[j], target_work[j], batch);
-  };
-  pair->Run([&] { target_forward(0); }, [&] { target_forward(1); });
-  {
+    in.bottomRows(g) = b.next_goal;
+    SampleForward(policy, shape, sample_next, batch);
+    for (int j = 0; j < 2; ++j) {
+      Eigen::MatrixXf& tin = target_work[j].input();
+      tin.topRows(o) = b.next_obs;
+      tin.middleRows(o, g) = b.next_goal;
+      tin.bottomRows(config.action_dim) = sample_next.action;
+      Forward(target[j], target_work[j], batch);
+    }
     const auto q1 = target_work[0].output().row(0).array();
     const auto q2 = target_work[1].output().row(0).array();
     y = (b.reward.array() +
          config.gamma * b.mask.array() * (q1.min(q2) - alpha * sample_next.log_prob.array()))
             .matrix();
-  }
+  };
+  auto current_side = [&] {
+    Eigen::MatrixXf& in = sample_cur.work.input();
+    in.topRows(o) = b.obs;
+    in.bottomRows(g) = b.goal;
+    SampleForward(policy, shape, sample_cur, batch);
+    CriticForward(0, b);
+    CriticForward(1, b);
+  };
+  pair->Run(target_side, current_side);
 
   // Critic loss and step (one critic per thread), then each critic's value and action
   // gradient at the policy sample a~.
-  pair->Run([&] { CriticPhase(0, b, apply); }, [&] { CriticPhase(1, b, apply); });
+  pair->Run([&] { CriticPhase(0, apply); }, [&] { CriticPhase(1, apply); });
   stats.critic_loss = critic_loss[0] + critic_loss[1];
   stats.mean_q = (q_sum[0] + q_sum[1]) / (2.0f * batch);
 

@@ -21,11 +21,12 @@ class SacImpl {
 
   // Fills sample_next.eps then sample_cur.eps with standard normals from rng (column-major).
   void DrawNoise(Rng& rng);
-  // The update with the noise already in sample_next.eps / sample_cur.eps. apply = false computes
-  // every loss and gradient (critic grads of L_Q, policy grads of L_pi with the critics as they
-  // are) and changes no parameter, optimizer state or counter: the gradient checks call it that
-  // way.
-  SacUpdateStats Step(const Batch& batch, ActorExtraTerm* extra, bool apply);
+  // The update. noise: draw the noise from it first (as DrawNoise; Sac::Update does, with the
+  // draws overlapping the first forward pass); null: the noise is already in sample_next.eps /
+  // sample_cur.eps. apply = false computes every loss and gradient (critic grads of L_Q, policy
+  // grads of L_pi with the critics as they are) and changes no parameter, optimizer state or
+  // counter: the gradient checks call it that way.
+  SacUpdateStats Step(const Batch& batch, ActorExtraTerm* extra, bool apply, Rng* noise = nullptr);
 
   // Sum of the floating-point operations of every matrix product run so far (both threads).
   double TotalFlops() const;

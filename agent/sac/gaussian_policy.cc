@@ -30,6 +30,10 @@ PolicySample::PolicySample(const Mlp& net, int action_dim, int max_batch)
 
 void SampleForward(const Mlp& net, const PolicyShape& shape, PolicySample& s, int batch) {
   Forward(net, s.work, batch);
+  SampleFromOutput(shape, s, batch);
+}
+
+void SampleFromOutput(const PolicyShape& shape, PolicySample& s, int batch) {
   const Eigen::MatrixXf& out = s.work.output();
   const int a_dim = shape.action_dim;
   float log_half_sum = 0;

@@ -46,6 +46,8 @@ struct PolicySample {
 
 // Forward pass and sample for the first `batch` columns of s->work.input() and s->eps.
 void SampleForward(const Mlp& net, const PolicyShape& shape, PolicySample& s, int batch);
+// The sample part alone, after Forward(net, s.work, batch) (SampleForward = both).
+void SampleFromOutput(const PolicyShape& shape, PolicySample& s, int batch);
 
 // Gradient of Loss(action, log_prob) with respect to the network's parameters (overwrites
 // net.grads()), from s.action_grad and s.log_prob_grad. pair/helper: see Backward in mlp.h.

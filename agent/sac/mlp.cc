@@ -71,12 +71,14 @@ void Backward(Mlp& mlp, MlpWork& work, int batch, bool param_grads, bool input_g
     Eigen::MatrixXf& gx = work.g_[l];           // dLoss/dH_{l-1} (in x B)
     const bool need_dx = l > 0 || input_grad;
     // dW = G X^T and db = G 1 (parameter gradients).
-    auto param_task = [&, l, in, out](GemmWorkspace& ws) {
-      if (!param_grads) return;
-      Gemm(false, true, out, in, batch, g.data(), out, x.data(), in, false, mlp.dW(l).data(), out,
-           ws);
-      mlp.db(l) = g.leftCols(batch).rowwise().sum();
+    // Rows r0 .. r1-1 of them.
+    auto param_rows = [&, l, in, out](int r0, int r1, GemmWorkspace& ws) {
+      if (!param_grads || r1 <= r0) return;
+      Gemm(false, true, r1 - r0, in, batch, g.data() + r0, out, x.data(), in, false,
+           mlp.dW(l).data() + r0, out, ws);
+      mlp.db(l).segment(r0, r1 - r0) = g.middleRows(r0, r1 - r0).leftCols(batch).rowwise().sum();
     };
+    auto param_task = [&, out](GemmWorkspace& ws) { param_rows(0, out, ws); };
     // dX = W^T G, then through the ReLU of the layer below (gated by H_{l-1} > 0, fused into
     // the product); at the input only rows input_grad_from .. in-1.
     auto input_task = [&, l, in, out]() {
@@ -92,6 +94,10 @@ void Backward(Mlp& mlp, MlpWork& work, int batch, bool param_grads, bool input_g
     };
     if (pair != nullptr && helper != nullptr && param_grads && need_dx) {
       pair->Run(input_task, [&] { param_task(helper->ws); });
+    } else if (pair != nullptr && helper != nullptr && param_grads) {
+      // No dX (the input layer): split dW by rows, at a multiple of 16.
+      const int half = std::min(out, (out / 2 + 15) / 16 * 16);
+      pair->Run([&] { param_rows(0, half, work.ws); }, [&] { param_rows(half, out, helper->ws); });
     } else {
       param_task(work.ws);
       input_task();

@@ -100,7 +100,8 @@ void Forward(const Mlp& mlp, MlpWork& work, int batch);
 // Backward pass from work.output_grad() after a Forward on the same work and batch.
 // param_grads: overwrite mlp.grads() with dLoss/dparams. input_grad: compute dLoss/dX.
 // pair (optional, with a second work `helper` of the same Mlp for its workspace): runs each
-// layer's dW product on the worker while this thread computes dH, bit-identical to serial.
+// layer's dW product on the worker while this thread computes dH (a layer without dH: half of
+// dW's rows on each thread), the same split with one thread or two.
 // input_grad_from: compute only rows input_grad_from .. input_dim-1 of dLoss/dX (the rest of
 // input_grad() is left as it was), e.g. only the action rows of a critic's input.
 void Backward(Mlp& mlp, MlpWork& work, int batch, bool param_grads, bool input_grad,

@@ -3,6 +3,7 @@
 #include "agent/sac/sac.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "agent/sac/detail_sac.h"
@@ -158,16 +159,31 @@ void SacImpl::CriticPhase(int j, bool apply) {
   dq_da[j] = w.input_grad().bottomRows(a_dim);
 }
 
-SacUpdateStats SacImpl::Step(const Batch& b, ActorExtraTerm* extra, bool apply) {
+SacUpdateStats SacImpl::Step(const Batch& b, ActorExtraTerm* extra, bool apply, Rng* noise) {
   const int o = config.obs_dim, g = config.goal_dim;
   const float alpha = std::exp(log_alpha);
   SacUpdateStats stats;
   stats.alpha = alpha;
 
+  // Noise: drawn on this thread, in the fixed order of DrawNoise, while the worker already runs
+  // the policy's forward pass at s (which needs none); the worker waits for it only before
+  // sampling. Without a worker, drawn before anything runs.
+  std::atomic<bool> noise_ready{noise == nullptr};
+  if (noise != nullptr && !pair->parallel()) {
+    DrawNoise(*noise);
+    noise_ready = true;
+    noise = nullptr;
+  }
+
   // Critic target: y = r + gamma * mask * (min_j Q'_j(s', a') - alpha log pi(a'|s')) with
   // a' ~ pi(.|s'), on this thread; meanwhile, on the worker, the policy sample a~ at s (for
   // the actor loss) and both critics' Q_j(s, a) (for the critic loss), which need no y.
   auto target_side = [&] {
+    if (noise != nullptr) {
+      DrawNoise(*noise);
+      noise_ready.store(true, std::memory_order_release);
+      noise_ready.notify_one();
+    }
     Eigen::MatrixXf& in = sample_next.work.input();
     in.topRows(o) = b.next_obs;
     in.bottomRows(g) = b.next_goal;
@@ -189,7 +205,9 @@ SacUpdateStats SacImpl::Step(const Batch& b, ActorExtraTerm* extra, bool apply) 
     Eigen::MatrixXf& in = sample_cur.work.input();
     in.topRows(o) = b.obs;
     in.bottomRows(g) = b.goal;
-    SampleForward(policy, shape, sample_cur, batch);
+    Forward(policy, sample_cur.work, batch);
+    noise_ready.wait(false, std::memory_order_acquire);
+    SampleFromOutput(shape, sample_cur, batch);
     CriticForward(0, b);
     CriticForward(1, b);
   };
@@ -325,8 +343,7 @@ SacUpdateStats Sac::Update(const Batch& batch, Rng& rng, ActorExtraTerm* extra) 
   check("next_obs", batch.next_obs.rows(), batch.next_obs.cols(), c.obs_dim);
   check("next_goal", batch.next_goal.rows(), batch.next_goal.cols(), c.goal_dim);
   check("mask", 1, batch.mask.size(), 1);
-  m.DrawNoise(rng);
-  return m.Step(batch, extra, /*apply=*/true);
+  return m.Step(batch, extra, /*apply=*/true, &rng);
 }
 
 }  // namespace brhpo

@@ -11,7 +11,9 @@
 // the same run steps MuJoCo's original ant (testdata/mujoco/ant.xml: RK4, five 0.02 s steps per
 // control step, same torques, same restores) and prints the ratio ours / MuJoCo. The three
 // measurements are interleaved `reps` times and the best rate of each is kept (other
-// processes share these cores; the best rate is the least disturbed one).
+// processes share these cores; the best rate is the least disturbed one). Rates per CPU second
+// of the measuring thread are reported too (`*_per_cpu_s`, `*_cpu` ratios): they hardly
+// depend on the load.
 //
 // Options: --seconds S (per measurement, default 2), --world NAME_OR_FILE (default AntMaze),
 // --set reps=N (default 3), --set robot=NAME_OR_PATH (default: the world's robot),
@@ -22,6 +24,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <ctime>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -44,6 +47,23 @@ namespace {
 constexpr int kBatch = 100;       // control steps between restores
 constexpr int kSettleSteps = 20;  // control steps before the saved state (2 s)
 constexpr unsigned kTorqueSeed = 7;
+
+// CPU time of this thread, s: hardly depends on what else runs on the shared cores.
+double ThreadCpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// Control steps per wall-clock second and per CPU second of one measurement.
+struct Rate {
+  double wall = 0.0;
+  double cpu = 0.0;
+  void KeepBest(const Rate& r) {
+    wall = std::max(wall, r.wall);
+    cpu = std::max(cpu, r.cpu);
+  }
+};
 
 std::string Num(double v) {
   std::ostringstream out;
@@ -90,7 +110,7 @@ AntWorld MakeAntWorld(const Setup& s, bool maze) {
 }
 
 // Control steps per second of the ant in one world, over `seconds`.
-double MeasureOurs(const Setup& s, bool maze, double seconds) {
+Rate MeasureOurs(const Setup& s, bool maze, double seconds) {
   AntWorld w = MakeAntWorld(s, maze);
   PhysicsWorld& world = *w.world;
   const int n = world.num_actuators(w.robot);
@@ -101,7 +121,7 @@ double MeasureOurs(const Setup& s, bool maze, double seconds) {
   Rng rng(kTorqueSeed);
   Eigen::VectorXd u(n);
   long steps = 0;
-  const double t0 = NowSeconds();
+  const double t0 = NowSeconds(), cpu0 = ThreadCpuSeconds();
   double now = t0;
   while (now - t0 < seconds) {
     world.SetState(start);
@@ -113,18 +133,18 @@ double MeasureOurs(const Setup& s, bool maze, double seconds) {
     steps += kBatch;
     now = NowSeconds();
   }
-  return double(steps) / (now - t0);
+  return Rate{double(steps) / (now - t0), double(steps) / (ThreadCpuSeconds() - cpu0)};
 }
 
 #ifdef BRHPO_HAVE_MUJOCO
-// The same for MuJoCo's ant, `per_control` mj_steps per control step; 0 if the model does not
-// load (*error says why).
-double MeasureMujoco(const std::string& xml, int per_control, double seconds, std::string* error) {
+// The same for MuJoCo's ant, `per_control` mj_steps per control step; zero rates if the model
+// does not load (*error says why).
+Rate MeasureMujoco(const std::string& xml, int per_control, double seconds, std::string* error) {
   char message[1000] = "";
   mjModel* m = mj_loadXML(xml.c_str(), nullptr, message, sizeof message);
   if (!m) {
     *error = xml + ": " + message;
-    return 0.0;
+    return Rate{};
   }
   mjData* d = mj_makeData(m);
   for (int i = 0; i < kSettleSteps * per_control; ++i) mj_step(m, d);
@@ -132,7 +152,7 @@ double MeasureMujoco(const std::string& xml, int per_control, double seconds, st
   const mjtNum time = d->time;
   Rng rng(kTorqueSeed);
   long steps = 0;
-  const double t0 = NowSeconds();
+  const double t0 = NowSeconds(), cpu0 = ThreadCpuSeconds();
   double now = t0;
   while (now - t0 < seconds) {
     std::copy(qpos.begin(), qpos.end(), d->qpos);
@@ -148,9 +168,10 @@ double MeasureMujoco(const std::string& xml, int per_control, double seconds, st
     steps += kBatch;
     now = NowSeconds();
   }
+  const Rate rate{double(steps) / (now - t0), double(steps) / (ThreadCpuSeconds() - cpu0)};
   mj_deleteData(d);
   mj_deleteModel(m);
-  return double(steps) / (now - t0);
+  return rate;
 }
 #endif
 
@@ -181,7 +202,7 @@ void RunPhysics(const Options& options, Report& report) {
   report.Note("bullet_precision", BulletPrecisionName());
   report.Figure("solver_iterations", s.config.solver_iterations);
 
-  double ours = 0.0, maze = 0.0, mujoco = 0.0;
+  Rate ours, maze, mujoco;
   bool have_mujoco = false;
   std::string mujoco_error;
   int mujoco_per_control = 5;
@@ -194,28 +215,33 @@ void RunPhysics(const Options& options, Report& report) {
   mujoco_error = "not built with MuJoCo (install libmujoco-dev and libqhull-dev, re-run CMake)";
 #endif
   for (int r = 0; r < reps; ++r) {
-    ours = std::max(ours, MeasureOurs(s, false, seconds));
-    maze = std::max(maze, MeasureOurs(s, true, seconds));
+    ours.KeepBest(MeasureOurs(s, false, seconds));
+    maze.KeepBest(MeasureOurs(s, true, seconds));
 #ifdef BRHPO_HAVE_MUJOCO
     if (have_mujoco) {
-      const double rate = MeasureMujoco(xml, mujoco_per_control, seconds, &mujoco_error);
-      if (rate <= 0.0) have_mujoco = false;
-      mujoco = std::max(mujoco, rate);
+      const Rate rate = MeasureMujoco(xml, mujoco_per_control, seconds, &mujoco_error);
+      if (rate.wall <= 0.0) have_mujoco = false;
+      mujoco.KeepBest(rate);
     }
 #endif
   }
-  report.Figure("ant_control_steps_per_s", ours, "steps/s");
-  report.Figure("ant_us_per_control_step", 1e6 / ours, "us");
-  report.Figure("ant_us_per_substep", 1e6 / (ours * substeps), "us");
-  report.Figure("antmaze_control_steps_per_s", maze, "steps/s");
-  report.Figure("antmaze_us_per_control_step", 1e6 / maze, "us");
-  report.Figure("antmaze_us_per_substep", 1e6 / (maze * substeps), "us");
+  report.Figure("ant_control_steps_per_s", ours.wall, "steps/s");
+  report.Figure("ant_us_per_control_step", 1e6 / ours.wall, "us");
+  report.Figure("ant_us_per_substep", 1e6 / (ours.wall * substeps), "us");
+  report.Figure("antmaze_control_steps_per_s", maze.wall, "steps/s");
+  report.Figure("antmaze_us_per_control_step", 1e6 / maze.wall, "us");
+  report.Figure("antmaze_us_per_substep", 1e6 / (maze.wall * substeps), "us");
+  report.Figure("ant_control_steps_per_cpu_s", ours.cpu, "steps/CPU-s");
+  report.Figure("antmaze_control_steps_per_cpu_s", maze.cpu, "steps/CPU-s");
   if (have_mujoco) {
-    report.Figure("mujoco_ant_control_steps_per_s", mujoco, "steps/s");
-    report.Figure("mujoco_ant_us_per_control_step", 1e6 / mujoco, "us");
-    report.Figure("mujoco_ant_us_per_step", 1e6 / (mujoco * mujoco_per_control), "us");
-    report.Figure("ratio_vs_mujoco", ours / mujoco, "x");
-    report.Figure("antmaze_ratio_vs_mujoco", maze / mujoco, "x");
+    report.Figure("mujoco_ant_control_steps_per_s", mujoco.wall, "steps/s");
+    report.Figure("mujoco_ant_us_per_control_step", 1e6 / mujoco.wall, "us");
+    report.Figure("mujoco_ant_us_per_step", 1e6 / (mujoco.wall * mujoco_per_control), "us");
+    report.Figure("mujoco_ant_control_steps_per_cpu_s", mujoco.cpu, "steps/CPU-s");
+    report.Figure("ratio_vs_mujoco", ours.wall / mujoco.wall, "x");
+    report.Figure("antmaze_ratio_vs_mujoco", maze.wall / mujoco.wall, "x");
+    report.Figure("ratio_vs_mujoco_cpu", ours.cpu / mujoco.cpu, "x");
+    report.Figure("antmaze_ratio_vs_mujoco_cpu", maze.cpu / mujoco.cpu, "x");
   } else {
     report.Note("mujoco", mujoco_error);
   }

@@ -9,8 +9,13 @@
 // env_only_steps_per_s (the same env with random actions and no learning, the comparator),
 // learning_share (fraction of the training time not spent in the env), and hours_for_3M_steps
 // against the paper's 12.75 h on AntMaze (65 steps/s on a GPU workstation).
+// env_steps_per_cpu_s (steps per CPU-second of the process, all threads) hardly depends on the
+// other jobs of a shared machine; idle_machine_estimate_steps_per_s = that times `threads`.
 // --set algo=sac|brhpo|..., start_steps=N, threads=1|2 and any other config key are honoured.
+#include <time.h>
+
 #include <Eigen/Core>
+#include <cstdlib>
 #include <string>
 
 #include "agent/brhpo/brhpo_config.h"
@@ -22,6 +27,20 @@
 
 namespace brhpo::bench {
 namespace {
+
+// CPU seconds of this process so far (all threads). On a shared machine the wall-clock rate
+// depends on the other jobs; steps per CPU-second hardly does.
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The 1-minute load average (to report with the figures).
+double LoadAverage() {
+  double load[1] = {0};
+  return getloadavg(load, 1) == 1 ? load[0] : -1.0;
+}
 
 double EnvOnlyRate(GoalEnv& env, double seconds) {
   Rng rng(1), action_rng(2);
@@ -75,12 +94,15 @@ void RunTrainBench(const Options& options, Report& report) {
   const int64_t s0 = trainer.env_steps();
   const int64_t low0 = trainer.agent().low().update_count();
   const int64_t high0 = trainer.agent().high() ? trainer.agent().high()->update_count() : 0;
+  const double load_before = LoadAverage();
   const double start = NowSeconds();
+  const double cpu_start = ProcessCpuSeconds();
   double now = start;
   while (now - start < options.seconds || trainer.env_steps() - s0 < 1000) {
     for (int i = 0; i < 50; ++i) trainer.Step();
     now = NowSeconds();
   }
+  const double cpu_s = ProcessCpuSeconds() - cpu_start;
   const double steps = static_cast<double>(trainer.env_steps() - s0);
   const double rate = steps / (now - start);
   const int64_t low_updates = trainer.agent().low().update_count() - low0;
@@ -95,7 +117,16 @@ void RunTrainBench(const Options& options, Report& report) {
   report.Line("timed " + std::to_string(static_cast<int64_t>(steps)) +
               " steps: " + std::to_string(low_updates) + " low-level and " +
               std::to_string(high_updates) + " high-level updates");
+  report.Line("load average " + std::to_string(load_before) + " before, " +
+              std::to_string(LoadAverage()) + " after the timed window; the process used " +
+              std::to_string(cpu_s / (now - start)) + " CPUs on average");
   report.Figure("env_steps_per_s", rate, "steps/s");
+  // Load-independent: steps per CPU-second of this process, and the rate that would give on
+  // `threads` otherwise idle cores (an estimate: a waiting thread's spin counts as CPU time, a
+  // sleeping one's does not).
+  report.Figure("env_steps_per_cpu_s", steps / cpu_s, "steps/CPU-s");
+  report.Figure("idle_machine_estimate_steps_per_s", steps / cpu_s * config.threads, "steps/s");
+  report.Figure("load_average", load_before, "");
   report.Figure("env_only_steps_per_s", env_rate, "steps/s");
   report.Figure("learning_share", 1.0 - rate / env_rate, "");
   report.Figure("low_updates_per_step", low_updates / steps, "");

@@ -285,12 +285,10 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     c.eval_every = 4000;
     c.checkpoint_every = 20000;
   } else if (name == "PointMaze") {
-    // The project's quick task: a point mass learns in minutes, so a short budget and
-    // frequent evaluations (tuned on PointMaze, bench/README.md).
-    c.k = 10;
+    // The project's quick task (not in the paper): the maze defaults above with a short
+    // budget. worlds/PointMaze.yaml's agent block (k, lambdas, start_steps, eval_every) is
+    // applied on top by `brhpo train`. bench/README.md records what this budget learns.
     c.steps = 60000;
-    c.start_steps = 2000;
-    c.eval_every = 5000;
     c.checkpoint_every = 20000;
   } else if (name == "AntMazeSmall") {
     c.steps = 500000;

@@ -33,15 +33,22 @@ ParallelPair::~ParallelPair() {
   worker_.join();
 }
 
-void ParallelPair::Post() {
-  posted_.fetch_add(1, std::memory_order_acq_rel);
+unsigned ParallelPair::Post() {
+  // The previous task is claimed and done, so posted_ == claimed_ here.
+  const unsigned seq = posted_.load(std::memory_order_relaxed) + 1;
+  posted_.store(seq, std::memory_order_release);
   posted_.notify_one();
+  return seq;
 }
 
-void ParallelPair::Wait() {
-  const unsigned target = posted_.load(std::memory_order_acquire);
+bool ParallelPair::Claim(unsigned seq) {
+  unsigned expected = seq - 1;
+  return claimed_.compare_exchange_strong(expected, seq, std::memory_order_acq_rel);
+}
+
+void ParallelPair::Wait(unsigned seq) {
   unsigned d = done_.load(std::memory_order_acquire);
-  while (d != target) {
+  while (d != seq) {
     AwaitChange(done_, d);
     d = done_.load(std::memory_order_acquire);
   }
@@ -53,6 +60,9 @@ void ParallelPair::Loop() {
     AwaitChange(posted_, seen);
     seen = posted_.load(std::memory_order_acquire);
     if (stop_.load(std::memory_order_acquire)) return;
+    // Only the latest task can still be unclaimed; the caller publishes no new one before this
+    // one is claimed and finished, so task_ stays valid while we run it.
+    if (!Claim(seen)) continue;
     task_(task_arg_);
     done_.store(seen, std::memory_order_release);
     done_.notify_one();

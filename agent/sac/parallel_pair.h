@@ -1,11 +1,14 @@
 // Two-way fork-join on one persistent worker thread, for coarse parallelism inside a SAC
 // update (the twin critics, the two policy forward passes, the two halves of a backward pass).
 //
-// The worker is created once in the constructor and joined in the destructor; Run() hands it
-// one task and runs the other on the calling thread, then waits for both. Hand-off spins briefly
-// and then sleeps on a futex (std::atomic wait), so an idle worker costs no CPU. Run allocates
-// nothing. With threads == 1 there is no worker and Run executes both tasks in turn on the
-// calling thread: the results are the same, since the two tasks must touch disjoint data.
+// The worker is created once in the constructor and joined in the destructor. Run() offers the
+// worker one task and runs the other on the calling thread; whichever thread is free first
+// claims the offered task (one atomic compare-exchange), so when the worker is descheduled (the
+// cores are shared with other processes) the caller runs both tasks itself instead of waiting.
+// Hand-off spins briefly and then sleeps on a futex (std::atomic wait), so an idle worker costs
+// no CPU. Run allocates nothing. With threads == 1 there is no worker and Run executes both
+// tasks in turn on the calling thread. The two tasks must touch disjoint data; then the results
+// do not depend on which thread ran which task.
 #pragma once
 
 #include <atomic>
@@ -23,8 +26,9 @@ class ParallelPair {
 
   bool parallel() const { return worker_.joinable(); }
 
-  // Runs main_task on this thread and worker_task on the worker (both callables taking no
-  // arguments), and returns when both are done. Not re-entrant.
+  // Runs main_task on this thread and worker_task on the worker or, if the worker has not
+  // claimed it by the time main_task is done, on this thread too (both callables taking no
+  // arguments); returns when both are done. Not re-entrant.
   template <typename MainTask, typename WorkerTask>
   void Run(MainTask&& main_task, WorkerTask&& worker_task) {
     if (!parallel()) {
@@ -34,9 +38,13 @@ class ParallelPair {
     }
     task_ = &Invoke<std::remove_reference_t<WorkerTask>>;
     task_arg_ = static_cast<void*>(&worker_task);
-    Post();
+    const unsigned seq = Post();
     main_task();
-    Wait();
+    if (Claim(seq)) {
+      worker_task();  // the worker did not get to it
+    } else {
+      Wait(seq);
+    }
   }
 
  private:
@@ -44,14 +52,16 @@ class ParallelPair {
   static void Invoke(void* f) {
     (*static_cast<F*>(f))();
   }
-  void Post();
-  void Wait();
+  unsigned Post();           // publishes task_ as the next sequence number and wakes the worker
+  bool Claim(unsigned seq);  // true if this call claimed task seq (nobody had)
+  void Wait(unsigned seq);   // until the worker has finished task seq
   void Loop();
 
   void (*task_)(void*) = nullptr;
   void* task_arg_ = nullptr;
-  std::atomic<unsigned> posted_{0};  // tasks handed to the worker
-  std::atomic<unsigned> done_{0};    // tasks the worker finished
+  std::atomic<unsigned> posted_{0};   // sequence number of the latest task offered
+  std::atomic<unsigned> claimed_{0};  // sequence number of the latest task claimed (by either)
+  std::atomic<unsigned> done_{0};     // sequence number of the latest task the worker finished
   std::atomic<bool> stop_{false};
   std::thread worker_;
 };

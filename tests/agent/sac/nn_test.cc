@@ -1,12 +1,14 @@
 // Networks: GEMM wrapper, dense layers / MLP gradients, tanh-Gaussian policy, Adam.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "agent/sac/adam.h"
 #include "agent/sac/gaussian_policy.h"
 #include "agent/sac/gemm.h"
 #include "agent/sac/mlp.h"
+#include "agent/sac/parallel_pair.h"
 #include "tests/agent/sac/reference.h"
 
 namespace brhpo {
@@ -301,6 +303,34 @@ TEST(SacPolicyTest, DeterministicActionIsScaledTanhOfMean) {
   detail::ActionFromOutput(shape, out, false, eps, action);
   EXPECT_NEAR(action[0], shape.center[0] + shape.half_range[0] * std::tanh(0.5 + std::exp(0.3) * 3),
               1e-5);
+}
+
+// Each task of each Run runs exactly once and Run returns only after both, whichever thread
+// claims the worker's task (sometimes the caller is slower, sometimes the worker).
+TEST(SacParallelPairTest, EachTaskRunsExactlyOnceOnEitherThread) {
+  for (int threads : {1, 2}) {
+    detail::ParallelPair pair(threads);
+    std::vector<int> a(20000, 0), b(20000, 0);
+    long sum = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const int spin = (i * 7919) % 300;  // uneven task lengths
+      pair.Run(
+          [&] {
+            volatile int x = 0;
+            for (int s = 0; s < spin; ++s) x = x + 1;
+            ++a[i];
+          },
+          [&] {
+            volatile int x = 0;
+            for (int s = 0; s < 300 - spin; ++s) x = x + 1;
+            ++b[i];
+          });
+      sum += a[i] + b[i];  // both visible here
+    }
+    EXPECT_EQ(sum, 40000) << threads;
+    EXPECT_EQ(std::count(a.begin(), a.end(), 1), 20000) << threads;
+    EXPECT_EQ(std::count(b.begin(), b.end(), 1), 20000) << threads;
+  }
 }
 
 TEST(SacAdamTest, MatchesHandComputedSteps) {

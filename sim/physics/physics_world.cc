@@ -429,6 +429,9 @@ struct PhysicsWorld::Impl {
   void AddObject(btCollisionObject* object, bool is_static) {
     if (is_static) {
       object->setCollisionFlags(object->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+      // Inactive: its bounding box is computed once here, not every step (the world does not
+      // force updates of all boxes; a plain btCollisionObject would otherwise stay active).
+      object->setActivationState(ISLAND_SLEEPING);
       world->addCollisionObject(object, btBroadphaseProxy::StaticFilter,
                                 btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
     } else {

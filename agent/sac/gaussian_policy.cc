@@ -9,11 +9,14 @@ namespace {
 constexpr float kHalfLog2Pi = 0.91893853320467274178f;  // log(2 pi) / 2
 constexpr float kLog2 = 0.69314718055994530942f;
 
-// log(1 - tanh(u)^2), stable for large |u|.
-inline float LogOneMinusTanhSq(float u) {
-  const float x = -2.0f * u;
-  const float softplus = std::max(x, 0.0f) + std::log1p(std::exp(-std::abs(x)));
-  return 2.0f * (kLog2 - u - softplus);
+// tanh(u) and log(1 - tanh(u)^2) from one expm1 and one log1p, stable for any u: with
+// e = exp(-2 |u|) - 1, tanh(|u|) = -e / (2 + e) and log(1 - tanh(u)^2) = 2 (log 2 - |u| -
+// log1p(1 + e)).
+inline void TanhAndLogOneMinusTanhSq(float u, float* t, float* log_1mt2) {
+  const float au = std::abs(u);
+  const float e = std::expm1(-2.0f * au);
+  *t = std::copysign(-e / (2.0f + e), u);
+  *log_1mt2 = 2.0f * (kLog2 - au - std::log1p(1.0f + e));
 }
 }  // namespace
 
@@ -45,12 +48,13 @@ void SampleFromOutput(const PolicyShape& shape, PolicySample& s, int batch) {
       const float ls = std::clamp(out(a_dim + i, b), shape.log_std_min, shape.log_std_max);
       const float e = s.eps(i, b);
       const float u = mu + std::exp(ls) * e;
-      const float t = std::tanh(u);
+      float t, log_1mt2;
+      TanhAndLogOneMinusTanhSq(u, &t, &log_1mt2);
       s.log_std(i, b) = ls;
       s.u(i, b) = u;
       s.t(i, b) = t;
       s.action(i, b) = shape.center[i] + shape.half_range[i] * t;
-      lp += -0.5f * e * e - ls - LogOneMinusTanhSq(u);
+      lp += -0.5f * e * e - ls - log_1mt2;
     }
     s.log_prob[b] = lp;
   }

@@ -9,14 +9,14 @@ namespace {
 constexpr float kHalfLog2Pi = 0.91893853320467274178f;  // log(2 pi) / 2
 constexpr float kLog2 = 0.69314718055994530942f;
 
-// tanh(u) and log(1 - tanh(u)^2) from one expm1 and one log1p, stable for any u: with
-// e = exp(-2 |u|) - 1, tanh(|u|) = -e / (2 + e) and log(1 - tanh(u)^2) = 2 (log 2 - |u| -
-// log1p(1 + e)).
+// tanh(u) and log(1 - tanh(u)^2) from one expm1 and one log, stable for any u: with
+// e = exp(-2 |u|) - 1 in (-1, 0], tanh(|u|) = -e / (2 + e) and log(1 - tanh(u)^2) =
+// 2 (log 2 - |u| - log(2 + e)), 2 + e in (1, 2].
 inline void TanhAndLogOneMinusTanhSq(float u, float* t, float* log_1mt2) {
   const float au = std::abs(u);
   const float e = std::expm1(-2.0f * au);
   *t = std::copysign(-e / (2.0f + e), u);
-  *log_1mt2 = 2.0f * (kLog2 - au - std::log1p(1.0f + e));
+  *log_1mt2 = 2.0f * (kLog2 - au - std::log(2.0f + e));
 }
 }  // namespace
 

@@ -25,10 +25,10 @@ SEED=${SEED:-1}
 THREADS=${THREADS:-1}
 # Budgets (env steps) and evaluation periods, sized for a shared 2-core machine: far below
 # the paper's 3M (mazes) and 500k (arm) steps.
-STEPS_PointMaze=${STEPS_PointMaze:-60000}
+STEPS_PointMaze=${STEPS_PointMaze:-200000}
 STEPS_Reacher3D=${STEPS_Reacher3D:-40000}
 STEPS_AntMazeSmall=${STEPS_AntMazeSmall:-100000}
-EVAL_PointMaze=5000
+EVAL_PointMaze=10000
 EVAL_Reacher3D=4000
 EVAL_AntMazeSmall=10000
 

@@ -285,11 +285,12 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     c.eval_every = 4000;
     c.checkpoint_every = 20000;
   } else if (name == "PointMaze") {
-    // The project's quick task (not in the paper): the maze defaults above with a short
-    // budget. worlds/PointMaze.yaml's agent block (k, lambdas, start_steps, eval_every) is
-    // applied on top by `brhpo train`. bench/README.md records what this budget learns.
-    c.steps = 60000;
-    c.checkpoint_every = 20000;
+    // The project's quick task (not in the paper): the paper's maze settings with a budget
+    // that solves it (seed 1 reaches evaluation success 1.0 at 170,000 steps; bench/README.md).
+    // worlds/PointMaze.yaml's agent block (k, lambdas, start_steps, eval_every) is applied on
+    // top by `brhpo train`.
+    c.steps = 200000;
+    c.checkpoint_every = 50000;
   } else if (name == "AntMazeSmall") {
     c.steps = 500000;
     c.eval_every = 10000;

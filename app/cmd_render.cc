@@ -265,6 +265,7 @@ struct RenderArgs {
   double fps = 25.0;
   int stride = 1;
   int first = 0;  // 0 = whole episodes
+  bool until_success = false;
 };
 
 // Keeps steps 0..last of a trajectory (subtasks that started by then, their ends clamped).
@@ -279,6 +280,18 @@ void Truncate(int last, Trajectory* t) {
     kept.push_back(s);
   }
   t->subtasks = std::move(kept);
+}
+
+// The first step at which the achieved goal is within `radius` of the desired goal (the task's
+// success test), or -1 when no step is.
+int FirstSuccessStep(const Trajectory& t, double radius) {
+  if (t.desired_goal.size() != t.goal_dim) return -1;
+  for (size_t i = 0; i < t.achieved.size(); ++i) {
+    if (t.achieved[i].size() == t.goal_dim && (t.achieved[i] - t.desired_goal).norm() <= radius) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
 }
 
 // Trajectories recorded in <run>/trajectories/ at one training step (the newest by default),
@@ -437,7 +450,10 @@ void RunRender(const RenderArgs& a) {
     trajectories = EvaluateCheckpoint(config, ckpt, a.episodes, env.get());
   }
 
-  for (Trajectory& t : trajectories) Truncate(a.first, &t);
+  for (Trajectory& t : trajectories) {
+    if (a.until_success) Truncate(FirstSuccessStep(t, spec.success_radius), &t);
+    Truncate(a.first, &t);
+  }
 
   // The scene: the simulator's visuals when the trajectories carry poses, else the world alone.
   bool with_poses = true;
@@ -527,6 +543,9 @@ void RegisterRenderCommands(CLI::App& app) {
   render_cmd->add_option("--stride", rargs->stride, "draw every n-th step (default 1)");
   render_cmd->add_option("--first", rargs->first,
                          "draw only the first N steps of each episode (default: all)");
+  render_cmd->add_flag("--until-success", rargs->until_success,
+                       "end each episode at its first successful step (as the released code "
+                       "does), so the red-to-blue shading spans the way to the goal");
   render_cmd->callback([rargs] { RunRender(*rargs); });
 
   // plot RUN_DIR...: learning curves.

@@ -3,16 +3,17 @@
 #   bash scripts/make-media.sh [BRHPO_BINARY [PART...]]   (default: build/app/brhpo, every part)
 # Parts: previews (world previews, no physics); ant (an ant in AntMaze: a 1000-step run, random
 # actions throughout since start_steps is 5000, evaluated and filmed by the follow camera);
-# pointmaze (BrHPO trained on PointMaze for TRAIN_STEPS env steps, default 60000: about 10
-# minutes on two cores; its evaluation trajectory as a still, the paper's state-subgoal picture,
-# and a video; its learning curves). Runs go to runs/media/ (not committed); media/ stays a few
+# pointmaze (BrHPO trained on PointMaze for TRAIN_STEPS env steps, default 200000, where seed 1
+# solves it from 170000 on: about 35 minutes on two shared cores; its evaluation episode up to
+# the first success as a still, the paper's state-subgoal picture, and a video; its learning
+# curves). Runs go to runs/media/ (not committed); media/ stays a few
 # hundred KB.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 brhpo=${1:-build/app/brhpo}
 shift || true
 parts=${*:-previews ant pointmaze}
-steps=${TRAIN_STEPS:-60000}
+steps=${TRAIN_STEPS:-200000}
 [[ -x "$brhpo" ]] || { echo "make-media: no brhpo binary at $brhpo (build first)" >&2; exit 1; }
 mkdir -p media runs/media
 
@@ -31,8 +32,11 @@ for part in $parts; do
       ;;
     pointmaze)
       rm -rf runs/media/pointmaze
-      "$brhpo" train --world PointMaze --steps "$steps" --seed 1 --out runs/media/pointmaze
-      "$brhpo" render runs/media/pointmaze --size 480x480 --stride 2 --fps 25 \
+      # The same run as `bench/learning.sh PointMaze` (deterministic: the same command gives the
+      # same agent).
+      "$brhpo" train --world PointMaze --steps "$steps" --seed 1 --set threads=1 \
+        --set eval_every=10000 --out runs/media/pointmaze
+      "$brhpo" render runs/media/pointmaze --size 480x480 --until-success --fps 15 \
         -o media/pointmaze-trajectory.mp4
       "$brhpo" plot runs/media/pointmaze -o media/pointmaze-curves.png --size 900x360 \
         --title "BrHPO on PointMaze (seed 1, $steps env steps)"

@@ -172,6 +172,30 @@ TEST(RenderCli, RenderRecordedTrajectoriesWithoutPhysics) {
   EXPECT_EQ(still.cols, 320);
 }
 
+// --until-success ends the drawing at the first step within PointMaze's success radius (2.5).
+TEST(RenderCli, UntilSuccessEndsAtTheFirstSuccessfulStep) {
+  const fs::path run = FakeRun("until_success", 1, 1.0);
+  fs::create_directories(run / "trajectories");
+  Trajectory t;
+  t.task = "PointMaze";
+  t.train_step = 1000;
+  t.goal_dim = 2;
+  t.desired_goal = Eigen::Vector2f(8, 0);
+  t.success = true;
+  // x = 0.4 i: 8 - 0.4 i <= 2.5 first at i = 14.
+  for (int i = 0; i <= 40; ++i) t.achieved.push_back(Eigen::Vector2f(0.4f * i, 0));
+  WriteTrajectory(t, (run / "trajectories" / "step_000001000_ep0.json").string());
+  const fs::path out = TempDir("until_success_out") / "episode.mp4";
+  const CliRun r = Brhpo("render " + run.string() +
+                         " --recorded --until-success --size 160x120 -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  cv::VideoCapture video(out.string(), cv::CAP_FFMPEG);
+  int frames = 0;
+  cv::Mat frame;
+  while (video.read(frame)) ++frames;
+  EXPECT_EQ(frames, 15);  // steps 0..14
+}
+
 TEST(RenderCli, RenderErrorsAreClear) {
   const CliRun missing = Brhpo("render /nonexistent/run");
   EXPECT_EQ(missing.code, 1);

@@ -26,17 +26,20 @@ endif()
 brhpo_target_defaults(brhpo_bench)
 
 # LibTorch comparator of `brhpo bench sac` (issue 5): optional, built only where CMake finds
-# Torch (Debian libtorch-dev), in its own small target because torch/torch.h is slow to compile.
+# Torch (Debian libtorch-dev), as a loadable module that `brhpo bench sac` opens with dlopen:
+# linking LibTorch into `brhpo` would make every start load its few hundred shared libraries.
 option(BRHPO_BENCH_LIBTORCH "Compare `brhpo bench sac` against LibTorch when it is installed" ON)
+target_link_libraries(brhpo_bench PRIVATE ${CMAKE_DL_LIBS})
 if(BRHPO_BUILD_BENCH AND BRHPO_BENCH_LIBTORCH)
   find_package(Torch QUIET)
   if(Torch_FOUND)
-    add_library(brhpo_bench_sac_libtorch STATIC bench_sac_libtorch.cc)
+    add_library(brhpo_bench_sac_libtorch MODULE bench_sac_libtorch.cc)
     target_include_directories(brhpo_bench_sac_libtorch PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(brhpo_bench_sac_libtorch PRIVATE ${TORCH_LIBRARIES})
     brhpo_target_defaults(brhpo_bench_sac_libtorch)
-    target_link_libraries(brhpo_bench PRIVATE brhpo_bench_sac_libtorch)
-    target_compile_definitions(brhpo_bench PRIVATE BRHPO_WITH_LIBTORCH)
+    add_dependencies(brhpo_bench brhpo_bench_sac_libtorch)
+    target_compile_definitions(brhpo_bench PRIVATE
+      BRHPO_LIBTORCH_MODULE="$<TARGET_FILE:brhpo_bench_sac_libtorch>")
   endif()
 endif()
 

@@ -10,11 +10,13 @@
 // update written with LibTorch run in this process at its better thread setting, with the ratio
 // ours / LibTorch.
 // --set reps=N (default 5), --set obs=29, goal=2, action=8, hidden=256, batch=128.
+#include <dlfcn.h>
 #include <time.h>
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <thread>
 #include <vector>
@@ -23,12 +25,35 @@
 #include "agent/sac/gemm.h"
 #include "agent/sac/sac.h"
 #include "bench/bench.h"
-#ifdef BRHPO_WITH_LIBTORCH
 #include "bench/bench_sac_libtorch.h"
-#endif
 
 namespace brhpo::bench {
 namespace {
+
+// The LibTorch comparator module: $BRHPO_LIBTORCH_MODULE, else the one CMake built (its path is
+// compiled in). Null, with the reason, when there is none or it does not load.
+RunLibTorchSacFn LoadLibTorchComparator(std::string* why_not) {
+  const char* env = std::getenv("BRHPO_LIBTORCH_MODULE");
+#ifdef BRHPO_LIBTORCH_MODULE
+  const std::string path = env != nullptr ? env : BRHPO_LIBTORCH_MODULE;
+#else
+  const std::string path = env != nullptr ? env : "";
+#endif
+  if (path.empty()) {
+    *why_not = "not found by CMake at build time (Debian libtorch-dev); no comparison";
+    return nullptr;
+  }
+  // Kept open for the life of the process: LibTorch does not support being unloaded.
+  void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (module == nullptr) {
+    const char* e = dlerror();
+    *why_not = "cannot load the comparator " + path + ": " + (e != nullptr ? e : "?");
+    return nullptr;
+  }
+  auto fn = reinterpret_cast<RunLibTorchSacFn>(dlsym(module, kRunLibTorchSacSymbol));
+  if (fn == nullptr) *why_not = path + " has no " + kRunLibTorchSacSymbol;
+  return fn;
+}
 
 struct Rate {
   double best = 0, worst = 1e300;
@@ -234,13 +259,23 @@ void RunSacBenchmark(const Options& opts, Report& report) {
   report.Figure("fraction_of_peak_2threads", gflops2 / peak2);
   report.Figure("fraction_of_peak_1thread", gflops1 / peak1);
 
-#ifdef BRHPO_WITH_LIBTORCH
-  // LibTorch at its best setting here: one or two intra-op threads, whichever is faster.
+  // LibTorch at its best setting here: one or two intra-op threads, whichever is faster. The
+  // comparator is a module opened only now, so `brhpo` does not load LibTorch at start.
+  std::string why_not;
+  RunLibTorchSacFn run_torch = LoadLibTorchComparator(&why_not);
+  if (run_torch == nullptr) {
+    report.Note("libtorch", why_not);
+    return;
+  }
   LibTorchSacResult torch_best, torch_one;
   for (int threads : {1, 2}) {
-    const LibTorchSacResult r =
-        RunLibTorchSac(config.obs_dim, config.goal_dim, config.action_dim, hidden,
-                       config.batch_size, opts.seconds / reps, reps, threads);
+    LibTorchSacResult r;
+    char error[512] = "";
+    if (run_torch(config.obs_dim, config.goal_dim, config.action_dim, hidden, config.batch_size,
+                  opts.seconds / reps, reps, threads, &r, error, int(sizeof error)) != 0) {
+      report.Note("libtorch", std::string("LibTorch failed: ") + error);
+      return;
+    }
     report.Line(Fmt("LibTorch, %.0f thread(s): best %.0f, worst %.0f updates/s", threads,
                     r.updates_per_s, r.worst_updates_per_s));
     if (r.updates_per_s > torch_best.updates_per_s) torch_best = r;
@@ -256,9 +291,6 @@ void RunSacBenchmark(const Options& opts, Report& report) {
   report.Figure("libtorch_updates_per_cpu_s_1thread", torch_one.updates_per_cpu_s, "updates/CPU-s");
   report.Figure("ratio_vs_libtorch_per_cpu_s_1thread",
                 one.per_cpu_second.best / torch_one.updates_per_cpu_s);
-#else
-  report.Note("libtorch", "not found by CMake at build time; no comparison");
-#endif
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <exception>
 
 namespace brhpo::bench {
 namespace {
@@ -137,3 +139,16 @@ LibTorchSacResult RunLibTorchSac(int obs_dim, int goal_dim, int action_dim, int 
 }
 
 }  // namespace brhpo::bench
+
+extern "C" __attribute__((visibility("default"))) int brhpo_run_libtorch_sac(
+    int obs_dim, int goal_dim, int action_dim, int hidden, int batch, double seconds, int reps,
+    int threads, brhpo::bench::LibTorchSacResult* out, char* error, int error_size) {
+  try {
+    *out = brhpo::bench::RunLibTorchSac(obs_dim, goal_dim, action_dim, hidden, batch, seconds, reps,
+                                        threads);
+    return 0;
+  } catch (const std::exception& e) {
+    std::snprintf(error, error_size, "%s", e.what());
+    return 1;
+  }
+}

@@ -286,7 +286,8 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     c.checkpoint_every = 20000;
   } else if (name == "PointMaze") {
     // The project's quick task (not in the paper): the paper's maze settings with a budget
-    // that solves it (seed 1 reaches evaluation success 1.0 at 170,000 steps; bench/README.md).
+    // where seed 1 first solved it (success 1.0 from 170,000 steps with one build; not
+    // reliable across builds and seeds, bench/README.md records the runs).
     // worlds/PointMaze.yaml's agent block (k, lambdas, start_steps, eval_every) is applied on
     // top by `brhpo train`.
     c.steps = 200000;

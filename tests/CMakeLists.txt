@@ -23,6 +23,17 @@ function(brhpo_add_test name)
     DISCOVERY_MODE PRE_TEST)
 endfunction()
 
+# A test binary that counts every heap allocation (tests/support/counting_allocator.h): the
+# replaced operator new and, through the linker's --wrap, malloc & co. The replaced operator
+# delete frees with std::free what operator new took from malloc: correct, but GCC's
+# -Wmismatched-new-delete cannot see through the replacement.
+function(brhpo_count_allocations target)
+  target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/counting_allocator.cc)
+  target_link_options(${target} PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc
+    -Wl,--wrap=posix_memalign -Wl,--wrap=aligned_alloc)
+  target_compile_options(${target} PRIVATE -Wno-mismatched-new-delete)
+endfunction()
+
 add_subdirectory(common)
 add_subdirectory(deps)
 add_subdirectory(robots)

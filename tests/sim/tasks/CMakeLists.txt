@@ -10,9 +10,4 @@ brhpo_add_test(tasks_all_test SOURCES all_tasks_test.cc
 brhpo_add_test(tasks_scripted_test SOURCES scripted_test.cc blocks_test.cc
   LIBS brhpo_tasks_test_util LABEL smoke TIMEOUT 300)
 brhpo_add_test(tasks_alloc_test SOURCES alloc_test.cc LIBS brhpo_tasks LABEL unit)
-target_link_options(tasks_alloc_test PRIVATE
-  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=posix_memalign
-  -Wl,--wrap=aligned_alloc)
-# The replaced operator delete frees with std::free what the replaced operator new took from
-# malloc: correct, but GCC's -Wmismatched-new-delete cannot see through the replacement.
-target_compile_options(tasks_alloc_test PRIVATE -Wno-mismatched-new-delete)
+brhpo_count_allocations(tasks_alloc_test)

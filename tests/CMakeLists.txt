@@ -15,6 +15,7 @@ function(brhpo_add_test name)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # for tests/support/
   target_compile_definitions(${name} PRIVATE BRHPO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   brhpo_target_defaults(${name})
   gtest_discover_tests(${name}

@@ -6,25 +6,14 @@
 #include <cstdio>
 #include <string>
 
+#include "tests/support/run_captured.h"
+
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string output;  // stdout and stderr together
-};
+using brhpo::testing::CliRun;
 
 CliRun Brhpo(const std::string& args) {
-  const std::string cmd = std::string(BRHPO_BINARY) + " " + args + " 2>&1";
-  CliRun run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    run.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+  return brhpo::testing::RunCaptured(std::string(BRHPO_BINARY) + " " + args);
 }
 
 TEST(CliTest, HelpListsTheSubcommands) {

@@ -17,27 +17,16 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/run_captured.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string output;
-};
+using brhpo::testing::CliRun;
 
 CliRun Brhpo(const std::string& args) {
-  const std::string cmd = std::string(BRHPO_BINARY) + " " + args + " 2>&1";
-  CliRun run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    run.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+  return brhpo::testing::RunCaptured(std::string(BRHPO_BINARY) + " " + args);
 }
 
 std::vector<std::string> Lines(const std::string& path) {

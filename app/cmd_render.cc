@@ -13,6 +13,7 @@
 #include "agent/brhpo/brhpo.h"
 #include "agent/brhpo/brhpo_config.h"
 #include "agent/brhpo/evaluate.h"
+#include "agent/brhpo/run_directory.h"
 #include "agent/brhpo/trainer.h"
 #include "agent/sac/checkpoint.h"
 #include "app/commands.h"
@@ -436,9 +437,8 @@ void RunRender(const RenderArgs& a) {
   if (a.recorded) {
     trajectories = RecordedTrajectories(a.run, a.step, a.episodes);
   } else {
-    const std::string ckpt = a.checkpoint.empty()
-                                 ? (fs::path(a.run) / "checkpoints" / "latest.ckpt").string()
-                                 : a.checkpoint;
+    const std::string ckpt = ResolveCheckpoint(a.run, a.checkpoint);
+    if (a.checkpoint == "best") std::printf("best evaluated checkpoint: %s\n", ckpt.c_str());
     if (!fs::exists(ckpt)) {
       throw Error(Location{ckpt, 0, 0, ""},
                   "no checkpoint (train the run first, or pass --recorded to draw the "
@@ -518,8 +518,9 @@ void RegisterRenderCommands(CLI::App& app) {
       "Video of a run's evaluation episodes (from a checkpoint, or --recorded) plus a still PNG "
       "of each whole trajectory");
   render_cmd->add_option("run", rargs->run, "run directory")->required();
-  render_cmd->add_option("--checkpoint", rargs->checkpoint,
-                         "checkpoint file (default: <run>/checkpoints/latest.ckpt)");
+  render_cmd->add_option(
+      "--checkpoint", rargs->checkpoint,
+      "checkpoint file, or best (the best evaluation's; default: <run>/checkpoints/latest.ckpt)");
   render_cmd->add_option("--episodes", rargs->episodes, "episodes to run or draw (default 1)");
   render_cmd->add_option("--camera", rargs->camera,
                          "top, follow or fixed (default: top for mazes, fixed for arm tasks)");

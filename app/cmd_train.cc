@@ -195,7 +195,7 @@ struct EvalArgs {
 void RunEval(const EvalArgs& a) {
   RunDirectory dir = RunDirectory::Open(a.run);
   const BrhpoConfig& config = dir.config();
-  const std::string path = a.checkpoint.empty() ? dir.LatestCheckpoint() : a.checkpoint;
+  const std::string path = ResolveCheckpoint(a.run, a.checkpoint);
   const Checkpoint ckpt = Checkpoint::Load(path);
   auto env = MakeEnv(config.world);
   Rng init(0);
@@ -244,7 +244,8 @@ void RegisterTrainCommands(CLI::App& app) {
   auto eargs = std::make_shared<EvalArgs>();
   CLI::App* eval = app.add_subcommand("eval", "Evaluate a run's checkpoint and print the metrics");
   eval->add_option("run", eargs->run, "run directory")->required();
-  eval->add_option("--checkpoint", eargs->checkpoint, "checkpoint file (default: the latest)");
+  eval->add_option("--checkpoint", eargs->checkpoint,
+                   "checkpoint file, or best (the best evaluation's; default: the latest)");
   eval->add_option("--episodes", eargs->episodes, "episodes (default: the run's eval_episodes)")
       ->check(CLI::PositiveNumber);
   eval->add_flag("--json", eargs->json, "print one JSON object");

@@ -1,11 +1,15 @@
 #include "agent/brhpo/run_directory.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "common/atomic_file.h"
@@ -140,7 +144,76 @@ void RunDirectory::WriteTrajectories(const EvalResult& eval) const {
   }
 }
 
-std::string RunDirectory::LatestCheckpoint() const { return path_ + "/checkpoints/latest.ckpt"; }
+namespace {
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  std::string field;
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  return fields;
+}
+
+}  // namespace
+
+std::string BestCheckpoint(const std::string& run_path) {
+  const std::string csv = run_path + "/eval.csv";
+  std::ifstream in(csv);
+  std::string line;
+  if (!in || !std::getline(in, line)) {
+    throw Error(Location{csv, 0, 0, ""}, "cannot read the run's evaluations");
+  }
+  const std::vector<std::string> header = SplitCsv(line);
+  const auto column = [&](const std::string& name) {
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return i;
+    }
+    throw Error(Location{csv, 1, 0, name}, "no such column in the header");
+  };
+  const size_t step_col = column("step"), success_col = column("success"),
+               distance_col = column("final_distance");
+  const size_t needed = std::max({step_col, success_col, distance_col}) + 1;
+  std::string best;
+  double best_success = -1.0, best_distance = std::numeric_limits<double>::infinity();
+  for (int line_no = 2; std::getline(in, line); ++line_no) {
+    if (line.empty()) continue;
+    const std::vector<std::string> f = SplitCsv(line);
+    if (f.size() < needed) {
+      throw Error(Location{csv, line_no, 0, ""}, "expected " + std::to_string(header.size()) +
+                                                     " fields, got " + std::to_string(f.size()));
+    }
+    int64_t step = 0;
+    double success = 0, distance = 0;
+    try {
+      step = std::stoll(f[step_col]);
+      success = std::stod(f[success_col]);
+      distance = std::stod(f[distance_col]);
+    } catch (const std::exception&) {
+      throw Error(Location{csv, line_no, 0, ""}, "step, success or final_distance is not a number");
+    }
+    const std::string path = run_path + "/checkpoints/step_" + Padded(step) + ".ckpt";
+    if (!std::filesystem::exists(path)) continue;
+    if (success > best_success || (success == best_success && distance <= best_distance)) {
+      best = path;
+      best_success = success;
+      best_distance = distance;
+    }
+  }
+  if (best.empty()) {
+    throw Error(Location{csv, 0, 0, ""},
+                "no numbered checkpoint at an evaluated step (checkpoints/step_N.ckpt are written "
+                "every checkpoint_every steps)");
+  }
+  return best;
+}
+
+std::string ResolveCheckpoint(const std::string& run_path, const std::string& option) {
+  if (option.empty()) return run_path + "/checkpoints/latest.ckpt";
+  if (option == "best") return BestCheckpoint(run_path);
+  return option;
+}
+
+std::string RunDirectory::LatestCheckpoint() const { return ResolveCheckpoint(path_, ""); }
 
 std::string RunDirectory::SaveCheckpoint(const Trainer& trainer, double wall_s,
                                          bool numbered) const {

@@ -37,6 +37,16 @@ inline constexpr const char* kEvalColumns =
 // runs/<world stem>/<UTC time YYYYmmdd-HHMMSS>-s<seed>
 std::string DefaultRunDirectory(const BrhpoConfig& config);
 
+// The numbered checkpoint (checkpoints/step_N.ckpt) whose evaluation in eval.csv scored best:
+// the highest success, then the lowest final distance, the later step on a tie. Throws a
+// brhpo::Error naming eval.csv (and the line) when it is unreadable or no numbered checkpoint
+// has an evaluation at its step.
+std::string BestCheckpoint(const std::string& run_path);
+
+// The checkpoint a command option names: "" is the run's latest.ckpt, "best" is
+// BestCheckpoint(run_path), anything else is a file path, as given.
+std::string ResolveCheckpoint(const std::string& run_path, const std::string& option);
+
 class RunDirectory {
  public:
   // Creates the folder (and parents) and writes config.txt and the CSV headers. Throws if the

@@ -1,5 +1,11 @@
 #include "agent/sac/parallel_pair.h"
 
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <ctime>
+
 namespace brhpo::detail {
 
 namespace {
@@ -11,13 +17,32 @@ inline void CpuRelax() {
 #endif
 }
 
+// The hand-off sleeps on Linux futexes directly, not on std::atomic::wait (GCC 12's libstdc++
+// waiter pool): once a `brhpo bench train` run was seen with all three threads asleep in
+// std::atomic::wait and crawling at 12 env steps/s instead of about 600 (not reproduced since;
+// the cause was not found). FUTEX_WAIT re-checks the word in the kernel, so a store followed by
+// FUTEX_WAKE cannot be missed, and the timeout bounds any sleep whatever happens (an idle worker
+// then wakes 500 times a second, which costs nothing measurable).
+static_assert(sizeof(std::atomic<unsigned>) == sizeof(unsigned));
+
+void FutexWait(const std::atomic<unsigned>& value, unsigned old) {
+  timespec timeout{0, 2'000'000};  // 2 ms
+  syscall(SYS_futex, reinterpret_cast<const unsigned*>(&value), FUTEX_WAIT_PRIVATE, old, &timeout,
+          nullptr, 0);
+}
+
+void FutexWake(std::atomic<unsigned>& value) {
+  syscall(SYS_futex, reinterpret_cast<unsigned*>(&value), FUTEX_WAKE_PRIVATE, 1, nullptr, nullptr,
+          0);
+}
+
 // Waits until `value` differs from `old`: spin first, then sleep on the futex.
 void AwaitChange(const std::atomic<unsigned>& value, unsigned old) {
   for (int i = 0; i < kSpins; ++i) {
     if (value.load(std::memory_order_acquire) != old) return;
     CpuRelax();
   }
-  while (value.load(std::memory_order_acquire) == old) value.wait(old, std::memory_order_acquire);
+  while (value.load(std::memory_order_acquire) == old) FutexWait(value, old);
 }
 }  // namespace
 
@@ -29,7 +54,7 @@ ParallelPair::~ParallelPair() {
   if (!worker_.joinable()) return;
   stop_.store(true, std::memory_order_release);
   posted_.fetch_add(1, std::memory_order_acq_rel);
-  posted_.notify_one();
+  FutexWake(posted_);
   worker_.join();
 }
 
@@ -37,7 +62,7 @@ unsigned ParallelPair::Post() {
   // The previous task is claimed and done, so posted_ == claimed_ here.
   const unsigned seq = posted_.load(std::memory_order_relaxed) + 1;
   posted_.store(seq, std::memory_order_release);
-  posted_.notify_one();
+  FutexWake(posted_);
   return seq;
 }
 
@@ -65,7 +90,7 @@ void ParallelPair::Loop() {
     if (!Claim(seen)) continue;
     task_(task_arg_);
     done_.store(seen, std::memory_order_release);
-    done_.notify_one();
+    FutexWake(done_);
   }
 }
 

@@ -5,10 +5,10 @@
 // worker one task and runs the other on the calling thread; whichever thread is free first
 // claims the offered task (one atomic compare-exchange), so when the worker is descheduled (the
 // cores are shared with other processes) the caller runs both tasks itself instead of waiting.
-// Hand-off spins briefly and then sleeps on a futex (std::atomic wait), so an idle worker costs
-// no CPU. Run allocates nothing. With threads == 1 there is no worker and Run executes both
-// tasks in turn on the calling thread. The two tasks must touch disjoint data; then the results
-// do not depend on which thread ran which task.
+// Hand-off spins briefly and then sleeps on a Linux futex, so an idle worker costs no CPU. Run
+// allocates nothing. With threads == 1 there is no worker and Run executes both tasks in turn on
+// the calling thread. The two tasks must touch disjoint data; then the results do not depend on
+// which thread ran which task.
 #pragma once
 
 #include <atomic>

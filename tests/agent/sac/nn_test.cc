@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "agent/sac/adam.h"
 #include "agent/sac/gaussian_policy.h"
@@ -331,6 +333,24 @@ TEST(SacParallelPairTest, EachTaskRunsExactlyOnceOnEitherThread) {
     EXPECT_EQ(std::count(a.begin(), a.end(), 1), 20000) << threads;
     EXPECT_EQ(std::count(b.begin(), b.end(), 1), 20000) << threads;
   }
+}
+
+// The sleeping hand-off: with a pause before each Run the worker has gone to sleep on its
+// futex, and each Run must still return at once (a lost wake-up here once left a training run
+// crawling at a few steps per second with all its threads asleep).
+TEST(SacParallelPairTest, HandOffAfterTheWorkerSleptIsPrompt) {
+  detail::ParallelPair low(2), high(2);  // as the two levels of BrHPO
+  double run_seconds = 0;
+  int ran = 0;
+  for (int i = 0; i < 400; ++i) {
+    std::this_thread::sleep_for(std::chrono::microseconds(i % 2 == 0 ? 300 : 20));
+    const auto start = std::chrono::steady_clock::now();
+    detail::ParallelPair& pair = i % 5 == 0 ? high : low;
+    for (int j = 0; j < 10; ++j) pair.Run([&] { ++ran; }, [&] { ++ran; });
+    run_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  EXPECT_EQ(ran, 8000);
+  EXPECT_LT(run_seconds, 0.5) << "4000 hand-offs took " << run_seconds << " s";
 }
 
 TEST(SacAdamTest, MatchesHandComputedSteps) {

@@ -32,11 +32,12 @@ for part in $parts; do
       ;;
     pointmaze)
       rm -rf runs/media/pointmaze
-      # The same run as `bench/learning.sh PointMaze` (deterministic: the same command gives the
-      # same agent).
+      # The run of `bench/learning.sh PointMaze` (deterministic for one build), with a checkpoint
+      # at every evaluation so that the best evaluated agent is the one drawn (learning is not
+      # monotone: a later checkpoint can be worse).
       "$brhpo" train --world PointMaze --steps "$steps" --seed 1 --set threads=1 \
-        --set eval_every=10000 --out runs/media/pointmaze
-      "$brhpo" render runs/media/pointmaze --size 480x480 --until-success --fps 15 \
+        --set eval_every=10000 --set checkpoint_every=10000 --out runs/media/pointmaze
+      "$brhpo" render runs/media/pointmaze --checkpoint best --size 480x480 --until-success --fps 15 \
         -o media/pointmaze-trajectory.mp4
       "$brhpo" plot runs/media/pointmaze -o media/pointmaze-curves.png --size 900x360 \
         --title "BrHPO on PointMaze (seed 1, $steps env steps)"

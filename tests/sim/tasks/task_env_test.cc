@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include "common/error.h"
 #include "sim/tasks/maze_env.h"
@@ -281,6 +282,29 @@ TEST(TaskEnvTest, EvalGoalsAreExactlyAsSpecified) {
   }
 }
 
+// The point robot at rest with zero force, reset and stepped once from seeds 0 .. seeds-1 in
+// three envs: `base` (no noise), `noisy` and `quiet` (whose noise must change nothing: its
+// observation equals base's). Returns the (x, y) differences noisy - base, two per seed.
+std::vector<double> NoiseDisplacements(GoalEnv& base, GoalEnv& noisy, GoalEnv& quiet, int seeds) {
+  std::vector<double> d;
+  ResetResult r;
+  StepResult s0, s1, s2;
+  const Eigen::VectorXf zero_action = Eigen::VectorXf::Zero(2);
+  for (int seed = 0; seed < seeds; ++seed) {
+    Rng a(seed), b(seed), c(seed);
+    base.Reset(a, GoalMode::kTrain, &r);
+    noisy.Reset(b, GoalMode::kTrain, &r);
+    quiet.Reset(c, GoalMode::kTrain, &r);
+    base.Step(zero_action, &s0);
+    noisy.Step(zero_action, &s1);
+    quiet.Step(zero_action, &s2);
+    EXPECT_EQ(s0.observation, s2.observation) << "zero noise must change nothing, seed " << seed;
+    if (s0.observation != s2.observation) break;
+    for (int k = 0; k < 2; ++k) d.push_back(s1.achieved_goal[k] - s0.achieved_goal[k]);
+  }
+  return d;
+}
+
 TEST(TaskEnvTest, NoiseHasTheGivenSigmaAndZeroChangesNothing) {
   // The point robot at rest with zero force: after one step its (x, y) differs from the
   // noise-free run by exactly the noise sample.
@@ -292,27 +316,14 @@ TEST(TaskEnvTest, NoiseHasTheGivenSigmaAndZeroChangesNothing) {
   auto with_noise = MakeEnv("PointMaze", noisy);
   auto with_zero = MakeEnv("PointMaze", zero);
   EXPECT_DOUBLE_EQ(with_noise->noise_sigma(), 0.1);
+  const std::vector<double> d = NoiseDisplacements(*base, *with_noise, *with_zero, 300);
+  ASSERT_EQ(d.size(), 600u);
   double sum = 0, sum2 = 0;
-  int n = 0;
-  ResetResult r;
-  StepResult s0, s1, s2;
-  const Eigen::VectorXf zero_action = Eigen::VectorXf::Zero(2);
-  for (uint64_t seed = 0; seed < 300; ++seed) {
-    Rng a(seed), b(seed), c(seed);
-    base->Reset(a, GoalMode::kTrain, &r);
-    with_noise->Reset(b, GoalMode::kTrain, &r);
-    with_zero->Reset(c, GoalMode::kTrain, &r);
-    base->Step(zero_action, &s0);
-    with_noise->Step(zero_action, &s1);
-    with_zero->Step(zero_action, &s2);
-    ASSERT_EQ(s0.observation, s2.observation) << "sigma 0 must change nothing";
-    for (int k = 0; k < 2; ++k) {
-      const double d = s1.achieved_goal[k] - s0.achieved_goal[k];
-      sum += d;
-      sum2 += d * d;
-      ++n;
-    }
+  for (double x : d) {
+    sum += x;
+    sum2 += x * x;
   }
+  const double n = double(d.size());
   const double mean = sum / n, stddev = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(mean, 0.0, 0.015);
   EXPECT_NEAR(stddev, 0.1, 0.01);
@@ -334,27 +345,11 @@ TEST(TaskEnvTest, WorldFileNoiseSigmaIsUsedAndEnvOptionsOverrideIt) {
   EXPECT_DOUBLE_EQ(overridden->noise_sigma(), 0.0);
   auto base = MakeEnv("PointMaze");
   EXPECT_DOUBLE_EQ(base->noise_sigma(), 0.0);
+  const std::vector<double> d = NoiseDisplacements(*base, *from_file, *overridden, 200);
+  ASSERT_EQ(d.size(), 400u);
   double sum2 = 0;
-  int n = 0;
-  ResetResult r;
-  StepResult s0, s1, s2;
-  const Eigen::VectorXf zero_action = Eigen::VectorXf::Zero(2);
-  for (uint64_t seed = 0; seed < 200; ++seed) {
-    Rng a(seed), b(seed), c(seed);
-    base->Reset(a, GoalMode::kTrain, &r);
-    from_file->Reset(b, GoalMode::kTrain, &r);
-    overridden->Reset(c, GoalMode::kTrain, &r);
-    base->Step(zero_action, &s0);
-    from_file->Step(zero_action, &s1);
-    overridden->Step(zero_action, &s2);
-    ASSERT_EQ(s0.observation, s2.observation) << "the override to 0 must change nothing";
-    for (int k = 0; k < 2; ++k) {
-      const double d = s1.achieved_goal[k] - s0.achieved_goal[k];
-      sum2 += d * d;
-      ++n;
-    }
-  }
-  EXPECT_NEAR(std::sqrt(sum2 / n), 0.05, 0.006);
+  for (double x : d) sum2 += x * x;
+  EXPECT_NEAR(std::sqrt(sum2 / double(d.size())), 0.05, 0.006);
 }
 
 TEST(TaskEnvTest, AntNoiseMovesTheTorsoByTheSample) {

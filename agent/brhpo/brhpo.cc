@@ -277,6 +277,8 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
     totals_.low_critic_loss += s.critic_loss;
     totals_.low_actor_loss += s.actor_loss;
     totals_.low_alpha += s.alpha;
+    totals_.low_entropy += s.entropy;
+    totals_.low_mean_q += s.mean_q;
   }
   if (!hierarchical()) return;
   if (env_step % config_.HighUpdateEvery() == 0 && high_replay_->size() >= config_.batch_size) {
@@ -287,6 +289,8 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
     totals_.high_actor_loss += s.actor_loss;
     totals_.high_alpha += s.alpha;
     totals_.high_reg_term += s.extra_term;
+    totals_.high_entropy += s.entropy;
+    totals_.high_mean_q += s.mean_q;
   }
 }
 

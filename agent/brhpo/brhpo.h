@@ -62,6 +62,9 @@ struct UpdateTotals {
   int64_t low_updates = 0, high_updates = 0;
   double low_critic_loss = 0, low_actor_loss = 0, low_alpha = 0;
   double high_critic_loss = 0, high_actor_loss = 0, high_alpha = 0, high_reg_term = 0;
+  // Policy entropy (-log pi of the update's sample) and mean Q per level: a high level whose
+  // entropy collapses while |Q| grows has stopped exploring.
+  double low_entropy = 0, high_entropy = 0, low_mean_q = 0, high_mean_q = 0;
 };
 
 class BrhpoAgent {

@@ -122,7 +122,11 @@ void RunDirectory::AppendTrain(const EpisodeMetrics& m, double wall_s, double st
              << Num(Mean(u.high_critic_loss, u.high_updates)) << ','
              << Num(Mean(u.high_actor_loss, u.high_updates)) << ','
              << Num(Mean(u.high_alpha, u.high_updates)) << ','
-             << Num(Mean(u.high_reg_term, u.high_updates)) << ',' << Num(wall_s) << ','
+             << Num(Mean(u.high_reg_term, u.high_updates)) << ','
+             << Num(Mean(u.low_entropy, u.low_updates)) << ','
+             << Num(Mean(u.high_entropy, u.high_updates)) << ','
+             << Num(Mean(u.low_mean_q, u.low_updates)) << ','
+             << Num(Mean(u.high_mean_q, u.high_updates)) << ',' << Num(wall_s) << ','
              << Num(steps_per_s) << '\n';
   train_csv_.flush();
   if (!train_csv_) throw Error(Location{path_ + "/train.csv", 0, 0, ""}, "write failed");

@@ -60,6 +60,8 @@ void ExpectSameEpisode(const EpisodeMetrics& a, const EpisodeMetrics& b) {
   EXPECT_EQ(a.updates.low_critic_loss, b.updates.low_critic_loss);
   EXPECT_EQ(a.updates.high_actor_loss, b.updates.high_actor_loss);
   EXPECT_EQ(a.updates.high_reg_term, b.updates.high_reg_term);
+  EXPECT_EQ(a.updates.high_entropy, b.updates.high_entropy);
+  EXPECT_EQ(a.updates.low_mean_q, b.updates.low_mean_q);
 }
 
 void ExpectSameEval(const EvalResult& a, const EvalResult& b) {

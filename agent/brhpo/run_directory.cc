@@ -35,21 +35,52 @@ std::string Padded(int64_t step) {
 
 std::string WorldStem(const std::string& world) { return fs::path(world).stem().string(); }
 
-// Keeps the header and the rows whose first column (step) is <= step.
-void TruncateCsv(const std::string& path, int64_t step) {
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  std::string field;
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+// Keeps the rows whose step column is <= step, under the header `columns` of this
+// build: a run started by a build that wrote other columns keeps its rows, each field under
+// its own column's name, and columns it did not have left empty.
+void TruncateCsv(const std::string& path, int64_t step, const std::string& columns) {
   if (!fs::exists(path)) return;
   std::istringstream in(ReadWholeFile(path));
-  std::string line, out;
+  const std::vector<std::string> want = SplitCsv(columns);
+  std::vector<int> from;  // for each wanted column, its index in the file's rows, or -1
+  size_t step_col = 0;
+  std::string line, out = columns + "\n";
   bool header = true;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     if (header) {
-      out += line + "\n";
+      const std::vector<std::string> had = SplitCsv(line);
+      for (const std::string& w : want) {
+        const auto it = std::find(had.begin(), had.end(), w);
+        from.push_back(it == had.end() ? -1 : static_cast<int>(it - had.begin()));
+      }
+      const auto step_it = std::find(had.begin(), had.end(), "step");
+      if (step_it == had.end()) throw Error(Location{path, 1, 0, "step"}, "no such column");
+      step_col = static_cast<size_t>(step_it - had.begin());
       header = false;
       continue;
     }
+    const std::vector<std::string> f = SplitCsv(line);
     long long row_step = 0;
-    if (std::sscanf(line.c_str(), "%lld", &row_step) == 1 && row_step <= step) out += line + "\n";
+    if (step_col >= f.size() || std::sscanf(f[step_col].c_str(), "%lld", &row_step) != 1 ||
+        row_step > step) {
+      continue;
+    }
+    for (size_t i = 0; i < from.size(); ++i) {
+      if (i > 0) out += ',';
+      if (from[i] >= 0 && from[i] < static_cast<int>(f.size()))
+        out += f[static_cast<size_t>(from[i])];
+    }
+    out += '\n';
   }
   WriteFileAtomically(path, out);
 }
@@ -148,18 +179,6 @@ void RunDirectory::WriteTrajectories(const EvalResult& eval) const {
   }
 }
 
-namespace {
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream in(line);
-  std::string field;
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  return fields;
-}
-
-}  // namespace
-
 std::string BestCheckpoint(const std::string& run_path) {
   const std::string csv = run_path + "/eval.csv";
   std::ifstream in(csv);
@@ -245,8 +264,8 @@ double RunDirectory::Resume(Trainer* trainer, const std::string& checkpoint_path
   }
   train_csv_.close();
   eval_csv_.close();
-  TruncateCsv(path_ + "/train.csv", trainer->env_steps());
-  TruncateCsv(path_ + "/eval.csv", trainer->env_steps());
+  TruncateCsv(path_ + "/train.csv", trainer->env_steps(), kTrainColumns);
+  TruncateCsv(path_ + "/eval.csv", trainer->env_steps(), kEvalColumns);
   OpenCsvs();
   return wall_s;
 }

@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "agent/brhpo/run_directory.h"
 #include "common/atomic_file.h"
@@ -264,6 +268,61 @@ TEST(TrainInRunDirectory, WritesACompleteRunAndResumesExactly) {
   // Same rows apart from the wall-clock columns (train: wall_s, steps_per_s; eval: wall_s).
   EXPECT_EQ(CsvRows(root + "/split/train.csv", 2), CsvRows(root + "/whole/train.csv", 2));
   EXPECT_EQ(CsvRows(root + "/split/eval.csv", 1), CsvRows(root + "/whole/eval.csv", 1));
+}
+
+// A run begun by a build that wrote fewer train.csv columns (here: without low_entropy and
+// with high_mean_q moved to the front) resumes under this build's header; each old field stays
+// under its own column's name and the column the old build lacked is left empty.
+TEST(TrainInRunDirectory, ResumeCarriesRowsOfAnOlderHeaderOverByName) {
+  const std::string root = ::testing::TempDir() + "/brhpo_run_header_test";
+  fs::remove_all(root);
+  const BrhpoConfig c = TinyConfig(Algo::kBrhpo);
+  std::atomic<bool> stop{true};
+  {
+    PointEnv env, eval_env;
+    Trainer t(c, &env, &eval_env);
+    RunDirectory dir = RunDirectory::Create(root, c);
+    TrainLoopOptions o;
+    o.stop = &stop;
+    TrainInRunDirectory(&t, &dir, o);
+  }
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> f;
+    std::stringstream in(line);
+    std::string x;
+    while (std::getline(in, x, ',')) f.push_back(x);
+    if (!line.empty() && line.back() == ',') f.emplace_back();
+    return f;
+  };
+  const std::vector<std::string> rows = CsvRows(root + "/train.csv", 0);
+  ASSERT_EQ(rows.size(), 2u);  // header and the first episode
+  const std::vector<std::string> names = split(rows[0]), values = split(rows[1]);
+  ASSERT_EQ(names.size(), values.size());
+  const auto index = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  std::string old_header = "high_mean_q", old_row = values[index("high_mean_q")];
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == "low_entropy" || names[i] == "high_mean_q") continue;
+    old_header += "," + names[i];
+    old_row += "," + values[i];
+  }
+  WriteFileAtomically(root + "/train.csv", old_header + "\n" + old_row + "\n");
+  {
+    RunDirectory dir = RunDirectory::Open(root);
+    PointEnv env, eval_env;
+    Trainer t(dir.config(), &env, &eval_env);
+    TrainInRunDirectory(&t, &dir, {}, dir.Resume(&t, dir.LatestCheckpoint()));
+  }
+  const std::vector<std::string> after = CsvRows(root + "/train.csv", 0);
+  ASSERT_EQ(after.size(), 5u);
+  EXPECT_EQ(after[0], kTrainColumns);
+  std::vector<std::string> expected = values;
+  expected[index("low_entropy")] = "";
+  EXPECT_EQ(split(after[1]), expected);
+  EXPECT_EQ(split(after[2]).size(), names.size());
+  EXPECT_NE(split(after[2])[index("low_entropy")], "");
+  fs::remove_all(root);
 }
 
 }  // namespace

@@ -163,6 +163,7 @@ struct PlotArgs {
   std::string out = "curves.png";
   std::string title;
   std::string size;
+  std::string right = "reachability";
 };
 
 // Config keys that do not change what a run learns, or only how long it runs: runs that differ
@@ -241,6 +242,7 @@ void RunPlot(const PlotArgs& a) {
   render::PlotOptions options;
   options.title = a.title;
   if (!a.size.empty()) ParseSize(a.size, "--size", &options.width, &options.height);
+  if (a.right == "final_distance") options.right = render::Metric::kFinalDistance;
   const render::Image image = render::PlotCurves(curves, options);
   render::WritePng(image, a.out);
   std::printf("%s (%zu runs in %zu groups)\n", a.out.c_str(), a.runs.size(), curves.size());
@@ -553,12 +555,17 @@ void RegisterRenderCommands(CLI::App& app) {
   auto pargs = std::make_shared<PlotArgs>();
   CLI::App* plot = app.add_subcommand(
       "plot",
-      "Evaluation success and mean R against env steps, one line per run; runs whose "
+      "Evaluation success and mean R (or final distance) against env steps, one line per run; "
+      "runs whose "
       "config.txt differ only in the seed are averaged (mean +- standard error)");
   plot->add_option("runs", pargs->runs, "run directories (or eval.csv files)")->required();
   plot->add_option("-o,--out", pargs->out, "PNG file (default curves.png)");
   plot->add_option("--title", pargs->title, "title above the panels");
   plot->add_option("--size", pargs->size, "WIDTHxHEIGHT (default 1100x440)");
+  plot->add_option("--right", pargs->right,
+                   "right panel: reachability (mean R, the default) or final_distance (mean "
+                   "distance to the goal at the end of the evaluation episodes)")
+      ->check(CLI::IsMember({"reachability", "final_distance"}));
   plot->callback([pargs] { RunPlot(*pargs); });
 
   // world preview FILE: a top-down picture of a world file alone.

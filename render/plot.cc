@@ -66,7 +66,15 @@ std::string FormatSteps(double v) {
 }
 
 double Value(const EvalCurve& c, Metric m, size_t i) {
-  return m == Metric::kSuccess ? c.success[i] : c.reachability[i];
+  switch (m) {
+    case Metric::kSuccess:
+      return c.success[i];
+    case Metric::kReachability:
+      return c.reachability[i];
+    case Metric::kFinalDistance:
+      return c.final_distance[i];
+  }
+  return kNaN;
 }
 
 // Linear interpolation of a run's metric at step x; NaN outside its range or next to NaN.
@@ -195,7 +203,10 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
     throw Error(Location{"", 0, 0, "plot size"}, "must be at least 300x200");
   }
   // ---- Statistics per group and panel, and the data ranges.
-  const Metric metrics[2] = {Metric::kSuccess, Metric::kReachability};
+  if (options.right == Metric::kSuccess) {
+    throw Error(Location{"", 0, 0, "right panel"}, "must be reachability or final_distance");
+  }
+  const Metric metrics[2] = {Metric::kSuccess, options.right};
   std::vector<CurveStats> stats[2];
   double x_max = 0.0, r_max = 1.0;
   bool any = false;
@@ -249,7 +260,9 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
   if (!options.title.empty()) {
     cv::putText(mat, options.title, cv::Point(margin_l, 16 + 18), font, 0.65, ink, 1, cv::LINE_AA);
   }
-  const char* y_labels[2] = {"success rate", "mean reachability R"};
+  const char* y_labels[2] = {"success rate", options.right == Metric::kFinalDistance
+                                                 ? "mean final distance to the goal"
+                                                 : "mean reachability R"};
   for (int p = 0; p < 2; ++p) {
     const PlotPanel& pn = layout.panels[static_cast<size_t>(p)];
     const double xs = NiceStep(pn.x_max - pn.x_min, 5);

@@ -34,7 +34,7 @@ struct CurveGroup {
   std::vector<EvalCurve> runs;
 };
 
-enum class Metric { kSuccess, kReachability };
+enum class Metric { kSuccess, kReachability, kFinalDistance };
 
 // Mean and standard error across the runs of a group, on the steps of the run with the fewest
 // rows (the others interpolated linearly; NaN values are left out). One run: sem = 0.
@@ -50,6 +50,9 @@ struct PlotOptions {
   int width = 1100;   // px
   int height = 440;   // px
   std::string title;  // optional, above the panels
+  // The right panel: mean R (default) or the mean final distance to the goal, the one to read
+  // while success is still 0.
+  Metric right = Metric::kReachability;
 };
 
 // Where data lands in the picture, for tests and callers that annotate it.
@@ -60,12 +63,13 @@ struct PlotPanel {
   Eigen::Vector2f ToPixel(double x, double y) const;
 };
 struct PlotLayout {
-  std::vector<PlotPanel> panels;        // success, then mean R
+  std::vector<PlotPanel> panels;        // success, then options.right
   std::vector<Eigen::Vector3i> colors;  // RGB 0..255 of each group's line, in order
 };
 
-// Two panels side by side: success rate (0..1) and mean R against env steps. Throws
-// brhpo::Error when there is no group or no group has any row.
+// Two panels side by side: success rate (0..1) and options.right (mean R or final distance)
+// against env steps. Throws brhpo::Error when there is no group or no group has any row, or
+// when options.right is kSuccess.
 Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& options,
                  PlotLayout* layout = nullptr);
 

@@ -6,8 +6,11 @@
 # pointmaze (BrHPO trained on PointMaze for TRAIN_STEPS env steps, default 200000, where seed 1
 # solves it from 170000 on: about 35 minutes on two shared cores; its evaluation episode up to
 # the first success as a still, the paper's state-subgoal picture, and a video; its learning
-# curves). Runs go to runs/media/ (not committed); media/ stays a few
-# hundred KB.
+# curves); antmazesmall (draws the AntMazeSmall runs of `bench/learning.sh AntMazeSmall`, which
+# take about an hour each, so they are not retrained here: AMS_RUNS, default
+# runs/learning/AntMazeSmall-{brhpo,sac}-s1; the best evaluated BrHPO checkpoint's episode as a
+# still and a video, and both runs' curves). Runs go to runs/media/ (not committed); media/ stays
+# a few hundred KB.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 brhpo=${1:-build/app/brhpo}
@@ -42,8 +45,16 @@ for part in $parts; do
       "$brhpo" plot runs/media/pointmaze -o media/pointmaze-curves.png --size 900x360 \
         --title "BrHPO on PointMaze (seed 1, $steps env steps)"
       ;;
+    antmazesmall)
+      runs=${AMS_RUNS:-runs/learning/AntMazeSmall-brhpo-s1 runs/learning/AntMazeSmall-sac-s1}
+      read -r -a dirs <<< "$runs"
+      "$brhpo" render "${dirs[0]}" --checkpoint best --camera top --size 480x480 --until-success \
+        --fps 25 -o media/antmazesmall-trajectory.mp4
+      "$brhpo" plot "${dirs[@]}" -o media/antmazesmall-curves.png --size 900x360 --right final_distance \
+        --title "AntMazeSmall, seed 1: BrHPO and flat SAC"
+      ;;
     *)
-      echo "make-media: unknown part '$part' (previews, ant, pointmaze)" >&2
+      echo "make-media: unknown part '$part' (previews, ant, pointmaze, antmazesmall)" >&2
       exit 1
       ;;
   esac

@@ -150,6 +150,28 @@ TEST(PlotCurves, ShadesTheStandardErrorBandOfSeeds) {
   EXPECT_GT(out[0], 240);
 }
 
+// --right final_distance: the right panel plots the mean final distance, its axis sized to the
+// data (3.5 in LinearCsv) rather than to R's [0, 1].
+TEST(PlotCurves, RightPanelCanShowTheFinalDistance) {
+  CurveGroup run{"run", {ReadEvalCsv(WriteCsv("d.csv", LinearCsv(1.0)))}};
+  PlotOptions options;
+  options.right = Metric::kFinalDistance;
+  PlotLayout layout;
+  const Image image = PlotCurves({run}, options, &layout);
+  ASSERT_EQ(layout.panels.size(), 2u);
+  const PlotPanel& right = layout.panels[1];
+  EXPECT_EQ(right.metric, Metric::kFinalDistance);
+  EXPECT_GE(right.y_max, 3.5);
+  EXPECT_LE(right.y_max, 5.0);
+  const Eigen::Vector2f p = right.ToPixel(50000.0, 3.5);
+  const auto c =
+      image.Pixel(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+  const Eigen::Vector3i want = layout.colors[0];
+  EXPECT_LT(std::abs(c[0] - want.x()) + std::abs(c[1] - want.y()) + std::abs(c[2] - want.z()), 60);
+  options.right = Metric::kSuccess;
+  EXPECT_THROW(PlotCurves({run}, options), Error);
+}
+
 TEST(PlotCurves, RefusesNothingToPlot) {
   EXPECT_THROW(PlotCurves({}, PlotOptions{}), Error);
   CurveGroup empty{"empty", {EvalCurve{}}};

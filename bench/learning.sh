@@ -13,7 +13,8 @@
 #
 # Table columns (bench/README.md): final success = success of the last evaluation;
 # steps to 50 % = first evaluation step with success >= 0.5 ("-" if never); mean R = mean
-# reachability of the last evaluation's subtasks (lower is better; "-" for flat SAC); wall =
+# reachability of the last evaluation's subtasks (lower is better; "-" for flat SAC); closest =
+# the smallest mean final distance of any evaluation and its step; wall =
 # training wall time; steps/s = env steps / wall time (evaluations included).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,11 +27,11 @@ THREADS=${THREADS:-1}
 # Budgets (env steps) and evaluation periods, sized for a shared 2-core machine: far below
 # the paper's 3M (mazes) and 500k (arm) steps.
 STEPS_PointMaze=${STEPS_PointMaze:-200000}
-STEPS_Reacher3D=${STEPS_Reacher3D:-40000}
-STEPS_AntMazeSmall=${STEPS_AntMazeSmall:-100000}
+STEPS_Reacher3D=${STEPS_Reacher3D:-200000}
+STEPS_AntMazeSmall=${STEPS_AntMazeSmall:-1000000}
 EVAL_PointMaze=10000
-EVAL_Reacher3D=4000
-EVAL_AntMazeSmall=10000
+EVAL_Reacher3D=10000
+EVAL_AntMazeSmall=25000
 
 TASKS=()
 TABLE_ONLY=0
@@ -70,8 +71,8 @@ fi
 # ---- The table (from the run directories only) ----
 table="$OUT/table.md"
 {
-  echo "| task | algo | seed | steps | final success | steps to 50 % | mean R (last eval) | final distance | wall | env steps/s |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
+  echo "| task | algo | seed | steps | final success | steps to 50 % | mean R (last eval) | final distance | closest (step) | wall | env steps/s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
   for task in PointMaze Reacher3D AntMazeSmall; do
     for algo in $ALGOS; do
       dir="$OUT/$task-$algo-s$SEED"
@@ -82,6 +83,7 @@ table="$OUT/table.md"
           step = $col["step"]; s = $col["success"]
           if (half == "" && s >= 0.5) half = step
           last_step = step; last_s = s; last_r = $col["reachability"]; last_d = $col["final_distance"]
+          if (min_step == "" || last_d < min_d) { min_d = last_d; min_step = step }
         }
         END {
           # Wall time and rate of training from the last train.csv row.
@@ -91,9 +93,9 @@ table="$OUT/table.md"
             wall = f[tcol["wall_s"]]; tstep = f[tcol["step"]]
           }
           r = (algo == "sac" || last_r == "nan" || last_r == "") ? "-" : sprintf("%.3f", last_r)
-          printf "| %s | %s | %s | %d | %.2f | %s | %s | %.2f | %dm%02ds | %.0f |\n", task, algo, seed,
-            last_step, last_s, (half == "" ? "-" : half), r, last_d, int(wall / 60), int(wall) % 60,
-            (wall > 0 ? tstep / wall : 0)
+          printf "| %s | %s | %s | %d | %.2f | %s | %s | %.2f | %.2f (%d) | %dh%02dm | %.0f |\n", task, algo,
+            seed, last_step, last_s, (half == "" ? "-" : half), r, last_d, min_d, min_step,
+            int(wall / 3600), int(wall / 60) % 60, (wall > 0 ? tstep / wall : 0)
         }' "$dir/eval.csv"
     done
   done

@@ -30,8 +30,8 @@ namespace brhpo {
 inline constexpr const char* kTrainColumns =
     "step,episode,length,return,success,final_distance,reachability,subtasks,random_phase,"
     "low_updates,high_updates,low_critic_loss,low_actor_loss,low_alpha,high_critic_loss,"
-    "high_actor_loss,high_alpha,high_reg_term,low_entropy,high_entropy,low_mean_q,high_mean_q,wall_s,"
-    "steps_per_s";
+    "high_actor_loss,high_alpha,high_reg_term,low_entropy,high_entropy,low_mean_q,high_mean_q,"
+    "wall_s,steps_per_s";
 inline constexpr const char* kEvalColumns =
     "step,episodes,success,success_final,final_distance,return,reachability,wall_s";
 

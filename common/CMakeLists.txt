@@ -1,6 +1,8 @@
-# common: the error type with a location, the seeded RNG, the logger, atomic files, trajectories.
+# common: the error type with a location, the seeded RNG, the logger, atomic files, trajectories,
+# and the CSV line splitter of train.csv / eval.csv.
 add_library(brhpo_common STATIC
   atomic_file.cc
+  csv.cc
   error.cc
   log.cc
   rng.cc

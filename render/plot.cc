@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "common/csv.h"
 #include "common/error.h"
 
 namespace brhpo::render {
@@ -24,21 +25,6 @@ std::string Trim(const std::string& s) {
     --b;
   }
   return s.substr(a, b - a);
-}
-
-// Fields of one CSV line with the 1-based column where each starts.
-void SplitCsv(const std::string& line, std::vector<std::string>* fields, std::vector<int>* cols) {
-  fields->clear();
-  cols->clear();
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    const size_t end = comma == std::string::npos ? line.size() : comma;
-    fields->push_back(Trim(line.substr(start, end - start)));
-    cols->push_back(static_cast<int>(start) + 1);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
 }
 
 // Nice tick step: 1, 2 or 5 times a power of ten, giving about `target` intervals.
@@ -109,7 +95,7 @@ EvalCurve ReadEvalCsv(const std::string& path) {
                 "empty file, expected a header (step,success,success_final,final_distance,"
                 "return,reachability)");
   }
-  SplitCsv(line, &fields, &cols);
+  fields = SplitCsvLine(line, &cols);
   const char* names[] = {"step",           "success", "success_final",
                          "final_distance", "return",  "reachability"};
   std::vector<double>* targets[] = {&curve.step,           &curve.success,
@@ -129,7 +115,7 @@ EvalCurve ReadEvalCsv(const std::string& path) {
   while (std::getline(in, line)) {
     ++line_no;
     if (Trim(line).empty()) continue;
-    SplitCsv(line, &fields, &cols);
+    fields = SplitCsvLine(line, &cols);
     if (fields.size() != width) {
       throw Error(Location{path, line_no, 0, ""}, "expected " + std::to_string(width) +
                                                       " fields like the header, got " +

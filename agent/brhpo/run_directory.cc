@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/atomic_file.h"
+#include "common/csv.h"
 #include "common/error.h"
 #include "common/trajectory.h"
 
@@ -35,22 +36,13 @@ std::string Padded(int64_t step) {
 
 std::string WorldStem(const std::string& world) { return fs::path(world).stem().string(); }
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream in(line);
-  std::string field;
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
 // Keeps the rows whose step column is <= step, under the header `columns` of this
 // build: a run started by a build that wrote other columns keeps its rows, each field under
 // its own column's name, and columns it did not have left empty.
 void TruncateCsv(const std::string& path, int64_t step, const std::string& columns) {
   if (!fs::exists(path)) return;
   std::istringstream in(ReadWholeFile(path));
-  const std::vector<std::string> want = SplitCsv(columns);
+  const std::vector<std::string> want = SplitCsvLine(columns);
   std::vector<int> from;  // for each wanted column, its index in the file's rows, or -1
   size_t step_col = 0;
   std::string line, out = columns + "\n";
@@ -58,7 +50,7 @@ void TruncateCsv(const std::string& path, int64_t step, const std::string& colum
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     if (header) {
-      const std::vector<std::string> had = SplitCsv(line);
+      const std::vector<std::string> had = SplitCsvLine(line);
       for (const std::string& w : want) {
         const auto it = std::find(had.begin(), had.end(), w);
         from.push_back(it == had.end() ? -1 : static_cast<int>(it - had.begin()));
@@ -69,7 +61,7 @@ void TruncateCsv(const std::string& path, int64_t step, const std::string& colum
       header = false;
       continue;
     }
-    const std::vector<std::string> f = SplitCsv(line);
+    const std::vector<std::string> f = SplitCsvLine(line);
     long long row_step = 0;
     if (step_col >= f.size() || std::sscanf(f[step_col].c_str(), "%lld", &row_step) != 1 ||
         row_step > step) {
@@ -186,7 +178,7 @@ std::string BestCheckpoint(const std::string& run_path) {
   if (!in || !std::getline(in, line)) {
     throw Error(Location{csv, 0, 0, ""}, "cannot read the run's evaluations");
   }
-  const std::vector<std::string> header = SplitCsv(line);
+  const std::vector<std::string> header = SplitCsvLine(line);
   const auto column = [&](const std::string& name) {
     for (size_t i = 0; i < header.size(); ++i) {
       if (header[i] == name) return i;
@@ -200,7 +192,7 @@ std::string BestCheckpoint(const std::string& run_path) {
   double best_success = -1.0, best_distance = std::numeric_limits<double>::infinity();
   for (int line_no = 2; std::getline(in, line); ++line_no) {
     if (line.empty()) continue;
-    const std::vector<std::string> f = SplitCsv(line);
+    const std::vector<std::string> f = SplitCsvLine(line);
     if (f.size() < needed) {
       throw Error(Location{csv, line_no, 0, ""}, "expected " + std::to_string(header.size()) +
                                                      " fields, got " + std::to_string(f.size()));

@@ -13,6 +13,7 @@
 
 #include "agent/brhpo/run_directory.h"
 #include "common/atomic_file.h"
+#include "common/csv.h"
 #include "common/trajectory.h"
 #include "tests/agent/brhpo/point_env.h"
 
@@ -286,14 +287,7 @@ TEST(TrainInRunDirectory, ResumeCarriesRowsOfAnOlderHeaderOverByName) {
     o.stop = &stop;
     TrainInRunDirectory(&t, &dir, o);
   }
-  const auto split = [](const std::string& line) {
-    std::vector<std::string> f;
-    std::stringstream in(line);
-    std::string x;
-    while (std::getline(in, x, ',')) f.push_back(x);
-    if (!line.empty() && line.back() == ',') f.emplace_back();
-    return f;
-  };
+  const auto split = [](const std::string& line) { return SplitCsvLine(line); };
   const std::vector<std::string> rows = CsvRows(root + "/train.csv", 0);
   ASSERT_EQ(rows.size(), 2u);  // header and the first episode
   const std::vector<std::string> names = split(rows[0]), values = split(rows[1]);

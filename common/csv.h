@@ -1,0 +1,15 @@
+// The project's CSV files (train.csv, eval.csv): one line split into its fields.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace brhpo {
+
+// Fields of one line, split at every comma (no quoting: the project never writes commas inside
+// a field). Each field is trimmed of blanks, double quotes and a trailing CR; a line ending in a
+// comma has an empty last field. `columns`, when given, receives the 1-based character column
+// where each field starts, for error messages.
+std::vector<std::string> SplitCsvLine(const std::string& line, std::vector<int>* columns = nullptr);
+
+}  // namespace brhpo

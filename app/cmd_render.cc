@@ -351,6 +351,10 @@ class PoseRecorder final : public GoalEnv {
                    const Eigen::Ref<const Eigen::VectorXf>& desired) const override {
     return env_->TaskReward(achieved, desired);
   }
+  BoxSpace goal_bounds() const override { return env_->goal_bounds(); }
+  bool IsFreeGoal(const Eigen::Ref<const Eigen::VectorXf>& goal) const override {
+    return env_->IsFreeGoal(goal);
+  }
   Scene Snapshot() const override { return env_->Snapshot(); }
 
   void Reset(Rng& rng, GoalMode mode, ResetResult* out) override {

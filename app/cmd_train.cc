@@ -35,7 +35,7 @@ void ApplyWorldDefaults(const AgentDefaults& a, BrhpoConfig* c) {
   if (a.k) c->k = *a.k;
   if (a.lambda1) c->lambda1 = static_cast<float>(*a.lambda1);
   if (a.lambda2) c->lambda2 = static_cast<float>(*a.lambda2);
-  if (a.high_auto_entropy) c->high_auto_entropy = *a.high_auto_entropy;
+  if (a.high_auto_entropy) c->high_auto_entropy = *a.high_auto_entropy;  // a world may say
   if (a.start_steps) c->start_steps = *a.start_steps;
   if (a.eval_every) c->eval_every = *a.eval_every;
 }
@@ -55,9 +55,9 @@ std::string Duration(double s) {
 void PrintEval(const std::string& label, const EvalResult& e) {
   const EvalMetrics& m = e.metrics;
   std::printf(
-      "%s step %lld: success %.2f  success_final %.2f  final_distance %.3f  return %.2f"
+      "%s step %lld: success_final %.2f  (any step %.2f)  final_distance %.3f  return %.2f"
       "  reachability %.3f  (%d episodes)\n",
-      label.c_str(), static_cast<long long>(e.train_step), m.success, m.success_final,
+      label.c_str(), static_cast<long long>(e.train_step), m.success_final, m.success,
       m.final_distance, m.episode_return, m.reachability, m.episodes);
   std::fflush(stdout);
 }
@@ -71,9 +71,10 @@ struct TrainArgs {
   std::string config_file;
   std::string out;
   std::string resume;
+  std::string preset = "default";
 };
 
-// Defaults of the world < its file's agent block < --config < flags < --set.
+// Defaults of the world < its file's agent block < --preset < --config < flags < --set.
 BrhpoConfig ResolveConfig(const TrainArgs& a) {
   std::string world = a.world;
   if (world.empty() && !a.config_file.empty()) {
@@ -84,6 +85,7 @@ BrhpoConfig ResolveConfig(const TrainArgs& a) {
   if (world.empty()) world = "AntMaze";
   BrhpoConfig c = DefaultConfigFor(world);
   ApplyWorldDefaults(LoadWorldByNameOrPath(world).agent, &c);
+  ApplyPreset(&c, a.preset);
   if (!a.config_file.empty()) ApplyConfigFile(&c, a.config_file);
   c.world = world;
   if (!a.algo.empty()) SetConfigValue(&c, "algo", a.algo, Location{"--algo", 0, 0, ""});
@@ -99,7 +101,7 @@ void RunTrain(const TrainArgs& a) {
   std::unique_ptr<RunDirectory> dir;
   if (!a.resume.empty()) {
     if (!a.world.empty() || !a.algo.empty() || a.seed >= 0 || !a.config_file.empty() ||
-        !a.out.empty()) {
+        !a.out.empty() || a.preset != "default") {
       throw Error(
           "--resume takes the run's own configuration; only --steps and --set may be "
           "given with it");
@@ -149,7 +151,7 @@ void RunTrain(const TrainArgs& a) {
     char success[16] = "-";
     if (last_success >= 0) std::snprintf(success, sizeof(success), "%.2f", last_success);
     std::snprintf(line, sizeof(line),
-                  "step %lld/%lld  %.0f steps/s  ETA %s  last success %s  mean R %.3f",
+                  "step %lld/%lld  %.0f steps/s  ETA %s  last success_final %s  mean R %.3f",
                   static_cast<long long>(t.env_steps()), static_cast<long long>(t.config().steps),
                   rate, Duration(eta).c_str(), success, t.last_episode().reachability);
     if (tty) {
@@ -162,7 +164,7 @@ void RunTrain(const TrainArgs& a) {
   // Evaluations are printed as they happen, on their own line.
   options.on_episode = [&](const Trainer& t) {
     if (!t.eval_finished()) return;
-    last_success = t.last_eval().metrics.success;
+    last_success = t.last_eval().metrics.success_final;
     if (tty) std::fprintf(stderr, "\n");
     PrintEval("eval", t.last_eval());
   };
@@ -212,8 +214,8 @@ void RunEval(const EvalArgs& a) {
     j["checkpoint"] = path;
     j["step"] = step;
     j["episodes"] = result.metrics.episodes;
-    j["success"] = result.metrics.success;
     j["success_final"] = result.metrics.success_final;
+    j["success"] = result.metrics.success;
     j["final_distance"] = result.metrics.final_distance;
     j["return"] = result.metrics.episode_return;
     j["reachability"] = result.metrics.reachability;
@@ -239,6 +241,12 @@ void RegisterTrainCommands(CLI::App& app) {
   train->add_option("--config", targs->config_file, "config file (key = value lines)");
   train->add_option("--out", targs->out, "run directory (default runs/<world>/<time>-s<seed>)");
   train->add_option("--resume", targs->resume, "continue the run in this directory");
+  train->add_option("--preset", targs->preset,
+                    "paper: the paper's literal constants for the scales it leaves open (the "
+                    "world's subgoal box, env-unit high level, no clipping, ...); default: the "
+                    "project's measured defaults")
+      ->check(CLI::IsMember({"default", "paper"}))
+      ->capture_default_str();
   train->callback([targs] { RunTrain(*targs); });
 
   auto eargs = std::make_shared<EvalArgs>();

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 
 #include "common/rng.h"
@@ -68,6 +69,22 @@ class GoalEnv {
   // non-finite entry; clips it to action_space() otherwise. Never returns non-finite numbers:
   // bad physics sets physics_failed and terminated instead.
   virtual void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) = 0;
+
+  // Where an achieved goal psi(s) can lie: mazes the bounding box of the cells that are not
+  // walls (x, y; z from the ground to the top of the walls for 3-D goals), arms unbounded
+  // (+-infinity). The agent clips absolute subgoals to it when `clip_subgoals` is on.
+  virtual BoxSpace goal_bounds() const {
+    BoxSpace b;
+    b.low = Eigen::VectorXf::Constant(goal_dim(), -std::numeric_limits<float>::infinity());
+    b.high = Eigen::VectorXf::Constant(goal_dim(), std::numeric_limits<float>::infinity());
+    return b;
+  }
+  // Whether a goal point (goal_dim) lies in free space: mazes not in a wall or chasm cell and
+  // inside the grid; everywhere for tasks without walls. For diagnostics (not a hot path).
+  virtual bool IsFreeGoal(const Eigen::Ref<const Eigen::VectorXf>& goal) const {
+    (void)goal;
+    return true;
+  }
 
   // The task reward the environment would give for an achieved goal against the desired goal.
   virtual float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& achieved,

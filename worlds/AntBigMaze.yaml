@@ -13,4 +13,4 @@ train_goals: free
 eval_goals: {points: [[32, 8], [66, 0]], pick: random}
 success_radius: 5
 episode_steps: 1000
-agent: {k: 20, lambda1: 2, lambda2: 10, high_auto_entropy: false, start_steps: 5000, eval_every: 25000}
+agent: {k: 20, lambda1: 2, lambda2: 10, start_steps: 5000, eval_every: 25000}

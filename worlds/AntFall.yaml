@@ -21,4 +21,4 @@ eval_goals: [[0, 27, 4.5]]
 success_radius: 5
 subgoal_box: 10
 episode_steps: 500
-agent: {k: 20, lambda1: 0.5, lambda2: 10, high_auto_entropy: true, start_steps: 5000, eval_every: 25000}
+agent: {k: 20, lambda1: 0.5, lambda2: 10, start_steps: 5000, eval_every: 25000}

@@ -15,4 +15,4 @@ success_radius: 5
 episode_steps: 500
 control_period: 0.1
 subgoal_box: 10
-agent: {k: 20, lambda1: 2, lambda2: 10, high_auto_entropy: false, start_steps: 5000, eval_every: 25000}
+agent: {k: 20, lambda1: 2, lambda2: 10, start_steps: 5000, eval_every: 25000}

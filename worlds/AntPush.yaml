@@ -16,4 +16,4 @@ train_goals: {sample: list, points: [[0, 19]]}
 eval_goals: [[0, 19]]
 success_radius: 5
 episode_steps: 500
-agent: {k: 20, lambda1: 0.5, lambda2: 10, high_auto_entropy: true, start_steps: 5000, eval_every: 25000}
+agent: {k: 20, lambda1: 0.5, lambda2: 10, start_steps: 5000, eval_every: 25000}

@@ -18,4 +18,4 @@ subgoal_box: 5
 episode_steps: 1000
 control_period: 0.05
 physics_substep: 0.005
-agent: {k: 20, lambda1: 2, lambda2: 10, high_auto_entropy: false, start_steps: 5000, eval_every: 25000}
+agent: {k: 20, lambda1: 2, lambda2: 10, start_steps: 5000, eval_every: 25000}

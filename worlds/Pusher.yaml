@@ -16,4 +16,4 @@ subgoal_box: 1
 episode_steps: 100
 control_period: 0.04
 physics_substep: 0.01
-agent: {k: 10, lambda1: 2, lambda2: 5, high_auto_entropy: false, start_steps: 5000, eval_every: 4000}
+agent: {k: 10, lambda1: 2, lambda2: 5, start_steps: 5000, eval_every: 4000}

@@ -2,6 +2,10 @@
 // and reachability, the mutual response mechanism (Eqs. 7-8), the update schedule, checkpoints.
 #include "agent/brhpo/brhpo.h"
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
 #include "common/error.h"
 
 namespace brhpo {
@@ -39,20 +43,36 @@ void UniformInBox(const BoxSpace& box, Rng& rng, Eigen::VectorXf* out) {
 // lambda1 * mean_b R~(g~_b), with g~ the policy's reparameterized relative subgoal for the
 // batch's (s, g-hat) and R~ = D(psi(s'), psi(s) + g~) / D(psi(s), psi(s) + g~). The batch's
 // extra rows hold [psi(s); psi(s')] of each stored subtask.
+// With a normalized high level the actions are u and g~ = center + half * u, so the gradient
+// with respect to u is half * dR~/dg~ (center and half empty: the actions are g~ themselves).
 class ReachabilityTerm final : public ActorExtraTerm {
  public:
-  ReachabilityTerm(float lambda1, DistanceKind kind, float eps, int goal_dim)
-      : lambda1_(lambda1), kind_(kind), eps_(eps), goal_dim_(goal_dim) {}
+  ReachabilityTerm(float lambda1, DistanceKind kind, float eps, int goal_dim,
+                   Eigen::VectorXf center, Eigen::VectorXf half)
+      : lambda1_(lambda1),
+        kind_(kind),
+        eps_(eps),
+        goal_dim_(goal_dim),
+        center_(std::move(center)),
+        half_(std::move(half)),
+        g_(goal_dim) {}
 
   float Evaluate(const Eigen::MatrixXf& actions, const Batch& batch,
                  Eigen::MatrixXf* grad) override {
     const int n = static_cast<int>(actions.cols());
     const float w = lambda1_ / static_cast<float>(n);
+    const bool normalized = half_.size() == goal_dim_;
     float sum = 0.0f;
     for (int b = 0; b < n; ++b) {
-      sum +=
-          ReachabilityTilde(batch.extra.col(b).head(goal_dim_), batch.extra.col(b).tail(goal_dim_),
-                            actions.col(b), kind_, eps_, grad->col(b));
+      if (normalized) {
+        g_ = center_ + half_.cwiseProduct(actions.col(b));
+      } else {
+        g_ = actions.col(b);
+      }
+      sum += ReachabilityTilde(batch.extra.col(b).head(goal_dim_),
+                               batch.extra.col(b).segment(goal_dim_, goal_dim_), g_, kind_, eps_,
+                               grad->col(b));
+      if (normalized) grad->col(b) = grad->col(b).cwiseProduct(half_);
     }
     *grad *= w;
     return w * sum;
@@ -63,6 +83,8 @@ class ReachabilityTerm final : public ActorExtraTerm {
   DistanceKind kind_;
   float eps_;
   int goal_dim_;
+  Eigen::VectorXf center_, half_;
+  Eigen::VectorXf g_;  // scratch
 };
 
 }  // namespace
@@ -74,6 +96,9 @@ EnvSpec EnvSpec::Of(const GoalEnv& env) {
   s.goal_dim = env.goal_dim();
   s.action_space = env.action_space();
   s.subgoal_space = env.subgoal_space();
+  s.goal_bounds = env.goal_bounds();
+  s.max_episode_steps = env.max_episode_steps();
+  s.env = &env;
   return s;
 }
 
@@ -92,48 +117,91 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
     throw Error("environment's subgoal box has " + std::to_string(spec_.subgoal_space.dim()) +
                 " dimensions, its goal " + std::to_string(d));
   }
-  low_ = std::make_unique<Sac>(LevelConfig(config_, spec.obs_dim, d, spec.action_space,
+  if (spec_.goal_bounds.dim() != d) {  // an environment that declares no extent: unbounded
+    spec_.goal_bounds.low = Eigen::VectorXf::Constant(d, -std::numeric_limits<float>::infinity());
+    spec_.goal_bounds.high = Eigen::VectorXf::Constant(d, std::numeric_limits<float>::infinity());
+  }
+  if (config_.high_relabel > 0 && config_.hierarchical()) {
+    if (spec_.env == nullptr) throw Error("high_relabel needs the environment's task reward");
+    if (spec_.max_episode_steps < 1) throw Error("high_relabel needs the episode length");
+  }
+  net_obs_dim_ = spec.obs_dim + (config_.observe_achieved ? d : 0);
+  low_ = std::make_unique<Sac>(LevelConfig(config_, net_obs_dim_, d, spec.action_space,
                                            config_.low_alpha, config_.low_auto_entropy),
                                init_rng);
   low_replay_ =
-      std::make_unique<ReplayBuffer>(config_.low_replay, spec.obs_dim, d, spec.action_dim);
+      std::make_unique<ReplayBuffer>(config_.low_replay, net_obs_dim_, d, spec.action_dim);
   low_batch_ = low_replay_->MakeBatch(config_.batch_size);
   if (config_.hierarchical()) {
-    high_ = std::make_unique<Sac>(LevelConfig(config_, spec.obs_dim, d, spec_.subgoal_space,
+    sub_center_ = 0.5f * (spec_.subgoal_space.high + spec_.subgoal_space.low);
+    sub_half_ = 0.5f * (spec_.subgoal_space.high - spec_.subgoal_space.low);
+    BoxSpace high_box = spec_.subgoal_space;
+    if (config_.high_normalized) {
+      high_box.low = Eigen::VectorXf::Constant(d, -1.0f);
+      high_box.high = Eigen::VectorXf::Constant(d, 1.0f);
+    }
+    high_ = std::make_unique<Sac>(LevelConfig(config_, net_obs_dim_, d, high_box,
                                               config_.high_alpha, config_.high_auto_entropy),
                                   init_rng);
-    high_replay_ = std::make_unique<ReplayBuffer>(config_.high_replay, spec.obs_dim, d, d, 2 * d);
+    high_replay_ = std::make_unique<ReplayBuffer>(config_.high_replay, net_obs_dim_, d, d, 2 * d);
     high_batch_ = high_replay_->MakeBatch(config_.batch_size);
     if (config_.EffectiveLambda1() > 0.0f) {
       // The term is weighed against the (scaled) critic, so it takes the reward scale too:
       // the scale then changes only the balance with the entropy term.
-      reachability_term_ =
-          std::make_unique<ReachabilityTerm>(config_.high_reward_scale * config_.EffectiveLambda1(),
-                                             config_.distance, config_.reachability_eps, d);
+      reachability_term_ = std::make_unique<ReachabilityTerm>(
+          config_.high_reward_scale * config_.EffectiveLambda1(), config_.distance,
+          config_.reachability_eps, d,
+          config_.high_normalized ? sub_center_ : Eigen::VectorXf(),
+          config_.high_normalized ? sub_half_ : Eigen::VectorXf());
     }
   }
   // Episode and subtask storage, sized once.
   const int k = config_.k;
   desired_.setZero(d);
-  obs_.setZero(spec.obs_dim);
+  obs_.setZero(net_obs_dim_);
+  next_obs_.setZero(net_obs_dim_);
+  high_action_.setZero(d);
   achieved_.setZero(d);
   action_.setZero(spec.action_dim);
   subgoal_.setZero(d);
   relative_.setZero(d);
-  subtask_obs_.setZero(spec.obs_dim);
+  subtask_obs_.setZero(net_obs_dim_);
   subtask_start_.setZero(d);
   subtask_end_.setZero(d);
-  end_obs_.setZero(spec.obs_dim);
-  held_obs_.setZero(spec.obs_dim, k);
+  end_obs_.setZero(net_obs_dim_);
+  held_obs_.setZero(net_obs_dim_, k);
   held_action_.setZero(spec.action_dim, k);
   held_reward_.setZero(k);
-  held_next_obs_.setZero(spec.obs_dim, k);
+  held_next_obs_.setZero(net_obs_dim_, k);
   held_mask_.setZero(k);
   extra_.setZero(2 * d);
   last_.start.setZero(d);
   last_.end.setZero(d);
   last_.subgoal.setZero(d);
   last_.relative.setZero(d);
+  if (config_.high_relabel > 0 && config_.hierarchical()) {
+    const int t_max = spec_.max_episode_steps;
+    const int m = (t_max + k - 1) / k + 1;
+    ep_achieved_.setZero(d, t_max + 1);
+    ep_obs_.setZero(net_obs_dim_, m);
+    ep_action_.setZero(d, m);
+    ep_next_obs_.setZero(net_obs_dim_, m);
+    ep_extra_.setZero(2 * d, m);
+    ep_mask_.setZero(m);
+    ep_start_.setZero(m);
+    ep_end_.setZero(m);
+    relabel_goal_.setZero(d);
+  }
+}
+
+void BrhpoAgent::NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
+                                Eigen::VectorXf* out) const {
+  if (config_.observe_achieved) {
+    out->head(obs.size()) = obs;
+    out->tail(achieved.size()) = achieved;
+  } else {
+    *out = obs;
+  }
 }
 
 BrhpoAgent::~BrhpoAgent() = default;
@@ -143,9 +211,12 @@ BrhpoAgent::~BrhpoAgent() = default;
 void BrhpoAgent::BeginEpisode(const ResetResult& reset) {
   desired_ = reset.desired_goal;
   achieved_ = reset.achieved_goal;
-  obs_ = reset.observation;
+  NetObservation(reset.observation, reset.achieved_goal, &obs_);
   subtask_started_ = false;
   subtask_steps_ = 0;
+  ep_steps_ = 0;
+  ep_subtasks_ = 0;
+  if (ep_achieved_.cols() > 0) ep_achieved_.col(0) = reset.achieved_goal;
   if (!hierarchical()) subgoal_ = desired_;
 }
 
@@ -153,12 +224,30 @@ void BrhpoAgent::BeginEpisode(const ResetResult& reset) {
 // the absolute subgoal g = psi(s_ik) + g_rel, held fixed for the subtask.
 void BrhpoAgent::BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
                               ActMode mode, Rng& rng) {
+  // The high SAC acts in normalized units u (high_normalized) or in the box itself.
   if (mode == ActMode::kRandom) {
     UniformInBox(spec_.subgoal_space, rng, &relative_);
+    if (config_.high_normalized) {
+      high_action_ = (relative_ - sub_center_).cwiseQuotient(sub_half_);
+    } else {
+      high_action_ = relative_;
+    }
   } else {
-    high_->Act(obs, desired_, mode == ActMode::kDeterministic, rng, relative_);
+    high_->Act(obs, desired_, mode == ActMode::kDeterministic, rng, high_action_);
+    if (config_.high_normalized) {
+      relative_ = sub_center_ + sub_half_.cwiseProduct(high_action_);
+    } else {
+      relative_ = high_action_;
+    }
   }
   subgoal_ = achieved + relative_;
+  last_.clipped = false;
+  if (config_.clip_subgoals) {
+    const Eigen::VectorXf& lo = spec_.goal_bounds.low;
+    const Eigen::VectorXf& hi = spec_.goal_bounds.high;
+    last_.clipped = (subgoal_.array() < lo.array()).any() || (subgoal_.array() > hi.array()).any();
+    subgoal_ = subgoal_.cwiseMax(lo).cwiseMin(hi);
+  }
   subtask_obs_ = obs;
   subtask_start_ = achieved;
   subtask_end_ = achieved;
@@ -172,13 +261,13 @@ void BrhpoAgent::BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf&
 // Every step: a_t ~ pi_l(. | s_t, g) (uniform in the start phase).
 const Eigen::VectorXf& BrhpoAgent::Act(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
                                        ActMode mode, Rng& rng) {
-  obs_ = obs;
+  NetObservation(obs, achieved, &obs_);
   achieved_ = achieved;
-  if (hierarchical() && !subtask_started_) BeginSubtask(obs, achieved, mode, rng);
+  if (hierarchical() && !subtask_started_) BeginSubtask(obs_, achieved, mode, rng);
   if (mode == ActMode::kRandom) {
     UniformInBox(spec_.action_space, rng, &action_);
   } else {
-    low_->Act(obs, subgoal_, mode == ActMode::kDeterministic, rng, action_);
+    low_->Act(obs_, subgoal_, mode == ActMode::kDeterministic, rng, action_);
   }
   return action_;
 }
@@ -187,15 +276,21 @@ const Eigen::VectorXf& BrhpoAgent::Act(const Eigen::VectorXf& obs, const Eigen::
 // Low level (Eq. 3): r_l = -D(psi(s_{t+1}), g). High level (Eq. 2): the task rewards, summed
 // over the subtask. Only a real termination (or failed physics) stops the bootstrap; a time
 // limit bootstraps.
-bool BrhpoAgent::Observe(const StepResult& result, bool learn) {
-  const float mask = result.terminated || result.physics_failed ? 0.0f : 1.0f;
+// A physics failure stops the bootstrap only with failure_terminal (the paper preset); by
+// default it bootstraps from the last good state like a time limit, so that a failed episode
+// is never worth more (0) than one that goes on.
+bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
+  const bool stops =
+      result.physics_failed ? config_.failure_terminal : result.terminated;
+  const float mask = stops ? 0.0f : 1.0f;
   const bool episode_over = result.terminated || result.truncated || result.physics_failed;
+  NetObservation(result.observation, result.achieved_goal, &next_obs_);
 
   // Flat SAC: one transition per step on the task reward, conditioned on the task goal.
   if (!hierarchical()) {
     if (learn) {
       low_replay_->Add(obs_, desired_, action_, config_.low_reward_scale * result.reward,
-                       result.observation, desired_, mask);
+                       next_obs_, desired_, mask);
     }
     return false;
   }
@@ -204,16 +299,23 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn) {
   held_obs_.col(j) = obs_;
   held_action_.col(j) = action_;
   held_reward_[j] = -GoalDistance(result.achieved_goal, subgoal_, config_.distance);
-  held_next_obs_.col(j) = result.observation;
+  held_next_obs_.col(j) = next_obs_;
   held_mask_[j] = mask;
   subtask_steps_ = j + 1;
   subtask_end_ = result.achieved_goal;
-  end_obs_ = result.observation;
+  end_obs_ = next_obs_;
   high_reward_ += result.reward;
   subtask_terminated_ = subtask_terminated_ || mask == 0.0f;
+  if (ep_achieved_.cols() > 0 && ep_steps_ + 1 < ep_achieved_.cols()) {
+    ep_achieved_.col(++ep_steps_) = result.achieved_goal;
+  }
 
   if (subtask_steps_ < config_.k && !episode_over) return false;
   EndSubtask(learn);
+  if (episode_over && learn && config_.high_relabel > 0) {
+    if (rng == nullptr) throw Error("BrhpoAgent::Observe: high_relabel needs an Rng");
+    RelabelEpisode(*rng);
+  }
   return true;
 }
 
@@ -234,6 +336,12 @@ void BrhpoAgent::EndSubtask(bool learn) {
   last_.relative = relative_;
   last_.reachability = reachability;
   last_.high_reward = high_reward_;
+  int saturated = 0;
+  for (int i = 0; i < relative_.size(); ++i) {
+    const float u = (relative_[i] - sub_center_[i]) / sub_half_[i];
+    saturated += std::abs(u) > 0.99f ? 1 : 0;
+  }
+  last_.saturation = static_cast<float>(saturated) / static_cast<float>(relative_.size());
   subtask_started_ = false;
   subtask_steps_ = 0;
   if (!learn) return;
@@ -243,6 +351,10 @@ void BrhpoAgent::EndSubtask(bool learn) {
   // stores 2 r_l + lambda2 * R' with R' = r_l(last) / r_l(first), i.e. its denominator is taken
   // after the first step.
   const float lambda2 = config_.EffectiveLambda2();
+  // R in the bonus, clipped to [0, bonus_r_max] when set (R is unbounded above: a subtask that
+  // starts next to its subgoal and drifts away would swamp r_l).
+  const float bonus_r =
+      config_.bonus_r_max > 0.0f ? std::min(reachability, config_.bonus_r_max) : reachability;
   for (int j = 0; j < n; ++j) {
     float reward;
     if (config_.algo == Algo::kReleased) {
@@ -250,7 +362,7 @@ void BrhpoAgent::EndSubtask(bool learn) {
       const float released_r = first >= eps ? -held_reward_[n - 1] / first : 0.0f;
       reward = 2.0f * held_reward_[j] + lambda2 * released_r;
     } else {
-      reward = held_reward_[j] - lambda2 * reachability;
+      reward = held_reward_[j] - lambda2 * bonus_r;
     }
     low_replay_->Add(held_obs_.col(j), subgoal_, held_action_.col(j),
                      config_.low_reward_scale * reward, held_next_obs_.col(j), subgoal_,
@@ -261,8 +373,43 @@ void BrhpoAgent::EndSubtask(bool learn) {
   const int d = spec_.goal_dim;
   extra_.head(d) = subtask_start_;
   extra_.tail(d) = subtask_end_;
-  high_replay_->Add(subtask_obs_, desired_, relative_, config_.high_reward_scale * high_reward_,
-                    end_obs_, desired_, subtask_terminated_ ? 0.0f : 1.0f, extra_);
+  const float high_mask = subtask_terminated_ ? 0.0f : 1.0f;
+  high_replay_->Add(subtask_obs_, desired_, high_action_, config_.high_reward_scale * high_reward_,
+                    end_obs_, desired_, high_mask, extra_);
+
+  // Kept for the episode's hindsight copies.
+  if (config_.high_relabel > 0 && ep_subtasks_ < ep_obs_.cols()) {
+    const int i = ep_subtasks_++;
+    ep_obs_.col(i) = subtask_obs_;
+    ep_action_.col(i) = high_action_;
+    ep_next_obs_.col(i) = end_obs_;
+    ep_extra_.col(i) = extra_;
+    ep_mask_[i] = high_mask;
+    ep_end_[i] = ep_steps_;
+    ep_start_[i] = std::max(0, ep_steps_ - n);
+  }
+}
+
+// Hindsight relabelling (HER's "future" goals, at the high level): each subtask i of the episode
+// is stored high_relabel more times with the goal g' = psi(s_t') of a step t' drawn uniformly from
+// its end to the episode's end, and r_h' = sum over its steps of TaskReward(psi(s_t), g').
+void BrhpoAgent::RelabelEpisode(Rng& rng) {
+  const int last = ep_steps_;
+  for (int i = 0; i < ep_subtasks_; ++i) {
+    for (int c = 0; c < config_.high_relabel; ++c) {
+      const int end = ep_end_[i];
+      const int t = end + static_cast<int>(rng.UniformInt(static_cast<uint64_t>(last - end + 1)));
+      relabel_goal_ = ep_achieved_.col(t);
+      float reward = 0.0f;
+      for (int step = ep_start_[i] + 1; step <= end; ++step) {
+        reward += spec_.env->TaskReward(ep_achieved_.col(step), relabel_goal_);
+      }
+      high_replay_->Add(ep_obs_.col(i), relabel_goal_, ep_action_.col(i),
+                        config_.high_reward_scale * reward, ep_next_obs_.col(i), relabel_goal_,
+                        ep_mask_[i], ep_extra_.col(i));
+    }
+  }
+  ep_subtasks_ = 0;
 }
 
 // ---- Update schedule ----
@@ -291,6 +438,8 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
     totals_.high_reg_term += s.extra_term;
     totals_.high_entropy += s.entropy;
     totals_.high_mean_q += s.mean_q;
+    totals_.high_q_grad += s.q_grad_norm;
+    totals_.high_reg_grad += s.extra_grad_norm;
   }
 }
 

@@ -39,6 +39,11 @@ struct EnvSpec {
   int goal_dim = 0;
   BoxSpace action_space;   // (action_dim)
   BoxSpace subgoal_space;  // relative subgoal box (goal_dim)
+  BoxSpace goal_bounds;    // where psi(s) can lie (goal_dim; +-inf when unbounded)
+  int max_episode_steps = 0;
+  // For the task reward of relabelled goals (GoalEnv::TaskReward); may be null when
+  // high_relabel is 0. Not owned; must outlive the agent.
+  const GoalEnv* env = nullptr;
   static EnvSpec Of(const GoalEnv& env);
 };
 
@@ -55,6 +60,10 @@ struct SubtaskSummary {
   Eigen::VectorXf relative;   // g_rel, (goal_dim)
   float reachability = 0.0f;  // R_i (Eq. 4)
   float high_reward = 0.0f;   // r_h: sum of the task rewards over the subtask (Eq. 2)
+  // Share of the subgoal's dimensions at the box face: |u| > 0.99 with u the relative subgoal
+  // in normalized [-1, 1] units (the high level's tanh output).
+  float saturation = 0.0f;
+  bool clipped = false;  // the absolute subgoal was clipped to the world's extent
 };
 
 // Running sums of the update statistics since the last TakeUpdateStats.
@@ -65,6 +74,9 @@ struct UpdateTotals {
   // Policy entropy (-log pi of the update's sample) and mean Q per level: a high level whose
   // entropy collapses while |Q| grows has stopped exploring.
   double low_entropy = 0, high_entropy = 0, low_mean_q = 0, high_mean_q = 0;
+  // High level: mean per-sample norms of dQ/da and of the lambda1 term's d/da at the policy
+  // sample (in the high SAC's action units), to compare the two pulls on the subgoal.
+  double high_q_grad = 0, high_reg_grad = 0;
 };
 
 class BrhpoAgent {
@@ -82,8 +94,10 @@ class BrhpoAgent {
   const Eigen::VectorXf& Act(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
                              ActMode mode, Rng& rng);
   // Records the result of the last Act's action. Returns true when this step ended a subtask
-  // (then last_subtask() describes it). With learn, finished transitions go to the replays.
-  bool Observe(const StepResult& result, bool learn);
+  // (then last_subtask() describes it). With learn, finished transitions go to the replays;
+  // with high_relabel > 0 the relabelled copies are drawn from *rng at the episode's end (rng
+  // must then be given).
+  bool Observe(const StepResult& result, bool learn, Rng* rng = nullptr);
 
   // ---- Learning ----
   // Runs the updates due after env step number env_step (1-based count of training steps):
@@ -116,6 +130,11 @@ class BrhpoAgent {
   void BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved, ActMode mode,
                     Rng& rng);
   void EndSubtask(bool learn);
+  // [obs; psi(s)] with observe_achieved, obs otherwise, into *out (net_obs_dim_).
+  void NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
+                      Eigen::VectorXf* out) const;
+  // The episode's hindsight copies of its subtasks into D_h (high_relabel > 0).
+  void RelabelEpisode(Rng& rng);
 
   BrhpoConfig config_;
   EnvSpec spec_;
@@ -129,12 +148,16 @@ class BrhpoAgent {
   Eigen::VectorXf obs_;       // s_t, observation the last action was chosen for (obs_dim)
   Eigen::VectorXf achieved_;  // psi(s_t) (goal_dim)
   Eigen::VectorXf action_;    // a_t, env units (action_dim)
+  int net_obs_dim_ = 0;       // what both levels observe: obs_dim (+ goal_dim)
+  Eigen::VectorXf next_obs_;  // scratch: the network observation after a step
 
   // The open subtask and its per-subtask buffer (brhpo.md, "The mutual response mechanism").
   bool subtask_started_ = false;
   int subtask_steps_ = 0;            // transitions held so far (<= k)
   Eigen::VectorXf subgoal_;          // absolute g (goal_dim)
   Eigen::VectorXf relative_;         // g_rel (goal_dim)
+  Eigen::VectorXf high_action_;      // the high SAC's action: u (normalized) or g_rel
+  Eigen::VectorXf sub_center_, sub_half_;  // g_rel = center + half * u
   Eigen::VectorXf subtask_obs_;      // s_ik (obs_dim)
   Eigen::VectorXf subtask_start_;    // psi(s_ik) (goal_dim)
   Eigen::VectorXf subtask_end_;      // psi(s) after the latest step (goal_dim)
@@ -148,6 +171,14 @@ class BrhpoAgent {
   Eigen::VectorXf held_mask_;        // (k)
   Eigen::VectorXf extra_;            // [psi(s_ik); psi(s_end)] for D_h (2 goal_dim)
   SubtaskSummary last_;
+
+  // The episode's subtasks, kept for hindsight relabelling (high_relabel > 0).
+  int ep_steps_ = 0, ep_subtasks_ = 0;
+  Eigen::MatrixXf ep_achieved_;  // psi(s_t), t = 0..steps (goal_dim x max_steps + 1)
+  Eigen::MatrixXf ep_obs_, ep_action_, ep_next_obs_, ep_extra_;  // one column per subtask
+  Eigen::VectorXf ep_mask_;
+  Eigen::VectorXi ep_start_, ep_end_;  // step indices into ep_achieved_
+  Eigen::VectorXf relabel_goal_;       // scratch (goal_dim)
 
   UpdateTotals totals_;
 };

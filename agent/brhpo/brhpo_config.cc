@@ -175,6 +175,12 @@ const std::vector<Key>& Keys() {
     k.push_back(IntKey("low_update_every", &BrhpoConfig::low_update_every, 1));
     k.push_back(FloatKey("high_reward_scale", &BrhpoConfig::high_reward_scale, 0.0f));
     k.push_back(FloatKey("low_reward_scale", &BrhpoConfig::low_reward_scale, 0.0f));
+    k.push_back(BoolKey("high_normalized", &BrhpoConfig::high_normalized));
+    k.push_back(BoolKey("clip_subgoals", &BrhpoConfig::clip_subgoals));
+    k.push_back(FloatKey("bonus_r_max", &BrhpoConfig::bonus_r_max, 0.0f));
+    k.push_back(BoolKey("observe_achieved", &BrhpoConfig::observe_achieved));
+    k.push_back(BoolKey("failure_terminal", &BrhpoConfig::failure_terminal));
+    k.push_back(IntKey("high_relabel", &BrhpoConfig::high_relabel, 0));
     k.push_back(IntKey("batch_size", &BrhpoConfig::batch_size, 1));
     k.push_back(Int64Key("high_replay", &BrhpoConfig::high_replay, 1));
     k.push_back(Int64Key("low_replay", &BrhpoConfig::low_replay, 1));
@@ -274,10 +280,10 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
   BrhpoConfig c;
   c.world = world;
   const std::string name = Stem(world);
-  // Paper hyper-parameter table (brhpo.md, "Defaults per task").
+  // Paper hyper-parameter table (brhpo.md, "Defaults per task"); the worlds' own `agent:`
+  // blocks restate k, lambda1, lambda2 and start_steps and are applied on top by `brhpo train`.
   if (name == "AntPush" || name == "AntFall") {
     c.lambda1 = 0.5f;
-    c.high_auto_entropy = true;
   } else if (name == "Reacher3D" || name == "Pusher") {
     c.k = 10;
     c.lambda2 = 5.0f;
@@ -285,11 +291,7 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     c.eval_every = 4000;
     c.checkpoint_every = 20000;
   } else if (name == "PointMaze") {
-    // The project's quick task (not in the paper): the paper's maze settings with a budget
-    // where seed 1 first solved it (success 1.0 from 170,000 steps with one build; not
-    // reliable across builds and seeds, bench/README.md records the runs).
-    // worlds/PointMaze.yaml's agent block (k, lambdas, start_steps, eval_every) is applied on
-    // top by `brhpo train`.
+    // The project's quick task (not in the paper).
     c.steps = 200000;
     c.checkpoint_every = 50000;
   } else if (name == "AntMazeSmall") {
@@ -297,7 +299,37 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     c.eval_every = 10000;
     c.checkpoint_every = 50000;
   }
+  // The project's defaults for the scales the paper leaves open (agent/brhpo/README.md,
+  // "Defaults that depart from the paper", has the run behind each).
+  c.high_auto_entropy = true;  // with high_normalized: target entropy -d in [-1, 1] units
+  if (name == "PointMaze" || name == "AntMazeSmall") {
+    c.subgoal_range = 5.0f;  // what 20 steps reach (the point: 4-5 m), not the S = 8 box
+  } else if (name == "Reacher3D" || name == "Pusher") {
+    c.subgoal_range = 0.3f;  // the tip covers 0.1-0.4 m in 10 steps
+    c.observe_achieved = true;  // the tip psi(s) is not in the arm's observation
+  }
+  if (name == "Pusher") c.high_relabel = 0;  // psi(s) is the tip, the task judges the puck
   return c;
+}
+
+std::vector<std::string> PresetNames() { return {"default", "paper"}; }
+
+void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
+  if (preset == "default") return;
+  if (preset != "paper") {
+    throw Error(Location{"", 0, 0, "preset"},
+                "unknown preset '" + preset + "' (expected default or paper)" +
+                    DidYouMean(preset, PresetNames()));
+  }
+  const std::string name = Stem(c->world);
+  c->high_auto_entropy = name == "AntPush" || name == "AntFall";  // the paper's table
+  c->subgoal_range = 0.0f;                                        // the world's own box
+  c->high_normalized = false;
+  c->clip_subgoals = false;
+  c->bonus_r_max = 0.0f;
+  c->observe_achieved = false;
+  c->failure_terminal = true;
+  c->high_relabel = 0;
 }
 
 void SetConfigValue(BrhpoConfig* config, const std::string& key, const std::string& value,

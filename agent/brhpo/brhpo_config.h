@@ -58,6 +58,29 @@ struct BrhpoConfig {
   float high_reward_scale = 1.0f;
   float low_reward_scale = 1.0f;
 
+  // ---- Scales the paper leaves open (brhpo.md, "Scales the paper leaves open") ----
+  // Defaults chosen by measured runs (agent/brhpo/README.md lists each with its run);
+  // ApplyPreset(config, "paper") sets the paper's literal values (the first column).
+  //   key                 paper   default
+  // High-level SAC in normalized units: its policy, critics, entropy and target entropy see
+  // u in [-1, 1]^d, and the agent maps g_rel = center + half_range * u. Off: the SAC acts in
+  // the subgoal box itself (log pi then carries -sum log half_range).
+  bool high_normalized = true;  //  false   true
+  // Absolute subgoals psi(s) + g_rel clipped to the world's extent (GoalEnv::goal_bounds).
+  bool clip_subgoals = true;  //  false   true
+  // R_i in the low-level bonus clipped to [0, bonus_r_max]; 0 = unclipped.
+  float bonus_r_max = 2.0f;  //  0       2
+  // Both levels observe [obs; psi(s)] (the arm's tip is not in its observation).
+  bool observe_achieved = false;  //  false   arms: true
+  // A physics failure stops the bootstrap like a real termination (true: the failure is worth
+  // 0, more than any negative return; false: it bootstraps like a time limit).
+  bool failure_terminal = false;  //  true    false
+  // Hindsight relabelling of the high level: at each episode end, every subtask of the episode
+  // is stored this many extra times in D_h with the task goal replaced by a psi(s) the episode
+  // reached at or after the subtask's end, and r_h recomputed with the task's reward for that
+  // goal (GoalEnv::TaskReward). 0 = off.
+  int high_relabel = 4;  //  0       4
+
   // ---- SAC, both levels (paper appendix) ----
   int batch_size = 128;            // samples per update (paper)
   int64_t high_replay = 100000;    // capacity of D_h (paper 1e5)
@@ -91,6 +114,13 @@ struct BrhpoConfig {
   bool hierarchical() const { return algo != Algo::kSac; }
   int HighUpdateEvery() const { return high_update_every > 0 ? high_update_every : k; }
 };
+
+// Named bundles of settings applied on top of a world's defaults: "paper" (the paper's literal
+// constants: the world's own subgoal box, env-unit high-level SAC, no clipping, the paper's
+// auto-entropy column, physics failures terminal) and "default" (no change). Throws
+// brhpo::Error naming the presets for an unknown name.
+void ApplyPreset(BrhpoConfig* config, const std::string& preset);
+std::vector<std::string> PresetNames();
 
 // Defaults for a world by name (the paper's table of brhpo.md, plus the project's own tasks).
 // A path is reduced to its file stem; an unknown name gets the AntMaze defaults.

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "agent/brhpo/subtask_stats.h"
+
 namespace brhpo {
 
 EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, Rng& rng,
@@ -13,6 +15,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   double success = 0, success_final = 0, final_distance = 0, total_return = 0;
   double r_sum = 0;
   int64_t r_count = 0;
+  SubtaskStats stats(256);
   Rng unused_noise(0);  // deterministic acting draws nothing; Act still takes an Rng
 
   for (int e = 0; e < episodes; ++e) {
@@ -48,6 +51,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
       if (ended) {
         r_sum += agent.last_subtask().reachability;
         ++r_count;
+        stats.Add(agent.last_subtask(), env.IsFreeGoal(agent.last_subtask().subgoal));
         if (recording) {
           SubtaskRecord rec;
           rec.start_step = subtask_start;
@@ -90,6 +94,11 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   out.metrics.episode_return = static_cast<float>(total_return / n);
   out.metrics.reachability = r_count > 0 ? static_cast<float>(r_sum / static_cast<double>(r_count))
                                          : std::numeric_limits<float>::quiet_NaN();
+  out.metrics.r_p50 = stats.RQuantile(0.5);
+  out.metrics.r_p90 = stats.RQuantile(0.9);
+  out.metrics.r_max = stats.RQuantile(1.0);
+  out.metrics.saturation = stats.Saturation();
+  out.metrics.subgoal_free = stats.FreeShare();
   return out;
 }
 

@@ -41,6 +41,11 @@ struct EvalMetrics {
   float final_distance = 0;  // mean over episodes, goal units
   float episode_return = 0;  // mean over episodes
   float reachability = 0;    // mean R over all subtasks (NaN when there are none)
+  // Over all subtasks of the evaluation (NaN when there are none): quantiles of R, share of
+  // subgoal dimensions at the box face, share of subgoals in free space.
+  float r_p50 = 0, r_p90 = 0, r_max = 0;
+  float saturation = 0;
+  float subgoal_free = 0;
 };
 
 struct EvalResult {

@@ -113,6 +113,10 @@ RunDirectory RunDirectory::Open(const std::string& path) {
   if (!fs::exists(config_path)) {
     throw Error(Location{path, 0, 0, ""}, "not a run directory (no config.txt)");
   }
+  // A key missing from an older config.txt takes the value it had before the key existed:
+  // the paper's (every key that predates the presets is written in every config.txt).
+  dir.config_ = BrhpoConfig{};
+  ApplyPreset(&dir.config_, "paper");
   ApplyConfigFile(&dir.config_, config_path);
   dir.config_.Validate();
   dir.OpenCsvs();
@@ -149,7 +153,12 @@ void RunDirectory::AppendTrain(const EpisodeMetrics& m, double wall_s, double st
              << Num(Mean(u.low_entropy, u.low_updates)) << ','
              << Num(Mean(u.high_entropy, u.high_updates)) << ','
              << Num(Mean(u.low_mean_q, u.low_updates)) << ','
-             << Num(Mean(u.high_mean_q, u.high_updates)) << ',' << Num(wall_s) << ','
+             << Num(Mean(u.high_mean_q, u.high_updates)) << ',' << (m.physics_failed ? 1 : 0)
+             << ',' << Num(m.r_p50) << ',' << Num(m.r_p90) << ',' << Num(m.r_max) << ','
+             << Num(m.saturation) << ',' << Num(m.subgoal_norm) << ',' << Num(m.reach) << ','
+             << Num(m.subgoal_free) << ',' << Num(m.subgoal_clipped) << ','
+             << Num(Mean(u.high_q_grad, u.high_updates)) << ','
+             << Num(Mean(u.high_reg_grad, u.high_updates)) << ',' << Num(wall_s) << ','
              << Num(steps_per_s) << '\n';
   train_csv_.flush();
   if (!train_csv_) throw Error(Location{path_ + "/train.csv", 0, 0, ""}, "write failed");
@@ -157,9 +166,11 @@ void RunDirectory::AppendTrain(const EpisodeMetrics& m, double wall_s, double st
 
 void RunDirectory::AppendEval(const EvalResult& eval, double wall_s) {
   const EvalMetrics& m = eval.metrics;
-  eval_csv_ << eval.train_step << ',' << m.episodes << ',' << Num(m.success) << ','
-            << Num(m.success_final) << ',' << Num(m.final_distance) << ',' << Num(m.episode_return)
-            << ',' << Num(m.reachability) << ',' << Num(wall_s) << '\n';
+  eval_csv_ << eval.train_step << ',' << m.episodes << ',' << Num(m.success_final) << ','
+            << Num(m.success) << ',' << Num(m.final_distance) << ',' << Num(m.episode_return) << ','
+            << Num(m.reachability) << ',' << Num(m.r_p50) << ',' << Num(m.r_p90) << ','
+            << Num(m.r_max) << ',' << Num(m.saturation) << ',' << Num(m.subgoal_free) << ','
+            << Num(wall_s) << '\n';
   eval_csv_.flush();
   if (!eval_csv_) throw Error(Location{path_ + "/eval.csv", 0, 0, ""}, "write failed");
 }
@@ -186,10 +197,11 @@ std::string BestCheckpoint(const std::string& run_path) {
     throw Error(Location{csv, 1, 0, name}, "no such column in the header");
   };
   const size_t step_col = column("step"), success_col = column("success"),
-               distance_col = column("final_distance");
-  const size_t needed = std::max({step_col, success_col, distance_col}) + 1;
+               final_col = column("success_final"), distance_col = column("final_distance");
+  const size_t needed = std::max({step_col, success_col, final_col, distance_col}) + 1;
   std::string best;
-  double best_success = -1.0, best_distance = std::numeric_limits<double>::infinity();
+  double best_final = -1.0, best_success = -1.0;
+  double best_distance = std::numeric_limits<double>::infinity();
   for (int line_no = 2; std::getline(in, line); ++line_no) {
     if (line.empty()) continue;
     const std::vector<std::string> f = SplitCsvLine(line);
@@ -198,18 +210,25 @@ std::string BestCheckpoint(const std::string& run_path) {
                                                      " fields, got " + std::to_string(f.size()));
     }
     int64_t step = 0;
-    double success = 0, distance = 0;
+    double success = 0, final_success = 0, distance = 0;
     try {
       step = std::stoll(f[step_col]);
       success = std::stod(f[success_col]);
+      final_success = std::stod(f[final_col]);
       distance = std::stod(f[distance_col]);
     } catch (const std::exception&) {
-      throw Error(Location{csv, line_no, 0, ""}, "step, success or final_distance is not a number");
+      throw Error(Location{csv, line_no, 0, ""},
+                  "step, success, success_final or final_distance is not a number");
     }
     const std::string path = run_path + "/checkpoints/step_" + Padded(step) + ".ckpt";
     if (!std::filesystem::exists(path)) continue;
-    if (success > best_success || (success == best_success && distance <= best_distance)) {
+    const bool better =
+        final_success > best_final ||
+        (final_success == best_final &&
+         (success > best_success || (success == best_success && distance <= best_distance)));
+    if (better) {
       best = path;
+      best_final = final_success;
       best_success = success;
       best_distance = distance;
     }

@@ -31,15 +31,18 @@ inline constexpr const char* kTrainColumns =
     "step,episode,length,return,success,final_distance,reachability,subtasks,random_phase,"
     "low_updates,high_updates,low_critic_loss,low_actor_loss,low_alpha,high_critic_loss,"
     "high_actor_loss,high_alpha,high_reg_term,low_entropy,high_entropy,low_mean_q,high_mean_q,"
-    "wall_s,steps_per_s";
+    "physics_failed,r_p50,r_p90,r_max,high_saturation,subgoal_norm,reach,subgoal_free,"
+    "subgoal_clipped,high_q_grad,high_reg_grad,wall_s,steps_per_s";
 inline constexpr const char* kEvalColumns =
-    "step,episodes,success,success_final,final_distance,return,reachability,wall_s";
+    "step,episodes,success_final,success,final_distance,return,reachability,r_p50,r_p90,r_max,"
+    "high_saturation,subgoal_free,wall_s";
 
 // runs/<world stem>/<UTC time YYYYmmdd-HHMMSS>-s<seed>
 std::string DefaultRunDirectory(const BrhpoConfig& config);
 
 // The numbered checkpoint (checkpoints/step_N.ckpt) whose evaluation in eval.csv scored best:
-// the highest success, then the lowest final distance, the later step on a tie. Throws a
+// the highest success_final (the paper's measure), then success at any step, then the lowest
+// final distance, the later step on a tie. Throws a
 // brhpo::Error naming eval.csv (and the line) when it is unreadable or no numbered checkpoint
 // has an evaluation at its step.
 std::string BestCheckpoint(const std::string& run_path);

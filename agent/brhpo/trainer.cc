@@ -51,6 +51,7 @@ void Trainer::BeginEpisode() {
   episode_success_ = false;
   episode_r_sum_ = 0;
   episode_subtasks_ = 0;
+  episode_stats_.Clear();
   episode_random_ = env_steps_ < config_.start_steps;
   episode_start_step_ = env_steps_;
 }
@@ -65,7 +66,7 @@ bool Trainer::Step() {
   const Eigen::VectorXf& action =
       agent_->Act(state_.observation, state_.achieved_goal, mode, act_rng_);
   env_->Step(action, &step_);
-  const bool subtask_ended = agent_->Observe(step_, /*learn=*/true);
+  const bool subtask_ended = agent_->Observe(step_, /*learn=*/true, &update_rng_);
   ++env_steps_;
   agent_->UpdateAfterStep(env_steps_, update_rng_);
 
@@ -74,8 +75,10 @@ bool Trainer::Step() {
   episode_return_ += step_.reward;
   episode_success_ = episode_success_ || step_.success;
   if (subtask_ended) {
-    episode_r_sum_ += agent_->last_subtask().reachability;
+    const SubtaskSummary& sub = agent_->last_subtask();
+    episode_r_sum_ += sub.reachability;
     ++episode_subtasks_;
+    episode_stats_.Add(sub, env_->IsFreeGoal(sub.subgoal));
   }
   state_.observation = step_.observation;
   state_.achieved_goal = step_.achieved_goal;
@@ -97,6 +100,15 @@ void Trainer::EndEpisode(const StepResult& last) {
   m.reachability = episode_subtasks_ > 0 ? static_cast<float>(episode_r_sum_ / episode_subtasks_)
                                          : std::numeric_limits<float>::quiet_NaN();
   m.random_phase = episode_random_;
+  m.physics_failed = last.physics_failed;
+  m.r_p50 = episode_stats_.RQuantile(0.5);
+  m.r_p90 = episode_stats_.RQuantile(0.9);
+  m.r_max = episode_stats_.RQuantile(1.0);
+  m.saturation = episode_stats_.Saturation();
+  m.subgoal_norm = episode_stats_.SubgoalNorm();
+  m.reach = episode_stats_.Reach();
+  m.subgoal_free = episode_stats_.FreeShare();
+  m.subgoal_clipped = episode_stats_.ClippedShare();
   m.updates = agent_->TakeUpdateTotals();
   episode_finished_ = true;
 

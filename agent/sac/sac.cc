@@ -222,17 +222,23 @@ SacUpdateStats SacImpl::Step(const Batch& b, ActorExtraTerm* extra, bool apply, 
   // Actor loss L_pi = mean_b (alpha log pi(a~|s) - min_j Q_j(s, a~)) + extra(a~).
   const float inv_b = 1.0f / batch;
   float loss = 0;
+  float q_grad_sum = 0;
   for (int s = 0; s < batch; ++s) {
     const int j = q_pi[0][s] <= q_pi[1][s] ? 0 : 1;
     loss += alpha * sample_cur.log_prob[s] - q_pi[j][s];
     sample_cur.action_grad.col(s) = -inv_b * dq_da[j].col(s);
+    q_grad_sum += dq_da[j].col(s).norm();
   }
+  stats.q_grad_norm = q_grad_sum * inv_b;
   loss *= inv_b;
   sample_cur.log_prob_grad.setConstant(alpha * inv_b);
   if (extra != nullptr) {
     stats.extra_term = extra->Evaluate(sample_cur.action, b, &extra_grad);
     sample_cur.action_grad += extra_grad;
     loss += stats.extra_term;
+    float extra_sum = 0;
+    for (int s = 0; s < batch; ++s) extra_sum += extra_grad.col(s).norm();
+    stats.extra_grad_norm = extra_sum;  // = mean_b ||B * grad_b||
   }
   stats.actor_loss = loss;
   stats.entropy = -sample_cur.log_prob.mean();

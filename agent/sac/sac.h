@@ -79,6 +79,10 @@ struct SacUpdateStats {
   float alpha_loss = 0;   // L_alpha (0 unless auto_entropy)
   float entropy = 0;      // -mean log pi(a~|s) of the policy sample
   float mean_q = 0;       // mean over the batch and both critics of Q_j(s, a)
+  // Mean over the batch of the per-sample norms ||d min_j Q_j / da~|| and ||d extra / da~|| * B
+  // (the extra term's pull on one sample, undoing its 1/B), in the SAC's action units.
+  float q_grad_norm = 0;
+  float extra_grad_norm = 0;
 };
 
 // An extra differentiable term of the actor loss, evaluated on the policy's reparameterized

@@ -44,6 +44,38 @@ void TaskEnvBase::Init(BoxSpace action_space, int observation_dim) {
   if (record_poses_) visual_poses_ = Eigen::VectorXf::Zero(7 * scene.visuals.size());
 }
 
+BoxSpace TaskEnvBase::goal_bounds() const {
+  BoxSpace b = GoalEnv::goal_bounds();
+  if (spec_.kind != WorldKind::kMaze) return b;
+  const MazeGrid& grid = spec_.grid;
+  const double h = spec_.cell_size / 2.0;
+  bool any = false;
+  Eigen::Vector2d lo(0, 0), hi(0, 0);
+  for (int i = 0; i < grid.rows * grid.cols; ++i) {
+    if (grid.kinds[static_cast<size_t>(i)] == CellKind::kWall) continue;
+    const Eigen::Vector2d c = CellCenter(spec_, {i / grid.cols, i % grid.cols});
+    if (!any) lo = hi = c;
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+    any = true;
+  }
+  if (!any) return b;
+  for (int a = 0; a < 2 && a < spec_.goal_dim; ++a) {
+    b.low[a] = static_cast<float>(lo[a] - h);
+    b.high[a] = static_cast<float>(hi[a] + h);
+  }
+  if (spec_.goal_dim == 3) {
+    b.low[2] = 0.0f;
+    b.high[2] = static_cast<float>(spec_.elevation + spec_.wall_height);
+  }
+  return b;
+}
+
+bool TaskEnvBase::IsFreeGoal(const Eigen::Ref<const Eigen::VectorXf>& goal) const {
+  if (spec_.kind != WorldKind::kMaze || goal.size() < 2) return true;
+  return IsFree(spec_, goal[0], goal[1]);
+}
+
 float TaskEnvBase::TaskDistance(const Eigen::VectorXf& achieved,
                                 const Eigen::VectorXf& goal) const {
   return (achieved - goal).norm();

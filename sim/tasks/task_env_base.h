@@ -31,6 +31,8 @@ class TaskEnvBase : public TaskEnv {
   double control_period() const override { return spec_.control_period; }
   void Reset(Rng& rng, GoalMode mode, ResetResult* out) override;
   void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) override;
+  BoxSpace goal_bounds() const override;
+  bool IsFreeGoal(const Eigen::Ref<const Eigen::VectorXf>& goal) const override;
   // Dense: -||achieved - desired||; sparse: 0 if that distance <= success_radius, else -1.
   float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& achieved,
                    const Eigen::Ref<const Eigen::VectorXf>& desired) const override;

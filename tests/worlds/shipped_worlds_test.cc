@@ -160,7 +160,10 @@ TEST(ShippedWorlds, AgentDefaultsFollowThePaperTable) {
     EXPECT_EQ(a.k, r.k);
     EXPECT_EQ(a.lambda1, r.l1);
     EXPECT_EQ(a.lambda2, r.l2);
-    EXPECT_EQ(a.high_auto_entropy, r.auto_entropy);
+    // The auto-entropy column is the paper preset's (tests/agent/brhpo/config_test.cc): the
+    // project's default tunes the normalized high level's temperature on every task.
+    EXPECT_FALSE(a.high_auto_entropy.has_value());
+    (void)r.auto_entropy;
   }
 }
 

@@ -15,8 +15,10 @@ namespace {
 
 using testing::PointEnv;
 
+// The paper's literal formulas (the preset); the project's other defaults have tests of their own.
 BrhpoConfig SmallConfig(Algo algo) {
   BrhpoConfig c;
+  ApplyPreset(&c, "paper");
   c.algo = algo;
   c.k = 4;
   c.lambda1 = 2.0f;

@@ -20,20 +20,53 @@ std::string ErrorOf(const std::function<void()>& f) {
 }
 
 TEST(BrhpoConfig, PaperTableDefaults) {
-  const BrhpoConfig maze = DefaultConfigFor("AntMaze");
+  BrhpoConfig maze = DefaultConfigFor("AntMaze");
   EXPECT_EQ(maze.k, 20);
   EXPECT_EQ(maze.lambda1, 2.0f);
   EXPECT_EQ(maze.lambda2, 10.0f);
-  EXPECT_FALSE(maze.high_auto_entropy);
   EXPECT_EQ(maze.start_steps, 5000);
   EXPECT_EQ(maze.HighUpdateEvery(), 20);
-  const BrhpoConfig push = DefaultConfigFor("worlds/AntPush.yaml");
+  ApplyPreset(&maze, "paper");
+  EXPECT_FALSE(maze.high_auto_entropy);
+  BrhpoConfig push = DefaultConfigFor("worlds/AntPush.yaml");
   EXPECT_EQ(push.lambda1, 0.5f);
+  ApplyPreset(&push, "paper");
   EXPECT_TRUE(push.high_auto_entropy);
   const BrhpoConfig reacher = DefaultConfigFor("Reacher3D");
   EXPECT_EQ(reacher.k, 10);
   EXPECT_EQ(reacher.lambda2, 5.0f);
   EXPECT_EQ(reacher.eval_every, 4000);
+}
+
+// The project's defaults for the scales the paper leaves open, and the paper preset that puts
+// the literal constants back.
+TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
+  BrhpoConfig c = DefaultConfigFor("PointMaze");
+  EXPECT_TRUE(c.high_normalized);
+  EXPECT_TRUE(c.clip_subgoals);
+  EXPECT_TRUE(c.high_auto_entropy);
+  EXPECT_EQ(c.subgoal_range, 5.0f);
+  EXPECT_EQ(c.bonus_r_max, 2.0f);
+  EXPECT_FALSE(c.failure_terminal);
+  EXPECT_GT(c.high_relabel, 0);
+  EXPECT_FALSE(c.observe_achieved);
+  EXPECT_TRUE(DefaultConfigFor("Reacher3D").observe_achieved);
+  ApplyPreset(&c, "paper");
+  EXPECT_FALSE(c.high_normalized);
+  EXPECT_FALSE(c.clip_subgoals);
+  EXPECT_FALSE(c.high_auto_entropy);
+  EXPECT_EQ(c.subgoal_range, 0.0f);
+  EXPECT_EQ(c.bonus_r_max, 0.0f);
+  EXPECT_TRUE(c.failure_terminal);
+  EXPECT_EQ(c.high_relabel, 0);
+  BrhpoConfig arm = DefaultConfigFor("Reacher3D");
+  ApplyPreset(&arm, "paper");
+  EXPECT_FALSE(arm.observe_achieved);
+  BrhpoConfig d = DefaultConfigFor("PointMaze");
+  ApplyPreset(&d, "default");
+  EXPECT_EQ(ConfigToText(d), ConfigToText(DefaultConfigFor("PointMaze")));
+  EXPECT_THAT(ErrorOf([&] { ApplyPreset(&d, "papr"); }),
+              ::testing::HasSubstr("did you mean 'paper'"));
 }
 
 TEST(BrhpoConfig, VariantsSwitchTheWeights) {

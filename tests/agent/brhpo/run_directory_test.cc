@@ -46,7 +46,7 @@ class BestCheckpointTest : public ::testing::Test {
 constexpr const char* kHeader =
     "step,episodes,success,success_final,final_distance,return,reachability,wall_s\n";
 
-TEST_F(BestCheckpointTest, HighestSuccessThenLowestDistanceThenLater) {
+TEST_F(BestCheckpointTest, HighestFinalSuccessThenSuccessThenLowestDistanceThenLater) {
   const std::string c50 = Ckpt("000000050"), c100 = Ckpt("000000100"), c150 = Ckpt("000000150");
   Eval(std::string(kHeader) +
        "50,10,0.5,0.5,3.0,-1,0.9,1\n"
@@ -59,6 +59,12 @@ TEST_F(BestCheckpointTest, HighestSuccessThenLowestDistanceThenLater) {
        "100,10,0.9,0.9,2.0,-1,0.9,1\n"
        "150,10,0.2,0.2,1.0,-1,0.9,1\n");
   EXPECT_EQ(BestCheckpoint(dir_.string()), c100);  // the tie goes to the later step
+  // success_final (the paper's measure) counts before success at any step.
+  Eval(std::string(kHeader) +
+       "50,10,1.0,0.2,1.0,-1,0.9,1\n"
+       "100,10,0.6,0.6,2.0,-1,0.9,1\n"
+       "150,10,0.9,0.4,1.5,-1,0.9,1\n");
+  EXPECT_EQ(BestCheckpoint(dir_.string()), c100);
   EXPECT_EQ(ResolveCheckpoint(dir_.string(), "best"), c100);
   EXPECT_EQ(ResolveCheckpoint(dir_.string(), ""), dir_.string() + "/checkpoints/latest.ckpt");
   EXPECT_EQ(ResolveCheckpoint(dir_.string(), "my.ckpt"), "my.ckpt");
@@ -68,11 +74,12 @@ TEST_F(BestCheckpointTest, RefusalsNameTheFileAndLine) {
   const std::string csv = (dir_ / "eval.csv").string();
   EXPECT_EQ(Message(), csv + ": error: cannot read the run's evaluations");
   Eval("step,episodes,success\n");
-  EXPECT_EQ(Message(), csv + ":1: error: final_distance: no such column in the header");
+  EXPECT_EQ(Message(), csv + ":1: error: success_final: no such column in the header");
   Eval(std::string(kHeader) + "50,10,0.5\n");
   EXPECT_EQ(Message(), csv + ":2: error: expected 8 fields, got 3");
   Eval(std::string(kHeader) + "50,10,half,0.5,3.0,-1,0.9,1\n");
-  EXPECT_EQ(Message(), csv + ":2: error: step, success or final_distance is not a number");
+  EXPECT_EQ(Message(),
+            csv + ":2: error: step, success, success_final or final_distance is not a number");
   Eval(std::string(kHeader) + "50,10,0.5,0.5,3.0,-1,0.9,1\n");
   EXPECT_EQ(Message(), csv +
                            ": error: no numbered checkpoint at an evaluated step "

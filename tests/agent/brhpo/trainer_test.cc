@@ -23,9 +23,12 @@ namespace {
 namespace fs = std::filesystem;
 using testing::PointEnv;
 
+// The paper preset: the schedule counts below are those of the paper's formulas (with
+// hindsight copies D_h would hold a batch sooner).
 BrhpoConfig TinyConfig(Algo algo) {
   BrhpoConfig c;
   c.world = "PointTest";
+  ApplyPreset(&c, "paper");
   c.algo = algo;
   c.seed = 5;
   c.k = 5;

@@ -53,6 +53,8 @@ std::string FormatSteps(double v) {
 
 double Value(const EvalCurve& c, Metric m, size_t i) {
   switch (m) {
+    case Metric::kSuccessFinal:
+      return c.success_final[i];
     case Metric::kSuccess:
       return c.success[i];
     case Metric::kReachability:
@@ -189,10 +191,10 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
     throw Error(Location{"", 0, 0, "plot size"}, "must be at least 300x200");
   }
   // ---- Statistics per group and panel, and the data ranges.
-  if (options.right == Metric::kSuccess) {
+  if (options.right == Metric::kSuccess || options.right == Metric::kSuccessFinal) {
     throw Error(Location{"", 0, 0, "right panel"}, "must be reachability or final_distance");
   }
-  const Metric metrics[2] = {Metric::kSuccess, options.right};
+  const Metric metrics[2] = {Metric::kSuccessFinal, options.right};
   std::vector<CurveStats> stats[2];
   double x_max = 0.0, r_max = 1.0;
   bool any = false;
@@ -246,7 +248,7 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
   if (!options.title.empty()) {
     cv::putText(mat, options.title, cv::Point(margin_l, 16 + 18), font, 0.65, ink, 1, cv::LINE_AA);
   }
-  const char* y_labels[2] = {"success rate", options.right == Metric::kFinalDistance
+  const char* y_labels[2] = {"success rate (final step)", options.right == Metric::kFinalDistance
                                                  ? "mean final distance to the goal"
                                                  : "mean reachability R"};
   for (int p = 0; p < 2; ++p) {

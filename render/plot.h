@@ -34,7 +34,9 @@ struct CurveGroup {
   std::vector<EvalCurve> runs;
 };
 
-enum class Metric { kSuccess, kReachability, kFinalDistance };
+// kSuccessFinal: success at the episode's last step (the paper's measure, the left panel);
+// kSuccess: success at any step.
+enum class Metric { kSuccessFinal, kSuccess, kReachability, kFinalDistance };
 
 // Mean and standard error across the runs of a group, on the steps of the run with the fewest
 // rows (the others interpolated linearly; NaN values are left out). One run: sem = 0.
@@ -57,7 +59,7 @@ struct PlotOptions {
 
 // Where data lands in the picture, for tests and callers that annotate it.
 struct PlotPanel {
-  Metric metric = Metric::kSuccess;
+  Metric metric = Metric::kSuccessFinal;
   int left = 0, top = 0, right = 0, bottom = 0;  // the axes' box, px
   double x_min = 0, x_max = 1, y_min = 0, y_max = 1;
   Eigen::Vector2f ToPixel(double x, double y) const;
@@ -67,9 +69,9 @@ struct PlotLayout {
   std::vector<Eigen::Vector3i> colors;  // RGB 0..255 of each group's line, in order
 };
 
-// Two panels side by side: success rate (0..1) and options.right (mean R or final distance)
-// against env steps. Throws brhpo::Error when there is no group or no group has any row, or
-// when options.right is kSuccess.
+// Two panels side by side: the final-step success rate (0..1, the paper's measure) and
+// options.right (mean R or final distance) against env steps. Throws brhpo::Error when there is
+// no group or no group has any row, or when options.right is a success rate.
 Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& options,
                  PlotLayout* layout = nullptr);
 

@@ -23,13 +23,13 @@ std::string WriteCsv(const std::string& name, const std::string& text) {
   return path.string();
 }
 
-// success = scale * step / 100000, reachability = 1 - scale * step / 200000, every 10,000 steps.
+// success_final = scale * step / 100000 (success at any step 0.1), reachability = 1 - scale * step / 200000, every 10,000 steps.
 std::string LinearCsv(double success_scale = 1.0) {
   std::string text = "step,success,success_final,final_distance,return,reachability,extra\n";
   for (int i = 0; i <= 10; ++i) {
     const double step = 10000.0 * i;
     text += std::to_string(static_cast<int>(step)) + "," +
-            std::to_string(success_scale * step / 100000.0) + ",0.1,3.5,-120," +
+            "0.1," + std::to_string(success_scale * step / 100000.0) + ",3.5,-120," +
             std::to_string(1.0 - success_scale * step / 200000.0) + ",x\n";
   }
   return text;
@@ -48,7 +48,8 @@ TEST(ReadEvalCsv, ReadsTheColumnsByName) {
   const EvalCurve c = ReadEvalCsv(WriteCsv("eval.csv", LinearCsv()));
   ASSERT_EQ(c.step.size(), 11u);
   EXPECT_DOUBLE_EQ(c.step[3], 30000.0);
-  EXPECT_NEAR(c.success[3], 0.3, 1e-9);
+  EXPECT_NEAR(c.success_final[3], 0.3, 1e-9);
+  EXPECT_NEAR(c.success[3], 0.1, 1e-9);
   EXPECT_NEAR(c.reachability[10], 0.5, 1e-9);
   EXPECT_DOUBLE_EQ(c.episode_return[0], -120.0);
   EXPECT_DOUBLE_EQ(c.final_distance[0], 3.5);
@@ -82,7 +83,7 @@ TEST(ReadEvalCsv, BadFilesNameTheFileLineAndColumn) {
 TEST(Aggregate, MeanAndStandardErrorAcrossSeeds) {
   const EvalCurve a = ReadEvalCsv(WriteCsv("a.csv", LinearCsv(1.0)));
   const EvalCurve b = ReadEvalCsv(WriteCsv("b.csv", LinearCsv(0.5)));
-  const CurveStats s = Aggregate({a, b}, Metric::kSuccess);
+  const CurveStats s = Aggregate({a, b}, Metric::kSuccessFinal);
   ASSERT_EQ(s.step.size(), 11u);
   // At 100k steps: 1.0 and 0.5 -> mean 0.75, sd 0.3536, sem 0.25.
   EXPECT_NEAR(s.mean[10], 0.75, 1e-9);

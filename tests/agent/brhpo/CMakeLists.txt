@@ -10,3 +10,4 @@ brhpo_add_test(agent_brhpo_train_cli_test SOURCES train_cli_test.cc LABEL smoke 
 add_dependencies(agent_brhpo_train_cli_test brhpo)
 target_compile_definitions(agent_brhpo_train_cli_test PRIVATE BRHPO_BINARY="$<TARGET_FILE:brhpo>")
 brhpo_add_test(agent_brhpo_run_directory_test SOURCES run_directory_test.cc LIBS brhpo_agent)
+brhpo_add_test(agent_brhpo_scales_test SOURCES scales_test.cc LIBS brhpo_agent)

@@ -124,6 +124,28 @@ TEST_P(AllTasksTest, TrainingGoalsAreOutsideWalls) {
   }
 }
 
+// The extent a subgoal is clipped to and the free-space test of the diagnostics.
+TEST(TaskExtent, MazeBoundsAreTheNonWallCellsAndWallsAreNotFree) {
+  auto env = MakeEnv("PointMaze");  // 5 x 5 grid, S = 4, free cells in columns and rows 1-3
+  const BoxSpace b = env->goal_bounds();
+  ASSERT_EQ(b.dim(), 2);
+  EXPECT_FLOAT_EQ(b.low[0], -2.0f);
+  EXPECT_FLOAT_EQ(b.low[1], -2.0f);
+  EXPECT_FLOAT_EQ(b.high[0], 10.0f);
+  EXPECT_FLOAT_EQ(b.high[1], 10.0f);
+  EXPECT_TRUE(env->IsFreeGoal(Eigen::Vector2f(0, 0)));
+  EXPECT_TRUE(env->IsFreeGoal(Eigen::Vector2f(8, 4)));
+  EXPECT_FALSE(env->IsFreeGoal(Eigen::Vector2f(0, 4)));   // the U's middle wall
+  EXPECT_FALSE(env->IsFreeGoal(Eigen::Vector2f(0, -5)));  // the outer wall
+  EXPECT_FALSE(env->IsFreeGoal(Eigen::Vector2f(0, 50)));  // outside the grid
+  auto fall = MakeEnv("AntFall");
+  EXPECT_EQ(fall->goal_bounds().dim(), 3);
+  EXPECT_LT(fall->goal_bounds().low[2], fall->goal_bounds().high[2]);
+  auto arm = MakeEnv("Reacher3D");  // no walls: unbounded and free everywhere
+  EXPECT_TRUE(std::isinf(arm->goal_bounds().high[0]));
+  EXPECT_TRUE(arm->IsFreeGoal(Eigen::Vector3f(5, 5, 5)));
+}
+
 INSTANTIATE_TEST_SUITE_P(Tasks, AllTasksTest,
                          ::testing::Values(TaskCase{"PointMaze", 4, 2, 2, 500, false},
                                            TaskCase{"AntMaze", 29, 8, 2, 500, false},

@@ -1,0 +1,257 @@
+// The keys for the scales the paper leaves open (agent/brhpo/brhpo_config.h): the normalized
+// high level, subgoal clipping, the R clip in the bonus, psi(s) in the observation, physics
+// failures that bootstrap, and the high level's hindsight relabelling. Each test compares the
+// key on and off on the same scripted data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "agent/brhpo/brhpo.h"
+#include "agent/brhpo/brhpo_config.h"
+#include "tests/agent/brhpo/point_env.h"
+
+namespace brhpo {
+namespace {
+
+using testing::PointEnv;
+
+BrhpoConfig Paper() {
+  BrhpoConfig c;
+  ApplyPreset(&c, "paper");
+  c.k = 4;
+  c.batch_size = 4;
+  c.low_replay = 1000;
+  c.high_replay = 200;
+  c.hidden_width = 16;
+  c.threads = 1;
+  return c;
+}
+
+Eigen::VectorXf Obs(const Eigen::VectorXf& pos, int tag) {
+  Eigen::VectorXf o(4);
+  o << pos[0], pos[1], static_cast<float>(tag), 0.0f;
+  return o;
+}
+
+ResetResult StartAt(const Eigen::VectorXf& ag) {
+  ResetResult r;
+  r.observation = Obs(ag, 0);
+  r.achieved_goal = ag;
+  r.desired_goal = Eigen::Vector2f(1.5f, 1.5f);
+  return r;
+}
+
+// Steps the agent (random mode) `steps` times moving the achieved goal by `delta` each step.
+// The last step ends the episode when `end` is set. Returns the achieved goals ag_0..ag_steps.
+std::vector<Eigen::VectorXf> Drive(BrhpoAgent* agent, Eigen::VectorXf ag, int steps,
+                                   const Eigen::Vector2f& delta, bool end, Rng& rng,
+                                   bool physics_failed = false) {
+  std::vector<Eigen::VectorXf> path{ag};
+  for (int j = 0; j < steps; ++j) {
+    agent->Act(Obs(ag, j), ag, ActMode::kRandom, rng);
+    ag = ag + delta;
+    StepResult r;
+    r.achieved_goal = ag;
+    r.observation = Obs(ag, j + 1);
+    r.reward = -(ag - Eigen::Vector2f(1.5f, 1.5f)).norm();
+    r.truncated = end && j == steps - 1 && !physics_failed;
+    r.physics_failed = end && j == steps - 1 && physics_failed;
+    r.terminated = r.physics_failed;  // as the tasks report a failure
+    agent->Observe(r, /*learn=*/true, &rng);
+    path.push_back(ag);
+  }
+  return path;
+}
+
+class ScalesTest : public ::testing::Test {
+ protected:
+  PointEnv env_;
+  EnvSpec spec_ = EnvSpec::Of(env_);
+  Rng init_{1};
+  Rng rng_{2};
+};
+
+TEST_F(ScalesTest, NormalizedHighLevelActsInUnitBoxAndMapsToTheSubgoalBox) {
+  EnvSpec spec = spec_;
+  spec.subgoal_space.low = Eigen::Vector2f(0.0f, -8.0f);
+  spec.subgoal_space.high = Eigen::Vector2f(4.0f, 8.0f);
+  for (bool normalized : {false, true}) {
+    BrhpoConfig c = Paper();
+    c.high_normalized = normalized;
+    Rng init(3), rng(4);
+    BrhpoAgent agent(c, spec, init);
+    const SacConfig& h = agent.high()->config();
+    // The SAC's box, hence its log pi and its target entropy -d, are in [-1, 1] units.
+    const Eigen::VectorXf unit_low = Eigen::Vector2f(-1, -1), unit_high = Eigen::Vector2f(1, 1);
+    EXPECT_EQ(h.action_low, normalized ? unit_low : spec.subgoal_space.low);
+    EXPECT_EQ(h.action_high, normalized ? unit_high : spec.subgoal_space.high);
+    EXPECT_EQ(h.ResolvedTargetEntropy(), -2.0f);
+    const Eigen::VectorXf ag0 = Eigen::Vector2f(0, 0);
+    agent.BeginEpisode(StartAt(ag0));
+    Drive(&agent, ag0, 4, Eigen::Vector2f(0.1f, 0), false, rng);
+    const Eigen::VectorXf rel = agent.last_subtask().relative;
+    EXPECT_GE(rel[0], 0.0f);
+    EXPECT_LE(rel[0], 4.0f);
+    // D_h holds the SAC's own action: u = (g_rel - center) / half_range when normalized.
+    Batch b = agent.high_replay()->MakeBatch(1);
+    agent.high_replay()->Sample(rng, &b);
+    const Eigen::Vector2f expected =
+        normalized ? Eigen::Vector2f((rel[0] - 2.0f) / 2.0f, rel[1] / 8.0f) : Eigen::Vector2f(rel);
+    EXPECT_NEAR(b.action(0, 0), expected[0], 1e-5);
+    EXPECT_NEAR(b.action(1, 0), expected[1], 1e-5);
+    // Acting from the policy maps its tanh output into the box too.
+    agent.BeginEpisode(StartAt(ag0));
+    agent.Act(Obs(ag0, 0), ag0, ActMode::kExplore, rng);
+    const Eigen::VectorXf g = agent.subgoal();
+    EXPECT_GE(g[0], 0.0f);
+    EXPECT_LE(g[0], 4.0f);
+    EXPECT_GE(g[1], -8.0f);
+    EXPECT_LE(g[1], 8.0f);
+  }
+}
+
+TEST_F(ScalesTest, SubgoalsAreClippedToTheWorldsExtent) {
+  EnvSpec spec = spec_;
+  spec.goal_bounds.low = Eigen::Vector2f(-0.2f, -0.2f);
+  spec.goal_bounds.high = Eigen::Vector2f(0.2f, 0.2f);
+  int clipped_seen = 0;
+  for (bool clip : {false, true}) {
+    BrhpoConfig c = Paper();
+    c.clip_subgoals = clip;
+    Rng init(3), rng(4);
+    BrhpoAgent agent(c, spec, init);
+    for (int episode = 0; episode < 20; ++episode) {
+      const Eigen::VectorXf ag0 = Eigen::Vector2f(0.1f, 0.0f);
+      agent.BeginEpisode(StartAt(ag0));
+      Drive(&agent, ag0, 4, Eigen::Vector2f(0, 0), true, rng);
+      const SubtaskSummary& s = agent.last_subtask();
+      const Eigen::VectorXf raw = s.start + s.relative;
+      const bool outside = raw.cwiseAbs().maxCoeff() > 0.2f;
+      if (clip) {
+        EXPECT_LE(s.subgoal.cwiseAbs().maxCoeff(), 0.2f + 1e-6f);
+        EXPECT_EQ(s.clipped, outside);
+        clipped_seen += s.clipped ? 1 : 0;
+      } else {
+        EXPECT_TRUE(s.subgoal.isApprox(raw));
+        EXPECT_FALSE(s.clipped);
+      }
+    }
+  }
+  EXPECT_GT(clipped_seen, 10);  // U(-1, 1) relative subgoals leave a +-0.2 box most times
+}
+
+TEST_F(ScalesTest, BonusClipsR) {
+  // The achieved goal runs away from the subgoal: R = D(end, g) / D(start, g) > 2 for a
+  // subgoal close to the start.
+  for (float r_max : {0.0f, 2.0f}) {
+    BrhpoConfig c = Paper();
+    c.bonus_r_max = r_max;
+    EnvSpec spec = spec_;
+    spec.subgoal_space.low = Eigen::Vector2f(0.05f, 0.05f);
+    spec.subgoal_space.high = Eigen::Vector2f(0.1f, 0.1f);
+    Rng init(3), rng(4);
+    BrhpoAgent agent(c, spec, init);
+    const Eigen::VectorXf ag0 = Eigen::Vector2f(0, 0);
+    agent.BeginEpisode(StartAt(ag0));
+    const auto path = Drive(&agent, ag0, 4, Eigen::Vector2f(-0.5f, -0.5f), false, rng);
+    const SubtaskSummary& s = agent.last_subtask();
+    ASSERT_GT(s.reachability, 5.0f);
+    Batch b = agent.low_replay().MakeBatch(64);
+    agent.low_replay().Sample(rng, &b);
+    for (int i = 0; i < b.size(); ++i) {
+      const int j = static_cast<int>(b.obs(2, i));  // step tag
+      const float rl = -(path[j + 1] - s.subgoal).norm();
+      const float r_used = r_max > 0 ? r_max : s.reachability;
+      EXPECT_NEAR(b.reward[i], rl - c.lambda2 * r_used, 1e-3) << "r_max " << r_max;
+    }
+  }
+}
+
+TEST_F(ScalesTest, ObserveAchievedAppendsPsiToBothLevelsObservations) {
+  BrhpoConfig c = Paper();
+  c.observe_achieved = true;
+  BrhpoAgent agent(c, spec_, init_);
+  EXPECT_EQ(agent.low().config().obs_dim, 6);
+  EXPECT_EQ(agent.high()->config().obs_dim, 6);
+  const Eigen::VectorXf ag0 = Eigen::Vector2f(0.25f, -0.5f);
+  agent.BeginEpisode(StartAt(ag0));
+  const auto path = Drive(&agent, ag0, 4, Eigen::Vector2f(0.1f, 0.2f), false, rng_);
+  Batch b = agent.low_replay().MakeBatch(32);
+  agent.low_replay().Sample(rng_, &b);
+  for (int i = 0; i < b.size(); ++i) {
+    const int j = static_cast<int>(b.obs(2, i));
+    EXPECT_NEAR(b.obs(4, i), path[j][0], 1e-6);
+    EXPECT_NEAR(b.obs(5, i), path[j][1], 1e-6);
+    EXPECT_NEAR(b.next_obs(4, i), path[j + 1][0], 1e-6);
+    EXPECT_NEAR(b.next_obs(5, i), path[j + 1][1], 1e-6);
+  }
+  Batch h = agent.high_replay()->MakeBatch(1);
+  agent.high_replay()->Sample(rng_, &h);
+  EXPECT_NEAR(h.obs(4, 0), ag0[0], 1e-6);
+  EXPECT_NEAR(h.next_obs(5, 0), path[4][1], 1e-6);
+}
+
+TEST_F(ScalesTest, PhysicsFailureBootstrapsUnlessFailureTerminal) {
+  for (bool terminal : {false, true}) {
+    BrhpoConfig c = Paper();
+    c.failure_terminal = terminal;
+    Rng init(3), rng(4);
+    BrhpoAgent agent(c, spec_, init);
+    const Eigen::VectorXf ag0 = Eigen::Vector2f(0, 0);
+    agent.BeginEpisode(StartAt(ag0));
+    Drive(&agent, ag0, 3, Eigen::Vector2f(0.1f, 0), true, rng, /*physics_failed=*/true);
+    Batch b = agent.low_replay().MakeBatch(64);
+    agent.low_replay().Sample(rng, &b);
+    for (int i = 0; i < b.size(); ++i) {
+      const bool last = b.obs(2, i) == 2.0f;
+      EXPECT_EQ(b.mask[i], last && terminal ? 0.0f : 1.0f);
+    }
+    Batch h = agent.high_replay()->MakeBatch(1);
+    agent.high_replay()->Sample(rng, &h);
+    EXPECT_EQ(h.mask[0], terminal ? 0.0f : 1.0f);
+  }
+}
+
+TEST_F(ScalesTest, HindsightCopiesUseReachedGoalsAndTheTaskReward) {
+  BrhpoConfig c = Paper();
+  c.high_relabel = 3;
+  BrhpoAgent agent(c, spec_, init_);
+  const Eigen::VectorXf ag0 = Eigen::Vector2f(0, 0);
+  agent.BeginEpisode(StartAt(ag0));
+  // Two subtasks of k = 4 steps, then the episode ends after 2 more (a third, short subtask).
+  const auto path = Drive(&agent, ag0, 10, Eigen::Vector2f(0.1f, -0.05f), true, rng_);
+  // 3 originals during the episode, 3 copies each at its end.
+  ASSERT_EQ(agent.high_replay()->size(), 3 + 3 * 3);
+  Batch b = agent.high_replay()->MakeBatch(256);
+  agent.high_replay()->Sample(rng_, &b);
+  const Eigen::Vector2f task_goal(1.5f, 1.5f);
+  int relabelled = 0;
+  for (int i = 0; i < b.size(); ++i) {
+    const int start = static_cast<int>(b.obs(2, i));  // the subtask's first step
+    const int end = static_cast<int>(b.next_obs(2, i));
+    const Eigen::Vector2f g(b.goal(0, i), b.goal(1, i));
+    float expected = 0.0f;
+    for (int t = start + 1; t <= end; ++t) expected -= (path[t] - g).norm();
+    EXPECT_NEAR(b.reward[i], expected, 1e-4);
+    EXPECT_EQ(b.next_goal.col(i), b.goal.col(i));
+    if (g.isApprox(task_goal)) continue;
+    ++relabelled;
+    // g' is psi(s_t) for a t from the subtask's end to the episode's end.
+    bool found = false;
+    for (int t = end; t <= 10; ++t) found = found || (path[t] - g).norm() < 1e-6f;
+    EXPECT_TRUE(found) << "start " << start << " goal " << g.transpose();
+  }
+  EXPECT_GT(relabelled, b.size() / 2);
+  // Off: only the originals.
+  BrhpoConfig off = Paper();
+  Rng init(1), rng(2);
+  BrhpoAgent plain(off, spec_, init);
+  plain.BeginEpisode(StartAt(ag0));
+  Drive(&plain, ag0, 10, Eigen::Vector2f(0.1f, -0.05f), true, rng);
+  EXPECT_EQ(plain.high_replay()->size(), 3);
+}
+
+}  // namespace
+}  // namespace brhpo

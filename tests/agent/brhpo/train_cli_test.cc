@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/support/run_captured.h"
 
 namespace {
@@ -59,23 +61,32 @@ TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
   }
   const auto eval_rows = Lines(out + "/eval.csv");
   ASSERT_EQ(eval_rows.size(), 3u) << train.output;
-  EXPECT_EQ(eval_rows[0].rfind("step,episodes,success,success_final,final_distance,return,"
+  EXPECT_EQ(eval_rows[0].rfind("step,episodes,success_final,success,final_distance,return,"
                                "reachability",
                                0),
             0u);
   EXPECT_EQ(Lines(out + "/train.csv").size(), 3u);  // header + two 500-step episodes
 
-  // `brhpo eval` of the last checkpoint reproduces the training run's last evaluation.
+  // `brhpo eval` of the last checkpoint reproduces the training run's last evaluation: every
+  // metric, compared as numbers (the CSV's shortest round-trip text against the JSON's).
   const CliRun eval = Brhpo("eval " + out + " --json");
   ASSERT_EQ(eval.code, 0) << eval.output;
-  EXPECT_NE(eval.output.find("\"step\":1000"), std::string::npos) << eval.output;
-  std::istringstream last(eval_rows[2]);
-  std::string step, episodes, success;
-  std::getline(last, step, ',');
-  std::getline(last, episodes, ',');
-  std::getline(last, success, ',');
-  EXPECT_NE(eval.output.find("\"success\":" + success), std::string::npos)
-      << eval.output << " vs " << eval_rows[2];
+  const nlohmann::json j = nlohmann::json::parse(eval.output);
+  EXPECT_EQ(j.at("step").get<int64_t>(), 1000);
+  std::vector<std::string> header, row;
+  {
+    std::istringstream h(eval_rows[0]), r(eval_rows[2]);
+    for (std::string f; std::getline(h, f, ',');) header.push_back(f);
+    for (std::string f; std::getline(r, f, ',');) row.push_back(f);
+  }
+  ASSERT_EQ(header.size(), row.size());
+  for (const char* name : {"success_final", "success", "final_distance", "return"}) {
+    const size_t c = static_cast<size_t>(std::find(header.begin(), header.end(), name) -
+                                         header.begin());
+    ASSERT_LT(c, header.size()) << name;
+    EXPECT_FLOAT_EQ(j.at(name).get<float>(), std::stof(row[c])) << name << ": " << eval.output
+                                                                  << " vs " << eval_rows[2];
+  }
   const CliRun eval_old = Brhpo("eval " + out + " --checkpoint " + out +
                                 "/checkpoints/step_000000500.ckpt --episodes 1");
   EXPECT_EQ(eval_old.code, 0) << eval_old.output;
@@ -124,10 +135,23 @@ void StopWithSignalWritesACheckpoint(int sig, const std::string& name) {
   EXPECT_TRUE(fs::exists(out + "/checkpoints/latest.ckpt")) << log;
   const CliRun eval = Brhpo("eval " + out + " --episodes 1");
   EXPECT_EQ(eval.code, 0) << eval.output;
-  // And the run resumes from that checkpoint.
-  const CliRun resume = Brhpo("train --resume " + out + " --steps 1000");
-  EXPECT_EQ(resume.code, 0) << resume.output;
-  EXPECT_NE(resume.output.find("resuming"), std::string::npos) << resume.output;
+  // And the run resumes from that checkpoint and trains on to a larger budget: two more
+  // 500-step episodes in train.csv, ending at the new budget.
+  const auto rows = Lines(out + "/train.csv");
+  ASSERT_GE(rows.size(), 2u);
+  const long stopped = std::stol(rows.back().substr(0, rows.back().find(',')));
+  const long budget = stopped + 1000;
+  const CliRun resume = Brhpo("train --resume " + out + " --steps " + std::to_string(budget));
+  ASSERT_EQ(resume.code, 0) << resume.output;
+  EXPECT_NE(resume.output.find("resuming " + out + " at step " + std::to_string(stopped) +
+                               " of " + std::to_string(budget)),
+            std::string::npos)
+      << resume.output;
+  const auto after = Lines(out + "/train.csv");
+  EXPECT_EQ(after.size(), rows.size() + 2);
+  EXPECT_EQ(std::stol(after.back().substr(0, after.back().find(','))), budget);
+  const auto evals = Lines(out + "/eval.csv");
+  EXPECT_EQ(std::stol(evals.back().substr(0, evals.back().find(','))), budget);
 }
 
 TEST(TrainCli, SigtermWritesACheckpointAndExitsCleanly) {

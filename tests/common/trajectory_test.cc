@@ -8,12 +8,13 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "tests/support/temp_path.h"
 
 namespace brhpo {
 namespace {
 
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("brhpo_" + name)).string();
+  return testing::UniqueTempPath(name);
 }
 
 Trajectory Sample() {

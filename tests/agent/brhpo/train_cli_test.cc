@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/run_captured.h"
+#include "tests/support/temp_path.h"
 
 namespace {
 
@@ -46,7 +47,7 @@ const char* kFast =
     "--set checkpoint_every=500";
 
 TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
-  const std::string out = ::testing::TempDir() + "/brhpo_cli_run";
+  const std::string out = brhpo::testing::UniqueTempPath("cli_run");
   fs::remove_all(out);
   const CliRun train = Brhpo(std::string("train ") + kFast + " --steps 1000 --out " + out);
   ASSERT_EQ(train.code, 0) << train.output;
@@ -109,7 +110,7 @@ TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
 
 // Ctrl-C (SIGINT) and SIGTERM both finish the episode, write a checkpoint and exit 0.
 void StopWithSignalWritesACheckpoint(int sig, const std::string& name) {
-  const std::string out = ::testing::TempDir() + "/brhpo_cli_" + name;
+  const std::string out = brhpo::testing::UniqueTempPath("cli_" + name);
   fs::remove_all(out);
   const pid_t pid = fork();
   if (pid < 0) FAIL() << "fork failed";
@@ -184,7 +185,7 @@ TEST(TrainCli, RefusesBadKeysAndValues) {
 namespace {
 // `brhpo train` without --world trains the paper's headline task, AntMaze.
 TEST(TrainCli, NoWorldTrainsAntMaze) {
-  const std::string out = ::testing::TempDir() + "/brhpo_cli_default_world";
+  const std::string out = brhpo::testing::UniqueTempPath("cli_default_world");
   fs::remove_all(out);
   const CliRun train = Brhpo(
       "train --steps 1 --set start_steps=500 --set eval_episodes=1 --set record_episodes=0 "

@@ -16,12 +16,14 @@
 #include "common/csv.h"
 #include "common/trajectory.h"
 #include "tests/agent/brhpo/point_env.h"
+#include "tests/support/temp_path.h"
 
 namespace brhpo {
 namespace {
 
 namespace fs = std::filesystem;
 using testing::PointEnv;
+using testing::UniqueTempPath;
 
 // The paper preset: the schedule counts below are those of the paper's formulas (with
 // hindsight copies D_h would hold a batch sooner).
@@ -156,7 +158,7 @@ TEST(Trainer, ResumeEqualsUninterrupted) {
       RunToEnd(&t, &whole);
     }
     // Interrupted after two episodes, saved to a file, loaded into a fresh trainer.
-    const std::string path = ::testing::TempDir() + "/resume_" + AlgoName(algo) + ".ckpt";
+    const std::string path = UniqueTempPath("resume_" + AlgoName(algo)) + ".ckpt";
     Recorded first, second;
     {
       PointEnv env, eval_env;
@@ -222,7 +224,7 @@ std::vector<std::string> CsvRows(const std::string& path, int drop_last_columns)
 }
 
 TEST(TrainInRunDirectory, WritesACompleteRunAndResumesExactly) {
-  const std::string root = ::testing::TempDir() + "/brhpo_run_test";
+  const std::string root = UniqueTempPath("run_test");
   fs::remove_all(root);
   BrhpoConfig c = TinyConfig(Algo::kBrhpo);
   // Uninterrupted.
@@ -278,7 +280,7 @@ TEST(TrainInRunDirectory, WritesACompleteRunAndResumesExactly) {
 // with high_mean_q moved to the front) resumes under this build's header; each old field stays
 // under its own column's name and the column the old build lacked is left empty.
 TEST(TrainInRunDirectory, ResumeCarriesRowsOfAnOlderHeaderOverByName) {
-  const std::string root = ::testing::TempDir() + "/brhpo_run_header_test";
+  const std::string root = UniqueTempPath("run_header_test");
   fs::remove_all(root);
   const BrhpoConfig c = TinyConfig(Algo::kBrhpo);
   std::atomic<bool> stop{true};

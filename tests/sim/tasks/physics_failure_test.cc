@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "sim/tasks/make_env.h"
 #include "worlds/loader/world_loader.h"
+#include "tests/support/temp_path.h"
 
 namespace brhpo {
 namespace {
@@ -37,7 +38,7 @@ constexpr const char* kRocketUrdf = R"(<?xml version="1.0"?>
 
 TEST(PhysicsFailureTest, RunawayBodyEndsTheEpisodeWithFiniteNumbers) {
   const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "brhpo_tasks_physics_failure";
+      std::filesystem::path(brhpo::testing::UniqueTempPath("tasks_physics_failure"));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "rocket.urdf") << kRocketUrdf;
   const std::string world = R"(robot: rocket.urdf

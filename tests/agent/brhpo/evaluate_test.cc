@@ -1,0 +1,132 @@
+// Evaluate: the metrics against a scripted robot whose path does not depend on the actions, so
+// every number is known in advance: success at any step against success at the last step, the
+// final distance, the return, and the mean R over the subtasks.
+#include "agent/brhpo/evaluate.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "agent/brhpo/brhpo.h"
+#include "agent/brhpo/brhpo_config.h"
+#include "common/error.h"
+
+namespace brhpo {
+namespace {
+
+// psi(s_t) = (speed * t, 0) for t = 0..steps, whatever the action; goal (1, 0), success
+// within 0.3. With speed 0.2 over 10 steps the robot passes through the goal (t = 4..6) and
+// ends 1 m beyond it; with `stop_at_goal` it stays at (1, 0) from t = 5 on.
+class ScriptedEnv final : public GoalEnv {
+ public:
+  explicit ScriptedEnv(bool stop_at_goal) : stop_(stop_at_goal) {
+    box_.low = Eigen::VectorXf::Constant(2, -1.0f);
+    box_.high = Eigen::VectorXf::Constant(2, 1.0f);
+  }
+  std::string name() const override { return "Scripted"; }
+  int observation_dim() const override { return 2; }
+  int action_dim() const override { return 2; }
+  int goal_dim() const override { return 2; }
+  const BoxSpace& action_space() const override { return box_; }
+  const BoxSpace& subgoal_space() const override { return box_; }
+  int max_episode_steps() const override { return 10; }
+  float success_radius() const override { return 0.3f; }
+  double control_period() const override { return 0.1; }
+  void Reset(Rng&, GoalMode, ResetResult* out) override {
+    t_ = 0;
+    out->observation = Pos();
+    out->achieved_goal = Pos();
+    out->desired_goal = Eigen::Vector2f(1.0f, 0.0f);
+  }
+  void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) override {
+    if (!action.allFinite()) throw Error("bad action");
+    ++t_;
+    out->observation = Pos();
+    out->achieved_goal = Pos();
+    out->distance = (Pos() - Eigen::Vector2f(1.0f, 0.0f)).norm();
+    out->reward = -out->distance;
+    out->success = out->distance <= 0.3f;
+    out->terminated = false;
+    out->truncated = t_ >= 10;
+    out->physics_failed = false;
+  }
+  float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& a,
+                   const Eigen::Ref<const Eigen::VectorXf>& d) const override {
+    return -(a - d).norm();
+  }
+  Scene Snapshot() const override { return Scene{}; }
+
+ private:
+  Eigen::VectorXf Pos() const {
+    const int t = stop_ ? std::min(t_, 5) : t_;
+    return Eigen::Vector2f(0.2f * static_cast<float>(t), 0.0f);
+  }
+  bool stop_;
+  int t_ = 0;
+  BoxSpace box_;
+};
+
+BrhpoConfig Config(Algo algo) {
+  BrhpoConfig c;
+  c.algo = algo;
+  c.k = 4;
+  c.batch_size = 4;
+  c.low_replay = 100;
+  c.high_replay = 100;
+  c.hidden_width = 8;
+  c.threads = 1;
+  return c;
+}
+
+TEST(Evaluate, PassingThroughTheGoalIsSuccessButNotFinalSuccess) {
+  for (bool stop : {false, true}) {
+    SCOPED_TRACE(stop ? "stops at the goal" : "passes through");
+    ScriptedEnv env(stop);
+    Rng init(1), rng(2);
+    BrhpoAgent agent(Config(Algo::kBrhpo), EnvSpec::Of(env), init);
+    const EvalResult r = Evaluate(env, agent, 3, 3, rng, 1234);
+    EXPECT_EQ(r.train_step, 1234);
+    EXPECT_EQ(r.metrics.episodes, 3);
+    EXPECT_FLOAT_EQ(r.metrics.success, 1.0f);
+    EXPECT_FLOAT_EQ(r.metrics.success_final, stop ? 1.0f : 0.0f);
+    EXPECT_NEAR(r.metrics.final_distance, stop ? 0.0f : 1.0f, 1e-5);
+    float expected_return = 0;
+    for (int t = 1; t <= 10; ++t) {
+      expected_return -= std::abs(0.2f * static_cast<float>(stop ? std::min(t, 5) : t) - 1.0f);
+    }
+    EXPECT_NEAR(r.metrics.episode_return, expected_return, 1e-4);
+    // Mean R over every subtask of every episode (k = 4: steps 1-4, 5-8, 9-10), as recorded.
+    ASSERT_EQ(r.trajectories.size(), 3u);
+    double r_sum = 0;
+    int n = 0;
+    for (const Trajectory& t : r.trajectories) {
+      EXPECT_EQ(t.success, true);
+      EXPECT_EQ(t.success_final, stop);
+      ASSERT_EQ(t.subtasks.size(), 3u);
+      ASSERT_EQ(t.achieved.size(), 11u);
+      for (const SubtaskRecord& s : t.subtasks) {
+        const Eigen::VectorXf& a = t.achieved[static_cast<size_t>(s.start_step)];
+        const Eigen::VectorXf& b = t.achieved[static_cast<size_t>(s.end_step)];
+        const float d0 = (a - s.subgoal).norm();
+        EXPECT_NEAR(s.reachability, d0 > 1e-6f ? (b - s.subgoal).norm() / d0 : 0.0f, 1e-5);
+        r_sum += s.reachability;
+        ++n;
+      }
+    }
+    EXPECT_NEAR(r.metrics.reachability, r_sum / n, 1e-5);
+    EXPECT_GE(r.metrics.r_max, r.metrics.r_p90);
+    EXPECT_GE(r.metrics.r_p90, r.metrics.r_p50);
+  }
+  // The flat agent has no subtasks: R is NaN, the success measures are the same.
+  ScriptedEnv env(false);
+  Rng init(1), rng(2);
+  BrhpoAgent flat(Config(Algo::kSac), EnvSpec::Of(env), init);
+  const EvalResult r = Evaluate(env, flat, 2, 0, rng, 0);
+  EXPECT_FLOAT_EQ(r.metrics.success, 1.0f);
+  EXPECT_FLOAT_EQ(r.metrics.success_final, 0.0f);
+  EXPECT_TRUE(std::isnan(r.metrics.reachability));
+  EXPECT_TRUE(r.trajectories.empty());
+}
+
+}  // namespace
+}  // namespace brhpo

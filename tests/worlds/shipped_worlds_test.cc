@@ -47,23 +47,15 @@ TEST(ShippedWorlds, EveryWorldLoadsByNameAndByFile) {
   }
 }
 
-// The URDFs are written by the robots issue; a world whose robot is not there yet is reported
-// (not hidden): the test checks every present one and skips with the list of missing ones.
+// Every shipped world's files are there and pass the checks; a missing robot URDF is a failure
+// (the robots ship with the project), never a skip.
 TEST(ShippedWorlds, EveryWorldPassesTheFileChecks) {
-  std::string missing;
   for (const std::string& name : kShipped) {
     SCOPED_TRACE(name);
     const WorldSpec spec = LoadWorldByName(name);
-    const std::vector<Error> errors = CheckWorldFiles(spec);
-    if (!std::filesystem::exists(spec.robot.urdf)) {
-      ASSERT_EQ(errors.size(), 1u);
-      EXPECT_EQ(errors[0].location().field, "robot.urdf");
-      missing += " " + spec.robot.urdf_as_written;
-      continue;
-    }
-    for (const Error& e : errors) ADD_FAILURE() << e.what();
+    EXPECT_TRUE(std::filesystem::exists(spec.robot.urdf)) << spec.robot.urdf_as_written;
+    for (const Error& e : CheckWorldFiles(spec)) ADD_FAILURE() << e.what();
   }
-  if (!missing.empty()) GTEST_SKIP() << "robot URDFs not written yet:" << missing;
 }
 
 TEST(ShippedWorlds, RobotPathsResolveIntoTheSourceTree) {

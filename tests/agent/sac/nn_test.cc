@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -338,19 +339,25 @@ TEST(SacParallelPairTest, EachTaskRunsExactlyOnceOnEitherThread) {
 // The sleeping hand-off: with a pause before each Run the worker has gone to sleep on its
 // futex, and each Run must still return at once (a lost wake-up here once left a training run
 // crawling at a few steps per second with all its threads asleep).
+// Judged by the median of 400 timed groups of 10 hand-offs, not by their total: a lost wake-up
+// makes every hand-off wait for the 2 ms futex bound (a median of 20 ms a group), while other
+// tests running beside this one under ctest -j only delay some groups.
 TEST(SacParallelPairTest, HandOffAfterTheWorkerSleptIsPrompt) {
   detail::ParallelPair low(2), high(2);  // as the two levels of BrHPO
-  double run_seconds = 0;
-  int ran = 0;
+  std::vector<double> group_seconds;
+  std::atomic<int> ran{0};  // both halves count, on two threads
   for (int i = 0; i < 400; ++i) {
     std::this_thread::sleep_for(std::chrono::microseconds(i % 2 == 0 ? 300 : 20));
     const auto start = std::chrono::steady_clock::now();
     detail::ParallelPair& pair = i % 5 == 0 ? high : low;
     for (int j = 0; j < 10; ++j) pair.Run([&] { ++ran; }, [&] { ++ran; });
-    run_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    group_seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
-  EXPECT_EQ(ran, 8000);
-  EXPECT_LT(run_seconds, 0.5) << "4000 hand-offs took " << run_seconds << " s";
+  EXPECT_EQ(ran.load(), 8000);
+  std::sort(group_seconds.begin(), group_seconds.end());
+  const double median = group_seconds[group_seconds.size() / 2];
+  EXPECT_LT(median, 0.010) << "median of 10 hand-offs: " << median << " s";
 }
 
 TEST(SacAdamTest, MatchesHandComputedSteps) {

@@ -12,4 +12,4 @@ train_goals: {sample: box, low: [-2, -2], high: [10, 10]}
 eval_goals: [[0, 8]]
 success_radius: 2.5
 episode_steps: 500
-agent: {k: 20, lambda1: 2, lambda2: 10, start_steps: 5000, eval_every: 25000}
+agent: {k: 10, lambda1: 2, lambda2: 10, start_steps: 5000, eval_every: 25000}

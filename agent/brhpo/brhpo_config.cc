@@ -302,8 +302,14 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
   // The project's defaults for the scales the paper leaves open (agent/brhpo/README.md,
   // "Defaults that depart from the paper", has the run behind each).
   c.high_auto_entropy = true;  // with high_normalized: target entropy -d in [-1, 1] units
-  if (name == "PointMaze" || name == "AntMazeSmall") {
-    c.subgoal_range = 5.0f;  // what 20 steps reach (the point: 4-5 m), not the S = 8 box
+  if (name == "PointMaze") {
+    // k = 10 and a +-3 m box (the point covers 1-2.7 m in a subtask): with k = 20 and +-5
+    // seed 1 never left the wall below the goal in 115,000 steps; with these it solved it
+    // from 100,000 (agent/brhpo/README.md). worlds/PointMaze.yaml says k: 10 too.
+    c.k = 10;
+    c.subgoal_range = 3.0f;
+  } else if (name == "AntMazeSmall") {
+    c.subgoal_range = 5.0f;  // the S = 4 maze's cells, not the S = 8 box (not yet measured)
   } else if (name == "Reacher3D" || name == "Pusher") {
     c.subgoal_range = 0.3f;  // the tip covers 0.1-0.4 m in 10 steps
     c.observe_achieved = true;  // the tip psi(s) is not in the arm's observation

@@ -45,7 +45,8 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_TRUE(c.high_normalized);
   EXPECT_TRUE(c.clip_subgoals);
   EXPECT_TRUE(c.high_auto_entropy);
-  EXPECT_EQ(c.subgoal_range, 5.0f);
+  EXPECT_EQ(c.subgoal_range, 3.0f);
+  EXPECT_EQ(c.k, 10);
   EXPECT_EQ(c.bonus_r_max, 2.0f);
   EXPECT_FALSE(c.failure_terminal);
   EXPECT_GT(c.high_relabel, 0);

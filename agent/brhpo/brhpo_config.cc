@@ -312,8 +312,9 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     c.subgoal_range = 5.0f;  // the S = 4 maze's cells, not the S = 8 box (not yet measured)
   } else if (name == "Reacher3D" || name == "Pusher") {
     c.subgoal_range = 0.3f;  // the tip covers 0.1-0.4 m in 10 steps
-    c.observe_achieved = true;  // the tip psi(s) is not in the arm's observation
   }
+  // Reacher3D observes q, the target and qd, not the tip psi(s) (Pusher observes it).
+  if (name == "Reacher3D") c.observe_achieved = true;
   if (name == "Pusher") c.high_relabel = 0;  // psi(s) is the tip, the task judges the puck
   return c;
 }

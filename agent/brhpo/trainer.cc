@@ -9,6 +9,16 @@ namespace {
 
 constexpr uint32_t kTrainerStateVersion = 1;
 
+// The world's name: a file path reduced to its stem (a world file may have moved).
+std::string WorldName(const std::string& world) {
+  std::string s = world;
+  const size_t slash = s.find_last_of('/');
+  if (slash != std::string::npos) s = s.substr(slash + 1);
+  const size_t dot = s.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
+  return s;
+}
+
 }  // namespace
 
 Rng EvalRng(uint64_t seed) { return Rng(seed ^ 0x9E3779B97F4A7C15ULL); }
@@ -169,7 +179,11 @@ void Trainer::Load(const Checkpoint& checkpoint) {
     r.Fail("seed is " + std::to_string(seed) + " in the file, " + std::to_string(config_.seed) +
            " in this run");
   }
-  (void)world;  // a world may be loaded from a moved file; sizes are checked by the agent
+  // By name: a world file may have moved; the sizes are checked by the agent.
+  if (WorldName(world) != WorldName(config_.world)) {
+    r.Fail("world is '" + WorldName(world) + "' in the file, '" + WorldName(config_.world) +
+           "' in this run");
+  }
   agent_->Load(checkpoint);
   env_steps_ = env_steps;
   episodes_ = episodes;

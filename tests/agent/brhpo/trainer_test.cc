@@ -27,10 +27,10 @@ using testing::UniqueTempPath;
 
 // The paper preset: the schedule counts below are those of the paper's formulas (with
 // hindsight copies D_h would hold a batch sooner).
-BrhpoConfig TinyConfig(Algo algo) {
+BrhpoConfig TinyConfig(Algo algo, const std::string& preset = "paper") {
   BrhpoConfig c;
   c.world = "PointTest";
-  ApplyPreset(&c, "paper");
+  ApplyPreset(&c, preset);
   c.algo = algo;
   c.seed = 5;
   c.k = 5;
@@ -149,8 +149,12 @@ TEST(Trainer, SameSeedSameRunAndOtherSeedOtherRun) {
 }
 
 TEST(Trainer, ResumeEqualsUninterrupted) {
-  for (Algo algo : {Algo::kBrhpo, Algo::kSac}) {
-    const BrhpoConfig c = TinyConfig(algo);
+  // The paper preset, the project's defaults (hindsight copies drawn at episode ends, the
+  // normalized high level) and flat SAC.
+  for (const auto& [algo, preset] : std::vector<std::pair<Algo, std::string>>{
+           {Algo::kBrhpo, "paper"}, {Algo::kBrhpo, "default"}, {Algo::kSac, "paper"}}) {
+    SCOPED_TRACE(AlgoName(algo) + " " + preset);
+    const BrhpoConfig c = TinyConfig(algo, preset);
     Recorded whole;
     {
       PointEnv env, eval_env;
@@ -158,7 +162,7 @@ TEST(Trainer, ResumeEqualsUninterrupted) {
       RunToEnd(&t, &whole);
     }
     // Interrupted after two episodes, saved to a file, loaded into a fresh trainer.
-    const std::string path = UniqueTempPath("resume_" + AlgoName(algo)) + ".ckpt";
+    const std::string path = UniqueTempPath("resume_" + AlgoName(algo) + "_" + preset) + ".ckpt";
     Recorded first, second;
     {
       PointEnv env, eval_env;
@@ -322,6 +326,72 @@ TEST(TrainInRunDirectory, ResumeCarriesRowsOfAnOlderHeaderOverByName) {
   EXPECT_EQ(split(after[2]).size(), names.size());
   EXPECT_NE(split(after[2])[index("low_entropy")], "");
   fs::remove_all(root);
+}
+
+
+// A checkpoint is loaded only into the run it belongs to; each refusal names what differs and
+// changes nothing.
+TEST(Trainer, CheckpointRefusalsNameWhatDiffers) {
+  PointEnv env, eval_env;
+  Trainer t(TinyConfig(Algo::kBrhpo), &env, &eval_env);
+  for (int i = 0; i < 50; ++i) t.Step();
+  ASSERT_TRUE(t.at_episode_boundary());
+  Checkpoint ckpt;
+  t.Save(&ckpt);
+  PointEnv env2, eval_env2;
+  Trainer flat_t(TinyConfig(Algo::kSac), &env2, &eval_env2);
+  for (int i = 0; i < 50; ++i) flat_t.Step();
+  Checkpoint flat;
+  flat_t.Save(&flat);
+
+  const auto refusal = [](BrhpoConfig c, const Checkpoint& from) -> std::string {
+    PointEnv e, ee;
+    Trainer other(c, &e, &ee);
+    try {
+      other.Load(from);
+    } catch (const Error& err) {
+      EXPECT_EQ(other.env_steps(), 0) << "a refused checkpoint changed the trainer";
+      return err.what();
+    }
+    return "(loaded)";
+  };
+  BrhpoConfig seed = TinyConfig(Algo::kBrhpo);
+  seed.seed = 6;
+  EXPECT_NE(refusal(seed, ckpt).find("seed is 5 in the file, 6 in this run"), std::string::npos)
+      << refusal(seed, ckpt);
+  EXPECT_NE(refusal(TinyConfig(Algo::kNoReg), ckpt)
+                .find("algo is 'brhpo' in the file, 'noreg' in this run"),
+            std::string::npos);
+  BrhpoConfig world = TinyConfig(Algo::kBrhpo);
+  world.world = "worlds/PointMaze.yaml";
+  EXPECT_NE(refusal(world, ckpt).find("world is 'PointTest' in the file, 'PointMaze' in this run"),
+            std::string::npos)
+      << refusal(world, ckpt);
+  // A flat SAC checkpoint into a BrHPO run (the algo check speaks first), and the agent's own
+  // check when only the sections disagree.
+  EXPECT_NE(refusal(TinyConfig(Algo::kBrhpo), flat).find("algo is 'sac' in the file"),
+            std::string::npos);
+  {
+    Rng init(1);
+    PointEnv e;
+    BrhpoAgent agent(TinyConfig(Algo::kBrhpo), EnvSpec::Of(e), init);
+    try {
+      agent.Load(flat);
+      ADD_FAILURE() << "a flat checkpoint loaded into a hierarchical agent";
+    } catch (const Error& err) {
+      EXPECT_NE(std::string(err.what()).find("checkpoint has no high level"), std::string::npos)
+          << err.what();
+    }
+  }
+  // An unknown state version (a newer build's file).
+  Checkpoint future = ckpt;
+  std::string bytes = future.Get("trainer");
+  bytes[0] = static_cast<char>(99);
+  future.Put("trainer", bytes);
+  EXPECT_NE(refusal(TinyConfig(Algo::kBrhpo), future).find("unsupported trainer state version"),
+            std::string::npos);
+  // The right run loads it.
+  EXPECT_EQ(refusal(TinyConfig(Algo::kBrhpo), ckpt), "(loaded)");
 }
 
 }  // namespace

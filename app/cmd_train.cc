@@ -98,6 +98,7 @@ BrhpoConfig ResolveConfig(const TrainArgs& a) {
 
 void RunTrain(const TrainArgs& a) {
   BrhpoConfig config;
+  std::unique_ptr<RunLock> lock;  // one writer per run, held until RunTrain returns
   std::unique_ptr<RunDirectory> dir;
   if (!a.resume.empty()) {
     if (!a.world.empty() || !a.algo.empty() || a.seed >= 0 || !a.config_file.empty() ||
@@ -106,6 +107,7 @@ void RunTrain(const TrainArgs& a) {
           "--resume takes the run's own configuration; only --steps and --set may be "
           "given with it");
     }
+    lock = std::make_unique<RunLock>(RunLock::Acquire(a.resume));
     dir = std::make_unique<RunDirectory>(RunDirectory::Open(a.resume));
     config = dir->config();
     if (a.steps > 0) config.steps = a.steps;
@@ -129,6 +131,7 @@ void RunTrain(const TrainArgs& a) {
   } else {
     const std::string out = a.out.empty() ? DefaultRunDirectory(config) : a.out;
     dir = std::make_unique<RunDirectory>(RunDirectory::Create(out, config));
+    lock = std::make_unique<RunLock>(RunLock::Acquire(out));
     std::printf("training %s on %s for %lld steps (seed %llu): run directory %s\n",
                 AlgoName(config.algo).c_str(), config.world.c_str(),
                 static_cast<long long>(config.steps), static_cast<unsigned long long>(config.seed),

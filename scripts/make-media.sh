@@ -3,10 +3,10 @@
 #   bash scripts/make-media.sh [BRHPO_BINARY [PART...]]   (default: build/app/brhpo, every part)
 # Parts: previews (world previews, no physics); ant (an ant in AntMaze: a 1000-step run, random
 # actions throughout since start_steps is 5000, evaluated and filmed by the follow camera);
-# pointmaze (BrHPO trained on PointMaze for TRAIN_STEPS env steps, default 200000, where seed 1
-# solves it from 170000 on: about 35 minutes on two shared cores; its evaluation episode up to
-# the first success as a still, the paper's state-subgoal picture, and a video; its learning
-# curves); antmazesmall (draws the AntMazeSmall runs of `bench/learning.sh AntMazeSmall`, which
+# pointmaze (draws the PointMaze runs of `bench/learning.sh suite PointMaze`, PM_RUNS, default
+# runs/learning/PointMaze-brhpo-s*: seed 1's final checkpoint's evaluation episode up to the
+# first success as a still, the paper's state-subgoal picture, and a video; the curves over the
+# seeds); antmazesmall (draws the AntMazeSmall runs of `bench/learning.sh AntMazeSmall`, which
 # take about an hour each, so they are not retrained here: AMS_RUNS, default
 # runs/learning/AntMazeSmall-{brhpo,sac}-s1; the best evaluated BrHPO checkpoint's episode as a
 # still and a video, and both runs' curves). Runs go to runs/media/ (not committed); media/ stays
@@ -16,7 +16,6 @@ cd "$(dirname "$0")/.."
 brhpo=${1:-build/app/brhpo}
 shift || true
 parts=${*:-previews ant pointmaze}
-steps=${TRAIN_STEPS:-200000}
 [[ -x "$brhpo" ]] || { echo "make-media: no brhpo binary at $brhpo (build first)" >&2; exit 1; }
 mkdir -p media runs/media
 
@@ -34,16 +33,16 @@ for part in $parts; do
         --first 150 --fps 20 -o media/antmaze-ant.mp4
       ;;
     pointmaze)
-      rm -rf runs/media/pointmaze
-      # The run of `bench/learning.sh PointMaze` (deterministic for one build), with a checkpoint
-      # at every evaluation so that the best evaluated agent is the one drawn (learning is not
-      # monotone: a later checkpoint can be worse).
-      "$brhpo" train --world PointMaze --steps "$steps" --seed 1 --set threads=1 \
-        --set eval_every=10000 --set checkpoint_every=10000 --out runs/media/pointmaze
-      "$brhpo" render runs/media/pointmaze --checkpoint best --size 480x480 --until-success --fps 15 \
+      # The PointMaze runs of `bench/learning.sh suite PointMaze` (five seeds, 200,000 steps each,
+      # about 25 minutes a run on one core; not retrained here): seed 1's final checkpoint's
+      # evaluation episode up to its first success, and the curves over the seeds.
+      runs=${PM_RUNS:-$(ls -d runs/learning/PointMaze-brhpo-s* 2> /dev/null | tr '\n' ' ')}
+      read -r -a dirs <<< "$runs"
+      [[ ${#dirs[@]} -gt 0 ]] || { echo "make-media: no PointMaze runs (bench/learning.sh suite PointMaze)" >&2; exit 1; }
+      "$brhpo" render "${dirs[0]}" --size 480x480 --until-success --fps 15 \
         -o media/pointmaze-trajectory.mp4
-      "$brhpo" plot runs/media/pointmaze -o media/pointmaze-curves.png --size 900x360 \
-        --title "BrHPO on PointMaze (seed 1, $steps env steps)"
+      "$brhpo" plot "${dirs[@]}" -o media/pointmaze-curves.png --size 900x360 \
+        --title "BrHPO on PointMaze (${#dirs[@]} seeds, mean +- s.e.)"
       ;;
     antmazesmall)
       runs=${AMS_RUNS:-runs/learning/AntMazeSmall-brhpo-s1 runs/learning/AntMazeSmall-sac-s1}

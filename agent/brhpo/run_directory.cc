@@ -1,5 +1,12 @@
 #include "agent/brhpo/run_directory.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -88,6 +95,33 @@ std::string DefaultRunDirectory(const BrhpoConfig& config) {
   char stamp[32];
   std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", &tm);
   return "runs/" + WorldStem(config.world) + "/" + stamp + "-s" + std::to_string(config.seed);
+}
+
+RunLock RunLock::Acquire(const std::string& run_path) {
+  const std::string path = run_path + "/.lock";
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw Error(Location{path, 0, 0, ""}, std::string("cannot open the lock file: ") +
+                                              std::strerror(errno));
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    char buf[32] = {0};
+    const ssize_t n = ::pread(fd, buf, sizeof(buf) - 1, 0);
+    ::close(fd);
+    std::string holder = n > 0 ? std::string(buf, static_cast<size_t>(n)) : "?";
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    throw Error(Location{run_path, 0, 0, ""},
+                "another brhpo train (pid " + holder + ") is writing this run; wait for it or stop it");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
+    // The pid is only for the message; the lock itself holds.
+  }
+  return RunLock(fd);
+}
+
+RunLock::~RunLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock
 }
 
 RunDirectory RunDirectory::Create(const std::string& path, const BrhpoConfig& config) {

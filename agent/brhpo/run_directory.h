@@ -27,6 +27,23 @@
 
 namespace brhpo {
 
+// One writer per run: an exclusive flock(2) on <run>/.lock, held for the lifetime of the
+// object. The kernel releases it when the process ends, however it ends (a crash or kill -9
+// leaves no stale lock). Acquire throws brhpo::Error naming the run, with the holder's pid,
+// when another process holds it.
+class RunLock {
+ public:
+  static RunLock Acquire(const std::string& run_path);
+  RunLock(RunLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+  RunLock& operator=(RunLock&&) = delete;
+  RunLock(const RunLock&) = delete;
+  ~RunLock();
+
+ private:
+  explicit RunLock(int fd) : fd_(fd) {}
+  int fd_ = -1;
+};
+
 inline constexpr const char* kTrainColumns =
     "step,episode,length,return,success,final_distance,reachability,subtasks,random_phase,"
     "low_updates,high_updates,low_critic_loss,low_actor_loss,low_alpha,high_critic_loss,"

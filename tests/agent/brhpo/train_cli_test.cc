@@ -155,6 +155,37 @@ void StopWithSignalWritesACheckpoint(int sig, const std::string& name) {
   EXPECT_EQ(std::stol(evals.back().substr(0, evals.back().find(','))), budget);
 }
 
+// One writer per run: a --resume of a run that is still training is refused (exit 1, the holder's
+// pid named); once the first process is gone, even by SIGKILL, the lock is free.
+TEST(TrainCli, ASecondWriterOfARunningRunIsRefused) {
+  const std::string out = brhpo::testing::UniqueTempPath("cli_lock");
+  fs::remove_all(out);
+  const pid_t pid = fork();
+  if (pid < 0) FAIL() << "fork failed";
+  if (pid == 0) {
+    const std::string cmd = "exec " + std::string(BRHPO_BINARY) + " train " + kFast +
+                            " --steps 1000000 --out " + out + " > " + out + ".log 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < 600 && Lines(out + "/train.csv").size() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const CliRun second = Brhpo("train --resume " + out + " --steps 2000000");
+  EXPECT_EQ(second.code, 1) << second.output;
+  EXPECT_NE(second.output.find("another brhpo train (pid " + std::to_string(pid) + ")"),
+            std::string::npos)
+      << second.output;
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(fs::exists(out + "/checkpoints/latest.ckpt") ||
+              fs::exists(out + "/checkpoints/step_000000500.ckpt"));
+  const CliRun after = Brhpo("train --resume " + out + " --steps 1500");
+  EXPECT_EQ(after.code, 0) << after.output;
+  EXPECT_NE(after.output.find("resuming"), std::string::npos) << after.output;
+}
+
 TEST(TrainCli, SigtermWritesACheckpointAndExitsCleanly) {
   StopWithSignalWritesACheckpoint(SIGTERM, "sigterm");
 }

@@ -331,6 +331,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   const std::string name = Stem(c->world);
   c->high_auto_entropy = name == "AntPush" || name == "AntFall";  // the paper's table
   c->subgoal_range = 0.0f;                                        // the world's own box
+  if (name == "PointMaze") c->k = 20;  // the paper's maze table (PointMaze is not a paper task)
   c->high_normalized = false;
   c->clip_subgoals = false;
   c->bonus_r_max = 0.0f;

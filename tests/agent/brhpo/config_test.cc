@@ -57,6 +57,7 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_FALSE(c.clip_subgoals);
   EXPECT_FALSE(c.high_auto_entropy);
   EXPECT_EQ(c.subgoal_range, 0.0f);
+  EXPECT_EQ(c.k, 20);
   EXPECT_EQ(c.bonus_r_max, 0.0f);
   EXPECT_TRUE(c.failure_terminal);
   EXPECT_EQ(c.high_relabel, 0);

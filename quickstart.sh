@@ -23,12 +23,13 @@ if [[ "$mode" == test ]]; then
   exit
 fi
 
-# The main job: BrHPO on PointMaze with the paper's maze settings (200,000 env steps, about
-# 5 minutes on two idle cores; bench/README.md has what it reaches by seed), then a video and a
-# still of an evaluation episode of the best evaluated checkpoint, up to its first success.
+# The main job: BrHPO on PointMaze with the project's defaults (200,000 env steps, about 25
+# minutes on one busy core, less on two idle ones; bench/README.md has what each seed reaches),
+# then a video and a still of an evaluation episode of the final checkpoint, up to its first
+# success.
 out=runs/demo
 rm -rf "$out"
 "$build/app/brhpo" train --world PointMaze --steps 200000 --seed 1 --out "$out"
-"$build/app/brhpo" render "$out" --checkpoint best --episodes 1 --until-success -o "$out/pointmaze.mp4"
+"$build/app/brhpo" render "$out" --episodes 1 --until-success -o "$out/pointmaze.mp4"
 echo "demo: run directory $out (config.txt, train.csv, eval.csv, checkpoints/, trajectories/," \
   "pointmaze.mp4, pointmaze.png); brhpo plot $out -o curves.png draws its learning curves"

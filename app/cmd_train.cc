@@ -244,10 +244,11 @@ void RegisterTrainCommands(CLI::App& app) {
   train->add_option("--config", targs->config_file, "config file (key = value lines)");
   train->add_option("--out", targs->out, "run directory (default runs/<world>/<time>-s<seed>)");
   train->add_option("--resume", targs->resume, "continue the run in this directory");
-  train->add_option("--preset", targs->preset,
-                    "paper: the paper's literal constants for the scales it leaves open (the "
-                    "world's subgoal box, env-unit high level, no clipping, ...); default: the "
-                    "project's measured defaults")
+  train
+      ->add_option("--preset", targs->preset,
+                   "paper: the paper's literal constants for the scales it leaves open (the "
+                   "world's subgoal box, env-unit high level, no clipping, ...); default: the "
+                   "project's measured defaults")
       ->check(CLI::IsMember({"default", "paper"}))
       ->capture_default_str();
   train->callback([targs] { RunTrain(*targs); });

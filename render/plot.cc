@@ -249,8 +249,8 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
     cv::putText(mat, options.title, cv::Point(margin_l, 16 + 18), font, 0.65, ink, 1, cv::LINE_AA);
   }
   const char* y_labels[2] = {"success rate (final step)", options.right == Metric::kFinalDistance
-                                                 ? "mean final distance to the goal"
-                                                 : "mean reachability R"};
+                                                              ? "mean final distance to the goal"
+                                                              : "mean reachability R"};
   for (int p = 0; p < 2; ++p) {
     const PlotPanel& pn = layout.panels[static_cast<size_t>(p)];
     const double xs = NiceStep(pn.x_max - pn.x_min, 5);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 
+#include "agent/brhpo/reachability_term.h"
 #include "common/error.h"
 
 namespace brhpo {
@@ -38,54 +39,6 @@ void UniformInBox(const BoxSpace& box, Rng& rng, Eigen::VectorXf* out) {
     (*out)[i] = static_cast<float>(rng.Uniform(box.low[i], box.high[i]));
   }
 }
-
-// ---- High-level regularization (paper Eq. 7, as brhpo.md defines it) ----
-// lambda1 * mean_b R~(g~_b), with g~ the policy's reparameterized relative subgoal for the
-// batch's (s, g-hat) and R~ = D(psi(s'), psi(s) + g~) / D(psi(s), psi(s) + g~). The batch's
-// extra rows hold [psi(s); psi(s')] of each stored subtask.
-// With a normalized high level the actions are u and g~ = center + half * u, so the gradient
-// with respect to u is half * dR~/dg~ (center and half empty: the actions are g~ themselves).
-class ReachabilityTerm final : public ActorExtraTerm {
- public:
-  ReachabilityTerm(float lambda1, DistanceKind kind, float eps, int goal_dim,
-                   Eigen::VectorXf center, Eigen::VectorXf half)
-      : lambda1_(lambda1),
-        kind_(kind),
-        eps_(eps),
-        goal_dim_(goal_dim),
-        center_(std::move(center)),
-        half_(std::move(half)),
-        g_(goal_dim) {}
-
-  float Evaluate(const Eigen::MatrixXf& actions, const Batch& batch,
-                 Eigen::MatrixXf* grad) override {
-    const int n = static_cast<int>(actions.cols());
-    const float w = lambda1_ / static_cast<float>(n);
-    const bool normalized = half_.size() == goal_dim_;
-    float sum = 0.0f;
-    for (int b = 0; b < n; ++b) {
-      if (normalized) {
-        g_ = center_ + half_.cwiseProduct(actions.col(b));
-      } else {
-        g_ = actions.col(b);
-      }
-      sum += ReachabilityTilde(batch.extra.col(b).head(goal_dim_),
-                               batch.extra.col(b).segment(goal_dim_, goal_dim_), g_, kind_, eps_,
-                               grad->col(b));
-      if (normalized) grad->col(b) = grad->col(b).cwiseProduct(half_);
-    }
-    *grad *= w;
-    return w * sum;
-  }
-
- private:
-  float lambda1_;
-  DistanceKind kind_;
-  float eps_;
-  int goal_dim_;
-  Eigen::VectorXf center_, half_;
-  Eigen::VectorXf g_;  // scratch
-};
 
 }  // namespace
 
@@ -150,8 +103,7 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
       // the scale then changes only the balance with the entropy term.
       reachability_term_ = std::make_unique<ReachabilityTerm>(
           config_.high_reward_scale * config_.EffectiveLambda1(), config_.distance,
-          config_.reachability_eps, d,
-          config_.high_normalized ? sub_center_ : Eigen::VectorXf(),
+          config_.reachability_eps, d, config_.high_normalized ? sub_center_ : Eigen::VectorXf(),
           config_.high_normalized ? sub_half_ : Eigen::VectorXf());
     }
   }
@@ -280,8 +232,7 @@ const Eigen::VectorXf& BrhpoAgent::Act(const Eigen::VectorXf& obs, const Eigen::
 // default it bootstraps from the last good state like a time limit, so that a failed episode
 // is never worth more (0) than one that goes on.
 bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
-  const bool stops =
-      result.physics_failed ? config_.failure_terminal : result.terminated;
+  const bool stops = result.physics_failed ? config_.failure_terminal : result.terminated;
   const float mask = stops ? 0.0f : 1.0f;
   const bool episode_over = result.terminated || result.truncated || result.physics_failed;
   NetObservation(result.observation, result.achieved_goal, &next_obs_);
@@ -289,8 +240,8 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
   // Flat SAC: one transition per step on the task reward, conditioned on the task goal.
   if (!hierarchical()) {
     if (learn) {
-      low_replay_->Add(obs_, desired_, action_, config_.low_reward_scale * result.reward,
-                       next_obs_, desired_, mask);
+      low_replay_->Add(obs_, desired_, action_, config_.low_reward_scale * result.reward, next_obs_,
+                       desired_, mask);
     }
     return false;
   }

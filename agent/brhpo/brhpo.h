@@ -153,23 +153,23 @@ class BrhpoAgent {
 
   // The open subtask and its per-subtask buffer (brhpo.md, "The mutual response mechanism").
   bool subtask_started_ = false;
-  int subtask_steps_ = 0;            // transitions held so far (<= k)
-  Eigen::VectorXf subgoal_;          // absolute g (goal_dim)
-  Eigen::VectorXf relative_;         // g_rel (goal_dim)
-  Eigen::VectorXf high_action_;      // the high SAC's action: u (normalized) or g_rel
+  int subtask_steps_ = 0;                  // transitions held so far (<= k)
+  Eigen::VectorXf subgoal_;                // absolute g (goal_dim)
+  Eigen::VectorXf relative_;               // g_rel (goal_dim)
+  Eigen::VectorXf high_action_;            // the high SAC's action: u (normalized) or g_rel
   Eigen::VectorXf sub_center_, sub_half_;  // g_rel = center + half * u
-  Eigen::VectorXf subtask_obs_;      // s_ik (obs_dim)
-  Eigen::VectorXf subtask_start_;    // psi(s_ik) (goal_dim)
-  Eigen::VectorXf subtask_end_;      // psi(s) after the latest step (goal_dim)
-  Eigen::VectorXf end_obs_;          // s after the latest step (obs_dim)
-  float high_reward_ = 0.0f;         // sum of task rewards so far (Eq. 2)
-  bool subtask_terminated_ = false;  // a real termination inside the subtask
-  Eigen::MatrixXf held_obs_;         // (obs_dim x k)
-  Eigen::MatrixXf held_action_;      // (action_dim x k)
-  Eigen::VectorXf held_reward_;      // r_l per step (k)
-  Eigen::MatrixXf held_next_obs_;    // (obs_dim x k)
-  Eigen::VectorXf held_mask_;        // (k)
-  Eigen::VectorXf extra_;            // [psi(s_ik); psi(s_end)] for D_h (2 goal_dim)
+  Eigen::VectorXf subtask_obs_;            // s_ik (obs_dim)
+  Eigen::VectorXf subtask_start_;          // psi(s_ik) (goal_dim)
+  Eigen::VectorXf subtask_end_;            // psi(s) after the latest step (goal_dim)
+  Eigen::VectorXf end_obs_;                // s after the latest step (obs_dim)
+  float high_reward_ = 0.0f;               // sum of task rewards so far (Eq. 2)
+  bool subtask_terminated_ = false;        // a real termination inside the subtask
+  Eigen::MatrixXf held_obs_;               // (obs_dim x k)
+  Eigen::MatrixXf held_action_;            // (action_dim x k)
+  Eigen::VectorXf held_reward_;            // r_l per step (k)
+  Eigen::MatrixXf held_next_obs_;          // (obs_dim x k)
+  Eigen::VectorXf held_mask_;              // (k)
+  Eigen::VectorXf extra_;                  // [psi(s_ik); psi(s_end)] for D_h (2 goal_dim)
   SubtaskSummary last_;
 
   // The episode's subtasks, kept for hindsight relabelling (high_relabel > 0).

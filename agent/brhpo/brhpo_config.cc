@@ -324,9 +324,9 @@ std::vector<std::string> PresetNames() { return {"default", "paper"}; }
 void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   if (preset == "default") return;
   if (preset != "paper") {
-    throw Error(Location{"", 0, 0, "preset"},
-                "unknown preset '" + preset + "' (expected default or paper)" +
-                    DidYouMean(preset, PresetNames()));
+    throw Error(Location{"", 0, 0, "preset"}, "unknown preset '" + preset +
+                                                  "' (expected default or paper)" +
+                                                  DidYouMean(preset, PresetNames()));
   }
   const std::string name = Stem(c->world);
   c->high_auto_entropy = name == "AntPush" || name == "AntFall";  // the paper's table

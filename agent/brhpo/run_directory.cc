@@ -4,13 +4,12 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
-
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -101,8 +100,8 @@ RunLock RunLock::Acquire(const std::string& run_path) {
   const std::string path = run_path + "/.lock";
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
-    throw Error(Location{path, 0, 0, ""}, std::string("cannot open the lock file: ") +
-                                              std::strerror(errno));
+    throw Error(Location{path, 0, 0, ""},
+                std::string("cannot open the lock file: ") + std::strerror(errno));
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     char buf[32] = {0};
@@ -110,8 +109,8 @@ RunLock RunLock::Acquire(const std::string& run_path) {
     ::close(fd);
     std::string holder = n > 0 ? std::string(buf, static_cast<size_t>(n)) : "?";
     while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-    throw Error(Location{run_path, 0, 0, ""},
-                "another brhpo train (pid " + holder + ") is writing this run; wait for it or stop it");
+    throw Error(Location{run_path, 0, 0, ""}, "another brhpo train (pid " + holder +
+                                                  ") is writing this run; wait for it or stop it");
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
@@ -187,8 +186,8 @@ void RunDirectory::AppendTrain(const EpisodeMetrics& m, double wall_s, double st
              << Num(Mean(u.low_entropy, u.low_updates)) << ','
              << Num(Mean(u.high_entropy, u.high_updates)) << ','
              << Num(Mean(u.low_mean_q, u.low_updates)) << ','
-             << Num(Mean(u.high_mean_q, u.high_updates)) << ',' << (m.physics_failed ? 1 : 0)
-             << ',' << Num(m.r_p50) << ',' << Num(m.r_p90) << ',' << Num(m.r_max) << ','
+             << Num(Mean(u.high_mean_q, u.high_updates)) << ',' << (m.physics_failed ? 1 : 0) << ','
+             << Num(m.r_p50) << ',' << Num(m.r_p90) << ',' << Num(m.r_max) << ','
              << Num(m.saturation) << ',' << Num(m.subgoal_norm) << ',' << Num(m.reach) << ','
              << Num(m.subgoal_free) << ',' << Num(m.subgoal_clipped) << ','
              << Num(Mean(u.high_q_grad, u.high_updates)) << ','

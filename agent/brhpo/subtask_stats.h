@@ -22,11 +22,11 @@ class SubtaskStats {
   int count() const { return count_; }
   // Means over the subtasks added (NaN when there are none).
   float MeanR() const;
-  float Saturation() const;     // share of subgoal dimensions with |u| > 0.99
-  float SubgoalNorm() const;    // mean |g_rel| (L2), goal units
-  float Reach() const;          // mean |psi(s_end) - psi(s_start)| (L2): what the subtask covered
-  float FreeShare() const;      // share of subgoals in free space
-  float ClippedShare() const;   // share of subgoals clipped to the world's extent
+  float Saturation() const;    // share of subgoal dimensions with |u| > 0.99
+  float SubgoalNorm() const;   // mean |g_rel| (L2), goal units
+  float Reach() const;         // mean |psi(s_end) - psi(s_start)| (L2): what the subtask covered
+  float FreeShare() const;     // share of subgoals in free space
+  float ClippedShare() const;  // share of subgoals clipped to the world's extent
   // The p-quantile (0..1) of R, nearest rank on the sorted values (NaN when empty). Sorts a
   // copy: not for a hot path.
   float RQuantile(double p) const;

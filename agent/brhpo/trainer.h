@@ -20,9 +20,9 @@
 #include <memory>
 
 #include "agent/brhpo/brhpo.h"
-#include "agent/brhpo/subtask_stats.h"
 #include "agent/brhpo/brhpo_config.h"
 #include "agent/brhpo/evaluate.h"
+#include "agent/brhpo/subtask_stats.h"
 #include "agent/sac/checkpoint.h"
 #include "common/rng.h"
 #include "sim/env.h"
@@ -47,16 +47,16 @@ struct EpisodeMetrics {
   float final_distance = 0;
   float reachability = 0;  // mean R over its subtasks (NaN for flat SAC)
   int subtasks = 0;
-  bool random_phase = false;  // the episode began in the uniform start phase
+  bool random_phase = false;    // the episode began in the uniform start phase
   bool physics_failed = false;  // the episode ended in a physics failure
-  UpdateTotals updates;       // update counts and summed losses during the episode
+  UpdateTotals updates;         // update counts and summed losses during the episode
   // The high level's diagnostics over the episode's subtasks (NaN for flat SAC).
   float r_p50 = 0, r_p90 = 0, r_max = 0;  // quantiles of R
-  float saturation = 0;     // share of subgoal dimensions at the box face
-  float subgoal_norm = 0;   // mean |g_rel|
-  float reach = 0;          // mean |psi(s_end) - psi(s_start)|
-  float subgoal_free = 0;   // share of subgoals in free space
-  float subgoal_clipped = 0;  // share clipped to the world's extent
+  float saturation = 0;                   // share of subgoal dimensions at the box face
+  float subgoal_norm = 0;                 // mean |g_rel|
+  float reach = 0;                        // mean |psi(s_end) - psi(s_start)|
+  float subgoal_free = 0;                 // share of subgoals in free space
+  float subgoal_clipped = 0;              // share clipped to the world's extent
 };
 
 class Trainer {

@@ -13,9 +13,7 @@
 namespace brhpo {
 namespace {
 
-std::string TempPath(const std::string& name) {
-  return testing::UniqueTempPath(name);
-}
+std::string TempPath(const std::string& name) { return testing::UniqueTempPath(name); }
 
 Trajectory Sample() {
   Trajectory t;

@@ -23,13 +23,14 @@ std::string WriteCsv(const std::string& name, const std::string& text) {
   return path.string();
 }
 
-// success_final = scale * step / 100000 (success at any step 0.1), reachability = 1 - scale * step / 200000, every 10,000 steps.
+// success_final = scale * step / 100000 (success at any step 0.1), reachability = 1 - scale * step
+// / 200000, every 10,000 steps.
 std::string LinearCsv(double success_scale = 1.0) {
   std::string text = "step,success,success_final,final_distance,return,reachability,extra\n";
   for (int i = 0; i <= 10; ++i) {
     const double step = 10000.0 * i;
-    text += std::to_string(static_cast<int>(step)) + "," +
-            "0.1," + std::to_string(success_scale * step / 100000.0) + ",3.5,-120," +
+    text += std::to_string(static_cast<int>(step)) + "," + "0.1," +
+            std::to_string(success_scale * step / 100000.0) + ",3.5,-120," +
             std::to_string(1.0 - success_scale * step / 200000.0) + ",x\n";
   }
   return text;

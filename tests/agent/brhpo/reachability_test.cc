@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "agent/brhpo/reachability_term.h"
 #include "common/rng.h"
 
 namespace brhpo {
@@ -82,6 +83,53 @@ TEST(ReachabilityTilde, GradientMatchesFiniteDifferences) {
         const double fd = (r(gp) - r(gm)) / (2 * h);
         EXPECT_NEAR(grad[i], fd, 2e-3 * (1 + std::abs(fd)))
             << "norm " << DistanceName(k) << " trial " << trial << " coord " << i;
+      }
+    }
+  }
+}
+
+// The actor term of Eq. 7 over a batch, in env units and in the normalized units of a high
+// level that acts in [-1, 1] (g~ = center + half * u): its value is the mean R~ times lambda1,
+// and its gradient with respect to the actions matches central differences of that value.
+TEST(ReachabilityTerm, BatchValueAndGradientMatchFiniteDifferences) {
+  Rng rng(8);
+  const int d = 2, n = 6;
+  Batch batch(1, d, d, 2 * d, n);
+  Eigen::MatrixXf u(d, n);
+  for (int b = 0; b < n; ++b) {
+    for (int i = 0; i < d; ++i) {
+      batch.extra(i, b) = static_cast<float>(rng.Uniform(-4, 4));      // psi(s)
+      batch.extra(d + i, b) = static_cast<float>(rng.Uniform(-4, 4));  // psi(s')
+      u(i, b) = static_cast<float>(rng.Uniform(-0.9, 0.9));
+    }
+  }
+  const Eigen::VectorXf center = Eigen::Vector2f(1.0f, -0.5f), half = Eigen::Vector2f(3.0f, 5.0f);
+  for (bool normalized : {false, true}) {
+    ReachabilityTerm term(2.0f, DistanceKind::kL2, 1e-6f, d,
+                          normalized ? center : Eigen::VectorXf(),
+                          normalized ? half : Eigen::VectorXf());
+    Eigen::MatrixXf grad(d, n);
+    const float value = term.Evaluate(u, batch, &grad);
+    // The value from the definition.
+    double expected = 0;
+    for (int b = 0; b < n; ++b) {
+      const Eigen::VectorXf g = normalized ? Eigen::VectorXf(center + half.cwiseProduct(u.col(b)))
+                                           : Eigen::VectorXf(u.col(b));
+      Eigen::VectorXf unused(d);
+      expected += ReachabilityTilde(batch.extra.col(b).head(d), batch.extra.col(b).tail(d), g,
+                                    DistanceKind::kL2, 1e-6f, unused);
+    }
+    EXPECT_NEAR(value, 2.0 * expected / n, 1e-5);
+    for (int b = 0; b < n; ++b) {
+      for (int i = 0; i < d; ++i) {
+        const float h = 1e-3f;
+        Eigen::MatrixXf up = u, um = u, scratch(d, n);
+        up(i, b) += h;
+        um(i, b) -= h;
+        const double fd =
+            (term.Evaluate(up, batch, &scratch) - term.Evaluate(um, batch, &scratch)) / (2.0 * h);
+        EXPECT_NEAR(grad(i, b), fd, 2e-3 * std::max(1.0, std::abs(fd)))
+            << (normalized ? "normalized" : "env units") << " sample " << b << " dim " << i;
       }
     }
   }

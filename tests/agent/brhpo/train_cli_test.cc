@@ -12,12 +12,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "tests/support/run_captured.h"
 #include "tests/support/temp_path.h"
@@ -82,11 +81,11 @@ TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
   }
   ASSERT_EQ(header.size(), row.size());
   for (const char* name : {"success_final", "success", "final_distance", "return"}) {
-    const size_t c = static_cast<size_t>(std::find(header.begin(), header.end(), name) -
-                                         header.begin());
+    const size_t c =
+        static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
     ASSERT_LT(c, header.size()) << name;
-    EXPECT_FLOAT_EQ(j.at(name).get<float>(), std::stof(row[c])) << name << ": " << eval.output
-                                                                  << " vs " << eval_rows[2];
+    EXPECT_FLOAT_EQ(j.at(name).get<float>(), std::stof(row[c]))
+        << name << ": " << eval.output << " vs " << eval_rows[2];
   }
   const CliRun eval_old = Brhpo("eval " + out + " --checkpoint " + out +
                                 "/checkpoints/step_000000500.ckpt --episodes 1");
@@ -144,8 +143,8 @@ void StopWithSignalWritesACheckpoint(int sig, const std::string& name) {
   const long budget = stopped + 1000;
   const CliRun resume = Brhpo("train --resume " + out + " --steps " + std::to_string(budget));
   ASSERT_EQ(resume.code, 0) << resume.output;
-  EXPECT_NE(resume.output.find("resuming " + out + " at step " + std::to_string(stopped) +
-                               " of " + std::to_string(budget)),
+  EXPECT_NE(resume.output.find("resuming " + out + " at step " + std::to_string(stopped) + " of " +
+                               std::to_string(budget)),
             std::string::npos)
       << resume.output;
   const auto after = Lines(out + "/train.csv");

@@ -328,7 +328,6 @@ TEST(TrainInRunDirectory, ResumeCarriesRowsOfAnOlderHeaderOverByName) {
   fs::remove_all(root);
 }
 
-
 // A checkpoint is loaded only into the run it belongs to; each refusal names what differs and
 // changes nothing.
 TEST(Trainer, CheckpointRefusalsNameWhatDiffers) {

@@ -8,8 +8,8 @@
 
 #include "common/error.h"
 #include "sim/tasks/make_env.h"
-#include "worlds/loader/world_loader.h"
 #include "tests/support/temp_path.h"
+#include "worlds/loader/world_loader.h"
 
 namespace brhpo {
 namespace {

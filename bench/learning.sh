@@ -6,6 +6,8 @@
 #   bench/learning.sh suite [TASK...]       # the suite below (all tasks, or the ones named)
 #   bench/learning.sh run TASK ALGO SEED    # one run of it
 #   bench/learning.sh table                 # only the tables, from the runs already there
+#   bench/learning.sh collect               # copy every run's small files (config.txt,
+#                                           #   eval.csv, train.csv) to bench/results/learning/
 #   bench/learning.sh TASK...               # compatibility: seed $SEED of brhpo and sac
 #
 # The suite (issue 11's targets; success = success_final, the paper's measure):
@@ -179,6 +181,15 @@ case "$mode" in
     run_one "$2" "$3" "$4"
     ;;
   table) tables ;;
+  collect)
+    for dir in "$OUT"/*-s*/; do
+      [ -f "$dir/eval.csv" ] || continue
+      dest="bench/results/learning/$(basename "$dir")"
+      mkdir -p "$dest"
+      cp "$dir/config.txt" "$dir/eval.csv" "$dir/train.csv" "$dest/"
+      echo "collected $dest ($(($(wc -l < "$dir/eval.csv") - 1)) evaluations)"
+    done
+    ;;
   suite)
     shift || true
     tasks=("$@")

@@ -107,8 +107,8 @@ void RunTrain(const TrainArgs& a) {
           "--resume takes the run's own configuration; only --steps and --set may be "
           "given with it");
     }
+    dir = std::make_unique<RunDirectory>(RunDirectory::Open(a.resume));  // reads, writes nothing
     lock = std::make_unique<RunLock>(RunLock::Acquire(a.resume));
-    dir = std::make_unique<RunDirectory>(RunDirectory::Open(a.resume));
     config = dir->config();
     if (a.steps > 0) config.steps = a.steps;
     for (const std::string& s : a.sets) ApplyConfigAssignment(&config, s);

@@ -33,7 +33,7 @@ for kv in "k = 10" "start_steps = 200" "eval_every = 400" "world = $world"; do
 done
 # eval.csv: the header and one row per evaluation (steps 400 and 800), finite numbers.
 [ "$(wc -l < "$run/eval.csv")" = 3 ] || fail "eval.csv rows: $(cat "$run/eval.csv")"
-head -1 "$run/eval.csv" | grep -q "^step,episodes,success,success_final,final_distance," ||
+head -1 "$run/eval.csv" | grep -q "^step,episodes,success_final,success,final_distance," ||
   fail "eval.csv header: $(head -1 "$run/eval.csv")"
 [ "$(cut -d, -f1,2 "$run/eval.csv" | tail -2 | tr '\n' ' ')" = "400,2 800,2 " ] ||
   fail "eval.csv steps: $(cat "$run/eval.csv")"

@@ -322,9 +322,8 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
     const int x = margin_l + col * ((options.width - margin_l - margin_r) / 3);
     const int y = 16 + title_h + row * 22 + 8;
     cv::line(mat, {x, y}, {x + 24, y}, Rgb(layout.colors[g]), 3, cv::LINE_AA);
-    std::string label = groups[g].label;
-    if (groups[g].runs.size() > 1)
-      label += " (" + std::to_string(groups[g].runs.size()) + " seeds)";
+    // The caller's label as given (brhpo plot already says how many seeds a group has).
+    const std::string& label = groups[g].label;
     cv::putText(mat, label, {x + 30, y + 5}, font, 0.45, ink, 1, cv::LINE_AA);
   }
   if (layout_out != nullptr) *layout_out = layout;

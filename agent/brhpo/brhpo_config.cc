@@ -222,15 +222,6 @@ std::string Trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-std::string Stem(const std::string& path) {
-  std::string s = path;
-  const size_t slash = s.find_last_of('/');
-  if (slash != std::string::npos) s = s.substr(slash + 1);
-  const size_t dot = s.find_last_of('.');
-  if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
-  return s;
-}
-
 }  // namespace
 
 std::string AlgoName(Algo algo) {
@@ -276,10 +267,19 @@ float BrhpoConfig::EffectiveLambda2() const {
   return (algo == Algo::kBrhpo || algo == Algo::kNoReg || algo == Algo::kReleased) ? lambda2 : 0.0f;
 }
 
+std::string WorldName(const std::string& world) {
+  std::string s = world;
+  const size_t slash = s.find_last_of('/');
+  if (slash != std::string::npos) s = s.substr(slash + 1);
+  const size_t dot = s.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
+  return s;
+}
+
 BrhpoConfig DefaultConfigFor(const std::string& world) {
   BrhpoConfig c;
   c.world = world;
-  const std::string name = Stem(world);
+  const std::string name = WorldName(world);
   // Paper hyper-parameter table (brhpo.md, "Defaults per task"); the worlds' own `agent:`
   // blocks restate k, lambda1, lambda2 and start_steps and are applied on top by `brhpo train`.
   if (name == "AntPush" || name == "AntFall") {
@@ -328,7 +328,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
                                                   "' (expected default or paper)" +
                                                   DidYouMean(preset, PresetNames()));
   }
-  const std::string name = Stem(c->world);
+  const std::string name = WorldName(c->world);
   c->high_auto_entropy = name == "AntPush" || name == "AntFall";  // the paper's table
   c->subgoal_range = 0.0f;                                        // the world's own box
   if (name == "PointMaze") c->k = 20;  // the paper's maze table (PointMaze is not a paper task)

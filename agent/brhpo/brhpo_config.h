@@ -122,6 +122,10 @@ struct BrhpoConfig {
 void ApplyPreset(BrhpoConfig* config, const std::string& preset);
 std::vector<std::string> PresetNames();
 
+// A world's name: a world file's path reduced to its stem ("worlds/AntMaze.yaml" -> "AntMaze"),
+// a name as it is. Used for the per-world defaults, run directory names and checkpoint checks.
+std::string WorldName(const std::string& world);
+
 // Defaults for a world by name (the paper's table of brhpo.md, plus the project's own tasks).
 // A path is reduced to its file stem; an unknown name gets the AntMaze defaults.
 BrhpoConfig DefaultConfigFor(const std::string& world);

@@ -1,7 +1,5 @@
 #include "agent/brhpo/evaluate.h"
 
-#include <limits>
-
 #include "agent/brhpo/subtask_stats.h"
 
 namespace brhpo {
@@ -13,9 +11,8 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   ResetResult reset;
   StepResult step;
   double success = 0, success_final = 0, final_distance = 0, total_return = 0;
-  double r_sum = 0;
-  int64_t r_count = 0;
-  SubtaskStats stats(256);
+  // Every subtask of every episode (at most ceil(T / k) + 1 an episode).
+  SubtaskStats stats(episodes * (env.max_episode_steps() / agent.config().k + 2));
   Rng unused_noise(0);  // deterministic acting draws nothing; Act still takes an Rng
 
   for (int e = 0; e < episodes; ++e) {
@@ -49,8 +46,6 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
       over = step.terminated || step.truncated || step.physics_failed;
       if (recording) traj.achieved.push_back(step.achieved_goal);
       if (ended) {
-        r_sum += agent.last_subtask().reachability;
-        ++r_count;
         stats.Add(agent.last_subtask(), env.IsFreeGoal(agent.last_subtask().subgoal));
         if (recording) {
           SubtaskRecord rec;
@@ -92,8 +87,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   out.metrics.success_final = static_cast<float>(success_final / n);
   out.metrics.final_distance = static_cast<float>(final_distance / n);
   out.metrics.episode_return = static_cast<float>(total_return / n);
-  out.metrics.reachability = r_count > 0 ? static_cast<float>(r_sum / static_cast<double>(r_count))
-                                         : std::numeric_limits<float>::quiet_NaN();
+  out.metrics.reachability = stats.MeanR();
   out.metrics.r_p50 = stats.RQuantile(0.5);
   out.metrics.r_p90 = stats.RQuantile(0.9);
   out.metrics.r_max = stats.RQuantile(1.0);

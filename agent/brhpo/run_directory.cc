@@ -40,8 +40,6 @@ std::string Padded(int64_t step) {
   return buf;
 }
 
-std::string WorldStem(const std::string& world) { return fs::path(world).stem().string(); }
-
 // Keeps the rows whose step column is <= step, under the header `columns` of this
 // build: a run started by a build that wrote other columns keeps its rows, each field under
 // its own column's name, and columns it did not have left empty.
@@ -93,7 +91,7 @@ std::string DefaultRunDirectory(const BrhpoConfig& config) {
   gmtime_r(&now, &tm);
   char stamp[32];
   std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", &tm);
-  return "runs/" + WorldStem(config.world) + "/" + stamp + "-s" + std::to_string(config.seed);
+  return "runs/" + WorldName(config.world) + "/" + stamp + "-s" + std::to_string(config.seed);
 }
 
 RunLock RunLock::Acquire(const std::string& run_path) {

@@ -1,23 +1,11 @@
 #include "agent/brhpo/trainer.h"
 
-#include <limits>
-
 #include "common/error.h"
 
 namespace brhpo {
 namespace {
 
 constexpr uint32_t kTrainerStateVersion = 1;
-
-// The world's name: a file path reduced to its stem (a world file may have moved).
-std::string WorldName(const std::string& world) {
-  std::string s = world;
-  const size_t slash = s.find_last_of('/');
-  if (slash != std::string::npos) s = s.substr(slash + 1);
-  const size_t dot = s.find_last_of('.');
-  if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
-  return s;
-}
 
 }  // namespace
 
@@ -46,6 +34,8 @@ Trainer::Trainer(const BrhpoConfig& config, GoalEnv* env, GoalEnv* eval_env)
   act_rng_ = Rng(root.Split());
   update_rng_ = Rng(root.Split());
   agent_ = std::make_unique<BrhpoAgent>(config_, EnvSpec::Of(*env), init_rng);
+  // Room for an episode's subtasks (at most ceil(T / k) + 1), so that Add never allocates.
+  episode_stats_ = SubtaskStats(env->max_episode_steps() / config_.k + 2);
 }
 
 Trainer::~Trainer() = default;
@@ -59,8 +49,6 @@ void Trainer::BeginEpisode() {
   episode_length_ = 0;
   episode_return_ = 0;
   episode_success_ = false;
-  episode_r_sum_ = 0;
-  episode_subtasks_ = 0;
   episode_stats_.Clear();
   episode_random_ = env_steps_ < config_.start_steps;
   episode_start_step_ = env_steps_;
@@ -86,8 +74,6 @@ bool Trainer::Step() {
   episode_success_ = episode_success_ || step_.success;
   if (subtask_ended) {
     const SubtaskSummary& sub = agent_->last_subtask();
-    episode_r_sum_ += sub.reachability;
-    ++episode_subtasks_;
     episode_stats_.Add(sub, env_->IsFreeGoal(sub.subgoal));
   }
   state_.observation = step_.observation;
@@ -106,9 +92,8 @@ void Trainer::EndEpisode(const StepResult& last) {
   m.episode_return = episode_return_;
   m.success = episode_success_;
   m.final_distance = last.distance;
-  m.subtasks = episode_subtasks_;
-  m.reachability = episode_subtasks_ > 0 ? static_cast<float>(episode_r_sum_ / episode_subtasks_)
-                                         : std::numeric_limits<float>::quiet_NaN();
+  m.subtasks = episode_stats_.count();
+  m.reachability = episode_stats_.MeanR();
   m.random_phase = episode_random_;
   m.physics_failed = last.physics_failed;
   m.r_p50 = episode_stats_.RQuantile(0.5);

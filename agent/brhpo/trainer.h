@@ -124,9 +124,7 @@ class Trainer {
   int episode_length_ = 0;
   float episode_return_ = 0;
   bool episode_success_ = false;
-  double episode_r_sum_ = 0;
-  int episode_subtasks_ = 0;
-  SubtaskStats episode_stats_;
+  SubtaskStats episode_stats_;  // the episode's subtasks: R, saturation, ...
   bool episode_random_ = false;
   int64_t episode_start_step_ = 0;
 

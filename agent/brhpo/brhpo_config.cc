@@ -310,9 +310,11 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     c.subgoal_range = 3.0f;
   } else if (name == "AntMazeSmall") {
     c.subgoal_range = 5.0f;  // the S = 4 maze's cells, not the S = 8 box (not yet measured)
-  } else if (name == "Reacher3D" || name == "Pusher") {
-    c.subgoal_range = 0.3f;  // the tip covers 0.1-0.4 m in 10 steps
   }
+  // Reacher3D and Pusher keep the world's +-1 m box: with +-0.3 m (the tip covers 0.35-0.5 m in
+  // 10 steps) the high level saturated at the faces (70-80 % of subgoals) and the low critic
+  // diverged (mean Q +58,000 for rewards <= 0); with the world's box it stays bounded
+  // (bench/results/trials/r3-range03-s1, r3-range0).
   // Reacher3D observes q, the target and qd, not the tip psi(s) (Pusher observes it).
   if (name == "Reacher3D") c.observe_achieved = true;
   if (name == "Pusher") c.high_relabel = 0;  // psi(s) is the tip, the task judges the puck

@@ -124,7 +124,12 @@ void RunTrain(const TrainArgs& a) {
 
   double wall_before = 0;
   if (dir) {
-    wall_before = dir->Resume(&trainer, dir->LatestCheckpoint());
+    const ResumePoint point = FindResumePoint(dir->path());
+    for (const std::string& skipped : point.skipped) {
+      std::printf("skipped %s\n", skipped.c_str());
+    }
+    if (!point.skipped.empty()) std::printf("resuming from %s\n", point.path.c_str());
+    wall_before = dir->Resume(&trainer, point.checkpoint);
     dir->WriteConfig(config);
     std::printf("resuming %s at step %lld of %lld\n", dir->path().c_str(),
                 static_cast<long long>(trainer.env_steps()), static_cast<long long>(config.steps));

@@ -1,4 +1,5 @@
 // brhpo: train, render and author hierarchical-RL tasks in Bullet. Wiring only.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -10,6 +11,9 @@
 #endif
 
 int main(int argc, char** argv) {
+  // A write past RLIMIT_FSIZE fails with EFBIG and is reported like a full disk (the file, the
+  // reason, a non-zero exit, the last checkpoint intact) instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"brhpo: Bidirectional-Reachable Hierarchical Policy Optimization in Bullet"};
   app.set_version_flag("--version", std::string("brhpo ") + BRHPO_VERSION);
   app.require_subcommand(1);

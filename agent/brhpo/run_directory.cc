@@ -45,7 +45,12 @@ std::string Padded(int64_t step) {
 // its own column's name, and columns it did not have left empty.
 void TruncateCsv(const std::string& path, int64_t step, const std::string& columns) {
   if (!fs::exists(path)) return;
-  std::istringstream in(ReadWholeFile(path));
+  std::string text = ReadWholeFile(path);
+  // A last line without its newline was cut short (a kill, a full disk): it is not a row.
+  const size_t end = text.find_last_of('\n');
+  text.resize(end == std::string::npos ? 0 : end + 1);
+  std::istringstream in(text);
+  size_t fields = 0;  // of the file's header; a row with another count is not a row
   const std::vector<std::string> want = SplitCsvLine(columns);
   std::vector<int> from;  // for each wanted column, its index in the file's rows, or -1
   size_t step_col = 0;
@@ -55,6 +60,7 @@ void TruncateCsv(const std::string& path, int64_t step, const std::string& colum
     if (line.empty()) continue;
     if (header) {
       const std::vector<std::string> had = SplitCsvLine(line);
+      fields = had.size();
       for (const std::string& w : want) {
         const auto it = std::find(had.begin(), had.end(), w);
         from.push_back(it == had.end() ? -1 : static_cast<int>(it - had.begin()));
@@ -67,7 +73,7 @@ void TruncateCsv(const std::string& path, int64_t step, const std::string& colum
     }
     const std::vector<std::string> f = SplitCsvLine(line);
     long long row_step = 0;
-    if (step_col >= f.size() || std::sscanf(f[step_col].c_str(), "%lld", &row_step) != 1 ||
+    if (f.size() != fields || std::sscanf(f[step_col].c_str(), "%lld", &row_step) != 1 ||
         row_step > step) {
       continue;
     }
@@ -296,8 +302,44 @@ std::string RunDirectory::SaveCheckpoint(const Trainer& trainer, double wall_s,
   return last;
 }
 
+ResumePoint FindResumePoint(const std::string& run_path) {
+  ResumePoint point;
+  std::vector<std::string> candidates = {ResolveCheckpoint(run_path, "")};
+  std::vector<std::string> numbered;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::path(run_path) / "checkpoints", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() == 19 && name.rfind("step_", 0) == 0 &&
+        name.compare(name.size() - 5, 5, ".ckpt") == 0) {
+      numbered.push_back(e.path().string());
+    }
+  }
+  std::sort(numbered.rbegin(), numbered.rend());  // zero-padded: newest first
+  candidates.insert(candidates.end(), numbered.begin(), numbered.end());
+  for (const std::string& path : candidates) {
+    if (!fs::exists(path)) {
+      point.skipped.push_back(Error(Location{path, 0, 0, ""}, "missing").what());
+      continue;
+    }
+    try {
+      point.checkpoint = Checkpoint::Load(path);
+      point.path = path;
+      return point;
+    } catch (const Error& e) {
+      point.skipped.push_back(e.what());
+    }
+  }
+  std::string why;
+  for (const std::string& s : point.skipped) why += "\n  " + s;
+  throw Error(Location{run_path, 0, 0, ""},
+              "no intact checkpoint to resume from (start the run again without --resume):" + why);
+}
+
 double RunDirectory::Resume(Trainer* trainer, const std::string& checkpoint_path) {
-  const Checkpoint ckpt = Checkpoint::Load(checkpoint_path);
+  return Resume(trainer, Checkpoint::Load(checkpoint_path));
+}
+
+double RunDirectory::Resume(Trainer* trainer, const Checkpoint& ckpt) {
   trainer->Load(ckpt);
   double wall_s = 0;
   if (ckpt.Has("run")) {
@@ -306,6 +348,16 @@ double RunDirectory::Resume(Trainer* trainer, const std::string& checkpoint_path
   }
   train_csv_.close();
   eval_csv_.close();
+  // What an interrupted WriteFileAtomically left ("<file>.tmp.<pid>"); the lock says no other
+  // writer is alive.
+  std::error_code ec;
+  for (const fs::path& folder : {fs::path(path_), fs::path(path_) / "checkpoints"}) {
+    for (const auto& e : fs::directory_iterator(folder, ec)) {
+      if (e.path().filename().string().find(".tmp.") != std::string::npos) {
+        fs::remove(e.path(), ec);
+      }
+    }
+  }
   TruncateCsv(path_ + "/train.csv", trainer->env_steps(), kTrainColumns);
   TruncateCsv(path_ + "/eval.csv", trainer->env_steps(), kEvalColumns);
   OpenCsvs();

@@ -20,10 +20,12 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "agent/brhpo/brhpo_config.h"
 #include "agent/brhpo/evaluate.h"
 #include "agent/brhpo/trainer.h"
+#include "agent/sac/checkpoint.h"
 
 namespace brhpo {
 
@@ -68,6 +70,17 @@ std::string BestCheckpoint(const std::string& run_path);
 // BestCheckpoint(run_path), anything else is a file path, as given.
 std::string ResolveCheckpoint(const std::string& run_path, const std::string& option);
 
+// The checkpoint `--resume` continues from: latest.ckpt when it is intact, otherwise the newest
+// intact numbered checkpoint (a file that Checkpoint::Load reads without error: magic, version,
+// sizes, checksum). `skipped` lists each file passed over with the reason ("path: message").
+// Throws brhpo::Error naming the run when no checkpoint is intact.
+struct ResumePoint {
+  Checkpoint checkpoint;
+  std::string path;
+  std::vector<std::string> skipped;
+};
+ResumePoint FindResumePoint(const std::string& run_path);
+
 class RunDirectory {
  public:
   // Creates the folder (and parents) and writes config.txt and the CSV headers. Throws if the
@@ -89,7 +102,10 @@ class RunDirectory {
   // path written last.
   std::string SaveCheckpoint(const Trainer& trainer, double wall_s, bool numbered) const;
   std::string LatestCheckpoint() const;  // path of latest.ckpt (may not exist)
-  // Loads a checkpoint into trainer, drops CSV rows after its step and returns its wall_s.
+  // Loads a checkpoint into trainer, drops CSV rows after its step (and a last row that a kill or
+  // a full disk left unfinished), removes the temporary files an interrupted atomic write left
+  // behind, and returns the checkpoint's wall_s. The caller holds the run's RunLock.
+  double Resume(Trainer* trainer, const Checkpoint& checkpoint);
   double Resume(Trainer* trainer, const std::string& checkpoint_path);
 
  private:

@@ -9,6 +9,12 @@ brhpo_add_test(agent_brhpo_trainer_test SOURCES trainer_test.cc LIBS brhpo_agent
 brhpo_add_test(agent_brhpo_train_cli_test SOURCES train_cli_test.cc LABEL smoke TIMEOUT 120)
 add_dependencies(agent_brhpo_train_cli_test brhpo)
 target_compile_definitions(agent_brhpo_train_cli_test PRIVATE BRHPO_BINARY="$<TARGET_FILE:brhpo>")
+# Smoke: kill -9 at random moments and during checkpoint writes, a damaged latest.ckpt, a full
+# disk (RLIMIT_FSIZE); each run, resumed, ends equal to the uninterrupted one.
+brhpo_add_test(agent_brhpo_crash_resume_test SOURCES crash_resume_test.cc LIBS brhpo_agent
+               LABEL smoke TIMEOUT 300)
+add_dependencies(agent_brhpo_crash_resume_test brhpo)
+target_compile_definitions(agent_brhpo_crash_resume_test PRIVATE BRHPO_BINARY="$<TARGET_FILE:brhpo>")
 brhpo_add_test(agent_brhpo_run_directory_test SOURCES run_directory_test.cc LIBS brhpo_agent)
 brhpo_add_test(agent_brhpo_scales_test SOURCES scales_test.cc LIBS brhpo_agent)
 brhpo_add_test(agent_brhpo_evaluate_test SOURCES evaluate_test.cc LIBS brhpo_agent)

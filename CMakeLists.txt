@@ -8,6 +8,7 @@ option(BRHPO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BRHPO_BUILD_BENCH "Build the benchmarks into 'brhpo bench'" ON)
 option(BRHPO_WERROR "Treat warnings in our own targets as errors" ON)
 option(BRHPO_WITH_RENDER "Build the OSMesa/OpenCV renderer" ON)
+option(BRHPO_FUZZ "Build the fuzz targets as libFuzzer binaries (clang; fuzz/README.md)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,6 +25,13 @@ if(BRHPO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(BRHPO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BRHPO_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14 "
+                        "-DCMAKE_C_COMPILER=clang-14); this compiler is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library
+endif()
 
 # ---- Dependencies (the single list of packages is scripts/install-deps.sh) ----------------
 find_package(PkgConfig REQUIRED)
@@ -37,8 +45,11 @@ function(brhpo_target_defaults target)
   # GCC 12 false positives: -Wrestrict on std::string concatenation (GCC bug 105651);
   # -Warray-bounds, -Wstringop-overflow and -Wmaybe-uninitialized inside Eigen's AVX-512 code for
   # small fixed-size vectors. The sanitizer build (BRHPO_SANITIZE) covers what these would catch.
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-restrict
-    -Wno-array-bounds -Wno-stringop-overflow -Wno-maybe-uninitialized)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-array-bounds
+      -Wno-stringop-overflow -Wno-maybe-uninitialized)
+  endif()
   if(BRHPO_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
@@ -59,4 +70,5 @@ add_subdirectory(app)
 if(BRHPO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(fuzz)
 endif()

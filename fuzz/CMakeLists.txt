@@ -1,0 +1,34 @@
+# Fuzz targets (fuzz/README.md). In every build each one is also an ordinary program
+# (regression_main.cc) that CTest runs over its regression inputs, tests/fuzz/<target>/
+# (label unit). With BRHPO_FUZZ=ON (clang, usually with BRHPO_SANITIZE=ON) they are libFuzzer
+# binaries instead, and label fuzz runs each for a short bounded time from a corpus seeded with
+# the shipped files (scripts/fuzz.sh TARGET SECONDS does the same for long runs).
+set(BRHPO_FUZZ_SECONDS 20 CACHE STRING "seconds per fuzz target in the CTest label fuzz")
+set(fuzz_libs_world_loader brhpo_worlds)
+set(fuzz_libs_urdf_loader brhpo_robots)
+set(fuzz_libs_config brhpo_agent)
+set(fuzz_libs_checkpoint brhpo_agent brhpo_tasks)
+foreach(target world_loader urdf_loader config checkpoint)
+  set(exe fuzz_${target})
+  add_executable(${exe} ${target}_fuzz.cc)
+  target_link_libraries(${exe} PRIVATE ${fuzz_libs_${target}})
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR})
+  brhpo_target_defaults(${exe})
+  set(regressions ${PROJECT_SOURCE_DIR}/tests/fuzz/${target})
+  if(BRHPO_FUZZ)
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+    add_test(NAME fuzz_regressions_${target} COMMAND ${exe} -runs=0 ${regressions}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    add_test(NAME fuzz_${target}
+             COMMAND env BUILD_DIR=${PROJECT_BINARY_DIR} bash scripts/fuzz.sh ${target}
+                     ${BRHPO_FUZZ_SECONDS}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(fuzz_${target} PROPERTIES LABELS fuzz
+                         TIMEOUT 600)
+  else()
+    target_sources(${exe} PRIVATE regression_main.cc)
+    add_test(NAME fuzz_regressions_${target} COMMAND ${exe} ${regressions}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
+  set_tests_properties(fuzz_regressions_${target} PROPERTIES LABELS unit TIMEOUT 120)
+endforeach()

@@ -1,4 +1,4 @@
-// `brhpo render`, `brhpo plot` and `brhpo world preview` (issue 7): argument parsing and wiring
+// `brhpo render`, `brhpo plot` and `brhpo world preview`: argument parsing and wiring
 // of run directories, MakeEnv, the agent's evaluation and the renderer (render/).
 #include <unistd.h>
 
@@ -500,17 +500,6 @@ void RunRender(const RenderArgs& a) {
     const Trajectory& t = trajectories[e];
     std::printf("%s (episode %d: success %s, final distance %.2f)\n", path.c_str(), t.episode,
                 t.success ? "yes" : "no", t.final_distance);
-  }
-}
-
-// The `world` group, created by cmd_world.cc when it was registered first.
-CLI::App* WorldGroup(CLI::App& app) {
-  try {
-    return app.get_subcommand("world");
-  } catch (const CLI::OptionNotFound&) {
-    CLI::App* world = app.add_subcommand("world", "Check, list, show and preview world files");
-    world->require_subcommand(1);
-    return world;
   }
 }
 

@@ -16,10 +16,8 @@ void Unavailable(CLI::App* cmd) {
 void RegisterRenderCommands(CLI::App& app) {
   const char* why = "(unavailable: built with BRHPO_WITH_RENDER=OFF)";
   for (const char* name : {"render", "plot"}) Unavailable(app.add_subcommand(name, why));
-  // `world preview` joins the `world` group (registered before this by main.cc).
-  for (CLI::App* sub : app.get_subcommands({})) {
-    if (sub->get_name() == "world") Unavailable(sub->add_subcommand("preview", why));
-  }
+  // `world preview` joins the `world` group.
+  Unavailable(WorldGroup(app)->add_subcommand("preview", why));
 }
 
 }  // namespace brhpo::app

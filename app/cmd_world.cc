@@ -1,5 +1,5 @@
-// `brhpo world`: check, list and show world files (issue 4). The renderer adds `world preview`
-// to this group later (app.get_subcommand("world")).
+// `brhpo world`: check, list and show world files. The renderer adds `world preview` to the
+// same group (WorldGroup, app/commands.h).
 #include <iostream>
 #include <string>
 #include <vector>
@@ -10,9 +10,6 @@
 
 namespace brhpo::app {
 
-namespace {
-
-// The `world` group: created here, or found when another module registered it first.
 CLI::App* WorldGroup(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands({})) {
     if (sub->get_name() == "world") return sub;
@@ -21,8 +18,6 @@ CLI::App* WorldGroup(CLI::App& app) {
   world->require_subcommand(1);
   return world;
 }
-
-}  // namespace
 
 void RegisterWorldCommands(CLI::App& app) {
   CLI::App* world = WorldGroup(app);

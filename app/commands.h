@@ -20,4 +20,8 @@ void RegisterTrainCommands(CLI::App& app);   // train, eval           (cmd_train
 void RegisterRenderCommands(CLI::App& app);  // render, plot, world preview (cmd_render.cc)
 void RegisterBenchCommand(CLI::App& app);    // bench NAME            (cmd_bench.cc)
 
+// The `world` group (cmd_world.cc): found when a module registered it already, else created.
+// Both cmd_world.cc and cmd_render.cc add their subcommands to it, in either order.
+CLI::App* WorldGroup(CLI::App& app);
+
 }  // namespace brhpo::app

@@ -6,6 +6,7 @@ if(BRHPO_BUILD_BENCH)
     bench_physics.cc
     bench_sac.cc
     bench_train.cc
+    random_actions.cc
   )
   if(BRHPO_WITH_RENDER)
     list(APPEND BRHPO_BENCH_SOURCES bench_render.cc)
@@ -25,7 +26,7 @@ if(BRHPO_WITH_RENDER)
 endif()
 brhpo_target_defaults(brhpo_bench)
 
-# LibTorch comparator of `brhpo bench sac` (issue 5): optional, built only where CMake finds
+# LibTorch comparator of `brhpo bench sac`: optional, built only where CMake finds
 # Torch (Debian libtorch-dev), as a loadable module that `brhpo bench sac` opens with dlopen:
 # linking LibTorch into `brhpo` would make every start load its few hundred shared libraries.
 option(BRHPO_BENCH_LIBTORCH "Compare `brhpo bench sac` against LibTorch when it is installed" ON)
@@ -43,7 +44,7 @@ if(BRHPO_BUILD_BENCH AND BRHPO_BENCH_LIBTORCH)
   endif()
 endif()
 
-# MuJoCo comparator of `brhpo bench physics` (issue 3): optional, used only where CMake finds
+# MuJoCo comparator of `brhpo bench physics`: optional, used only where CMake finds
 # MuJoCo (Debian libmujoco-dev); its CMake package needs libqhull-dev at generate time.
 option(BRHPO_BENCH_MUJOCO "Compare `brhpo bench physics` against MuJoCo when it is installed" ON)
 if(BRHPO_BUILD_BENCH AND BRHPO_BENCH_MUJOCO)

@@ -5,6 +5,8 @@
 // read them. Benchmarks are not tests: they measure and compare, they do not assert.
 #pragma once
 
+#include <time.h>
+
 #include <functional>
 #include <map>
 #include <string>
@@ -57,13 +59,22 @@ const Benchmark* Find(const std::string& name);
 // Registers every benchmark of the build (idempotent). Each module's benchmark file provides
 // one of the functions below.
 void RegisterAllBenchmarks();
-void RegisterPhysicsBenchmarks();  // bench_physics.cc (issue 3)
-void RegisterEnvBenchmarks();      // bench_envs.cc    (issue 4)
-void RegisterSacBenchmarks();      // bench_sac.cc     (issue 5)
-void RegisterTrainBenchmarks();    // bench_train.cc   (issue 6)
-void RegisterRenderBenchmarks();   // bench_render.cc  (issue 7)
+void RegisterPhysicsBenchmarks();  // bench_physics.cc
+void RegisterEnvBenchmarks();      // bench_envs.cc
+void RegisterSacBenchmarks();      // bench_sac.cc
+void RegisterTrainBenchmarks();    // bench_train.cc
+void RegisterRenderBenchmarks();   // bench_render.cc
 
 // Time helpers: seconds since an arbitrary epoch (steady clock).
 double NowSeconds();
+
+// CPU seconds used by this process so far (all threads). On a shared machine a wall-clock rate
+// depends on the other jobs; a rate per CPU-second hardly does. Inline so that the LibTorch
+// comparator module, which does not link this library, can use it too.
+inline double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 }  // namespace brhpo::bench

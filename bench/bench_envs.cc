@@ -1,4 +1,4 @@
-// Benchmarks of issue 4: environment steps per second of every task under random actions.
+// Environment benchmarks: steps per second of every task under random actions.
 //
 // `brhpo bench envs [--world NAME_OR_FILE] [--seconds S] [--json]`: for each task (all shipped
 // worlds, or the one given), one environment takes uniform random actions from a fixed seed
@@ -6,52 +6,18 @@
 // the timed part a short warm-up runs. Figures: `<World>_env_steps_per_s` and
 // `<World>_us_per_step` and `<World>_sim_s_per_wall_s` (simulated seconds per wall-clock second:
 // steps/s times the control period).
-#include <Eigen/Core>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "bench/bench.h"
-#include "common/rng.h"
+#include "bench/random_actions.h"
+#include "common/text.h"
 #include "sim/tasks/make_env.h"
 #include "worlds/loader/world_loader.h"
 
 namespace brhpo::bench {
 
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
-// Steps env with random actions until `seconds` pass; returns steps per second.
-double MeasureSteps(GoalEnv& env, double seconds) {
-  Rng rng(12345), action_rng(54321);
-  ResetResult reset;
-  StepResult step;
-  const BoxSpace& box = env.action_space();
-  Eigen::VectorXf action(box.dim());
-  env.Reset(rng, GoalMode::kTrain, &reset);
-  auto one_step = [&]() {
-    for (int i = 0; i < box.dim(); ++i) {
-      action[i] = static_cast<float>(action_rng.Uniform(box.low[i], box.high[i]));
-    }
-    env.Step(action, &step);
-    if (step.terminated || step.truncated) env.Reset(rng, GoalMode::kTrain, &reset);
-  };
-  for (int i = 0; i < 50; ++i) one_step();  // warm-up
-  long steps = 0;
-  const double start = NowSeconds();
-  double now = start;
-  while (now - start < seconds) {
-    for (int i = 0; i < 100; ++i) one_step();
-    steps += 100;
-    now = NowSeconds();
-  }
-  return static_cast<double>(steps) / (now - start);
-}
 
 void RunEnvs(const Options& options, Report& report) {
   std::vector<std::string> worlds;
@@ -60,14 +26,14 @@ void RunEnvs(const Options& options, Report& report) {
   } else {
     for (const std::string& path : ShippedWorldFiles()) worlds.push_back(path);
   }
-  report.Line("env steps per second, uniform random actions, " + Num(options.seconds) +
+  report.Line("env steps per second, uniform random actions, " + FormatNumber(options.seconds) +
               " s per task (resets included)");
   for (const std::string& world : worlds) {
     auto env = MakeEnv(world);
-    const double rate = MeasureSteps(*env, options.seconds);
+    const double rate = RandomActionStepsPerSecond(*env, options.seconds, 12345);
     report.Line(env->name() + ": obs " + std::to_string(env->observation_dim()) + ", action " +
                 std::to_string(env->action_dim()) + ", control period " +
-                Num(env->control_period()) + " s");
+                FormatNumber(env->control_period()) + " s");
     report.Figure(env->name() + "_env_steps_per_s", rate, "steps/s");
     report.Figure(env->name() + "_us_per_step", 1e6 / rate, "us");
     report.Figure(env->name() + "_sim_s_per_wall_s", rate * env->control_period(), "x");

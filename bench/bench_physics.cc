@@ -26,12 +26,12 @@
 #include <algorithm>
 #include <ctime>
 #include <filesystem>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "bench/bench.h"
 #include "common/rng.h"
+#include "common/text.h"
 #include "robots/loader/shipped_robots.h"
 #include "robots/loader/urdf_loader.h"
 #include "sim/physics/physics_world.h"
@@ -64,12 +64,6 @@ struct Rate {
     cpu = std::max(cpu, r.cpu);
   }
 };
-
-std::string Num(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
 
 struct Setup {
   RobotModel ant;
@@ -193,12 +187,13 @@ void RunPhysics(const Options& options, Report& report) {
   const int substeps = s.config.substeps_per_control;
   const double period = s.config.substep * substeps;
 
-  report.Line("ant control steps (" + Num(period) + " s each: " + std::to_string(substeps) + " x " +
-              Num(s.config.substep) + " s substeps, " + std::to_string(s.config.solver_iterations) +
-              " solver iterations, residual " + Num(s.config.solver_residual_threshold) +
+  report.Line("ant control steps (" + FormatNumber(period) +
+              " s each: " + std::to_string(substeps) + " x " + FormatNumber(s.config.substep) +
+              " s substeps, " + std::to_string(s.config.solver_iterations) +
+              " solver iterations, residual " + FormatNumber(s.config.solver_residual_threshold) +
               ", Bullet " + BulletPrecisionName() + "), uniform random torques, best of " +
-              std::to_string(reps) + " x " + Num(seconds) + " s; maze: " + s.maze.name + " (" +
-              std::to_string(StaticBoxes(s.maze).size()) + " static boxes)");
+              std::to_string(reps) + " x " + FormatNumber(seconds) + " s; maze: " + s.maze.name +
+              " (" + std::to_string(StaticBoxes(s.maze).size()) + " static boxes)");
   report.Note("bullet_precision", BulletPrecisionName());
   report.Figure("solver_iterations", s.config.solver_iterations);
 

@@ -1,4 +1,4 @@
-// Benchmarks of issue 7: `brhpo bench render` measures frames per second of the headless
+// Rendering benchmarks: `brhpo bench render` measures frames per second of the headless
 // renderer at 640x480 on a real task scene (the simulator's snapshot of a world, default
 // AntMaze, with a 500-step trajectory overlay and caption), for rendering alone and for
 // rendering plus video encoding (H.264 where available). As in `brhpo render`, frame i draws the

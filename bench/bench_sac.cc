@@ -124,14 +124,6 @@ double PeakGflops(int threads, double seconds) {
   return total;
 }
 
-// CPU seconds used by this process so far (all threads): rates per CPU-second hardly depend on
-// what else runs on the machine, unlike wall-clock rates.
-double ProcessCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
 struct SacRun {
   Rate updates;
   Rate per_cpu_second;  // updates per CPU-second of the process

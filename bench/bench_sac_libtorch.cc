@@ -10,14 +10,10 @@
 #include <cstdio>
 #include <exception>
 
+#include "bench/bench.h"
+
 namespace brhpo::bench {
 namespace {
-
-double ProcessCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 torch::nn::Sequential MakeMlp(int in, int hidden, int out) {
   torch::nn::Sequential net(torch::nn::Linear(in, hidden), torch::nn::ReLU(),

@@ -1,4 +1,4 @@
-// Benchmarks of issue 6: end-to-end training throughput.
+// Training benchmark: end-to-end training throughput.
 //
 // `brhpo bench train [--world NAME_OR_FILE] [--seconds S] [--json] [--set key=value ...]`
 // builds the trainer exactly as `brhpo train` does (the world's defaults, paper-size replays,
@@ -12,58 +12,23 @@
 // env_steps_per_cpu_s (steps per CPU-second of the process, all threads) hardly depends on the
 // other jobs of a shared machine; idle_machine_estimate_steps_per_s = that times `threads`.
 // --set algo=sac|brhpo|..., start_steps=N, threads=1|2 and any other config key are honoured.
-#include <time.h>
-
-#include <Eigen/Core>
 #include <cstdlib>
 #include <string>
 
 #include "agent/brhpo/brhpo_config.h"
 #include "agent/brhpo/trainer.h"
 #include "bench/bench.h"
-#include "common/rng.h"
+#include "bench/random_actions.h"
 #include "sim/tasks/make_env.h"
 #include "worlds/loader/world_loader.h"
 
 namespace brhpo::bench {
 namespace {
 
-// CPU seconds of this process so far (all threads). On a shared machine the wall-clock rate
-// depends on the other jobs; steps per CPU-second hardly does.
-double ProcessCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
 // The 1-minute load average (to report with the figures).
 double LoadAverage() {
   double load[1] = {0};
   return getloadavg(load, 1) == 1 ? load[0] : -1.0;
-}
-
-double EnvOnlyRate(GoalEnv& env, double seconds) {
-  Rng rng(1), action_rng(2);
-  ResetResult reset;
-  StepResult step;
-  const BoxSpace& box = env.action_space();
-  Eigen::VectorXf action(box.dim());
-  env.Reset(rng, GoalMode::kTrain, &reset);
-  int64_t steps = 0;
-  const double start = NowSeconds();
-  while (NowSeconds() - start < seconds || steps < 200) {
-    for (int i = 0; i < 50; ++i) {
-      for (int j = 0; j < box.dim(); ++j) {
-        action[j] = static_cast<float>(action_rng.Uniform(box.low[j], box.high[j]));
-      }
-      env.Step(action, &step);
-      if (step.terminated || step.truncated || step.physics_failed) {
-        env.Reset(rng, GoalMode::kTrain, &reset);
-      }
-    }
-    steps += 50;
-  }
-  return static_cast<double>(steps) / (NowSeconds() - start);
 }
 
 void RunTrainBench(const Options& options, Report& report) {
@@ -82,7 +47,7 @@ void RunTrainBench(const Options& options, Report& report) {
 
   auto env = MakeEnv(world);
   auto eval_env = MakeEnv(world);
-  const double env_rate = EnvOnlyRate(*env, options.seconds / 2);
+  const double env_rate = RandomActionStepsPerSecond(*env, options.seconds / 2, 1);
   Trainer trainer(config, env.get(), eval_env.get());
 
   // Start phase (not timed): random subgoals and actions, updates already running.

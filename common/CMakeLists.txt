@@ -1,11 +1,14 @@
 # common: the error type with a location, the seeded RNG, the logger, atomic files, trajectories,
-# and the CSV line splitter of train.csv / eval.csv.
+# the CSV line splitter of train.csv / eval.csv, and the shared text helpers (did-you-mean, numbers).
 add_library(brhpo_common STATIC
   atomic_file.cc
+  check.cc
   csv.cc
   error.cc
+  file_util.cc
   log.cc
   rng.cc
+  text.cc
   trajectory.cc
 )
 target_include_directories(brhpo_common PUBLIC ${PROJECT_SOURCE_DIR})

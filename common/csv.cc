@@ -24,4 +24,12 @@ std::vector<std::string> SplitCsvLine(const std::string& line, std::vector<int>*
   return fields;
 }
 
+std::optional<size_t> FindCsvColumn(const std::vector<std::string>& header,
+                                    const std::string& name) {
+  for (size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == name) return i;
+  }
+  return std::nullopt;
+}
+
 }  // namespace brhpo

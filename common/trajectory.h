@@ -16,7 +16,7 @@ struct SubtaskRecord {
   int start_step = 0;         // index into Trajectory::achieved where the subtask began
   int end_step = 0;           // index where it ended (exclusive of nothing: achieved[end])
   Eigen::VectorXf subgoal;    // absolute subgoal g = psi(s_start) + g_rel, (goal_dim)
-  float reachability = 0.0f;  // R_i of brhpo.md (0 when the initial distance is 0)
+  float reachability = 0.0f;  // R_i of docs/algorithm.md (0 when the initial distance is 0)
 };
 
 struct Trajectory {

@@ -1,4 +1,4 @@
-# render: OSMesa scene renderer, trajectory overlays, video, PNG and plot writers (issue 7).
+# render: OSMesa scene renderer, trajectory overlays, video, PNG and plot writers.
 # The only module that includes OSMesa/OpenGL/OpenCV headers; its public headers include none.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)

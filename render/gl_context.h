@@ -3,7 +3,7 @@
 //
 // OSMesa on Mesa's llvmpipe: asking for a 3.3 core profile gives a 4.5 core context; GLSL 330
 // shaders, VAOs, VBOs and framebuffer objects work. Every GL entry point beyond OpenGL 1.1 is
-// resolved with OSMesaGetProcAddress (shared/deps.md).
+// resolved with OSMesaGetProcAddress (docs/dependencies.md, "OSMesa and OpenGL").
 #pragma once
 
 #define GL_GLEXT_LEGACY 1

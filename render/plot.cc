@@ -105,12 +105,12 @@ EvalCurve ReadEvalCsv(const std::string& path) {
                                     &curve.episode_return, &curve.reachability};
   int index[6];
   for (int k = 0; k < 6; ++k) {
-    const auto it = std::find(fields.begin(), fields.end(), names[k]);
-    if (it == fields.end()) {
+    const std::optional<size_t> column = FindCsvColumn(fields, names[k]);
+    if (!column) {
       throw Error(Location{path, 1, 0, names[k]},
                   "missing column in the header '" + Trim(line) + "'");
     }
-    index[k] = static_cast<int>(it - fields.begin());
+    index[k] = static_cast<int>(*column);
   }
   const size_t width = fields.size();
   int line_no = 1;

@@ -1,4 +1,4 @@
-# AntBigMaze: not in the released code; the layout of shared/spec/tasks.md, S = 8.
+# AntBigMaze: not in the released code; the layout of docs/tasks.md ("Maze tasks"), S = 8.
 # One winding corridor: 56 m of cell path to B (32, 8) and 130 m to (66, 0) inside A.
 description: Big maze, S = 8; reach (32, 8) or (66, 0), one picked at random per episode.
 robot: robots/models/ant/ant.urdf

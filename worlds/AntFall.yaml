@@ -1,4 +1,4 @@
-# AntFall (released-code.md 2.3): a raised platform (elevation S/2 = 4) with a chasm '~'.
+# AntFall (docs/tasks.md, "The original mazes"): a raised platform (elevation S/2 = 4) with a chasm '~'.
 # Push the block B +y by one cell: it drops 4 m into the chasm and bridges it; then walk to
 # (0, 27) on the far side. Goals are 3-D (torso x, y, z); the paper's z is 4.5 (the released
 # code used 4).

@@ -1,4 +1,4 @@
-# AntMaze: the U maze of the original code (released-code.md 2.1), S = 8, the MuJoCo ant.
+# AntMaze: the U maze of the original code (docs/tasks.md, "The original mazes"), S = 8, the MuJoCo ant.
 description: U maze, S = 8; reach (0, 16) from the origin around the inner wall.
 robot: robots/models/ant/ant.urdf
 cell_size: 8

@@ -1,4 +1,4 @@
-# AntMazeSmall: the same U maze at S = 4 (released-code.md 2.5), a fast sanity task.
+# AntMazeSmall: the same U maze at S = 4 (docs/tasks.md, "The original mazes"), a fast sanity task.
 description: U maze, S = 4; reach (0, 8); success within 2.5.
 robot: robots/models/ant/ant.urdf
 cell_size: 4

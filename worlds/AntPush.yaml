@@ -1,6 +1,6 @@
-# AntPush (released-code.md 2.2): push the block B (+x) out of the way, then go up to (0, 19).
+# AntPush (docs/tasks.md, "The original mazes"): push the block B (+x) out of the way, then go up to (0, 19).
 # Pushing it +y blocks the goal corridor (the classic trap). The original block weighs
-# 0.0002 kg; here it is heavier with low friction so Bullet handles it (tasks.md).
+# 0.0002 kg; here it is heavier with low friction so Bullet handles it (docs/tasks.md).
 description: Push maze, S = 8; a movable block in the middle cell; reach (0, 19).
 robot: robots/models/ant/ant.urdf
 cell_size: 8

@@ -1,4 +1,4 @@
-# Pusher (released-code.md 4): the pusher arm pushes a puck on a table to a fixed target.
+# Pusher (docs/tasks.md, "The original Pusher"): the pusher arm pushes a puck on a table to a fixed target.
 # psi(s) is the tip position (the high level proposes where the tip goes); the task reward
 # judges the puck: 0 if d(puck, target) <= 0.25, else -1. No gravity, as the original.
 description: 7-DOF pusher arm; push the puck to (0.45, -0.05, -0.323); success within 0.25 m.

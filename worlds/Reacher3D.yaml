@@ -1,4 +1,4 @@
-# Reacher3D (released-code.md 3): the 7-DOF arm, no gravity, no contacts. Reach a target
+# Reacher3D (docs/tasks.md, "The original Reacher3D"): the 7-DOF arm, no gravity, no contacts. Reach a target
 # drawn around (0, 0.25, 0) with sigma 0.1 per axis; psi(s) is the end-effector position.
 # Evaluation uses 10 fixed targets drawn once from that distribution with seed 20240612.
 description: 7-DOF arm reaching a 3-D target; sparse reward, success within 0.25 m.

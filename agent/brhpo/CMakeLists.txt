@@ -1,8 +1,15 @@
-#agent / brhpo : the BrHPO agent(both levels, reachability, mutual response), evaluation, the
-#resumable trainer and the run directory.Sees environments only through sim / env.h : never Bullet.
+# agent/brhpo: the BrHPO agent (both levels, reachability, the mutual response), evaluation, the
+# resumable trainer and the run directory. Sees environments only through sim/env.h, never Bullet.
 add_library(brhpo_agent STATIC
-                brhpo.cc brhpo_config.cc evaluate.cc reachability.cc reachability_term.cc run_directory.cc subtask_stats.cc
-                trainer.cc)
-    target_include_directories(brhpo_agent PUBLIC ${PROJECT_SOURCE_DIR})
-        target_link_libraries(brhpo_agent PUBLIC brhpo_sac brhpo_env_api brhpo_common)
-            brhpo_target_defaults(brhpo_agent)
+  brhpo.cc
+  brhpo_config.cc
+  evaluate.cc
+  reachability.cc
+  reachability_term.cc
+  run_directory.cc
+  subtask_stats.cc
+  trainer.cc
+)
+target_include_directories(brhpo_agent PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(brhpo_agent PUBLIC brhpo_sac brhpo_env_api brhpo_common)
+brhpo_target_defaults(brhpo_agent)

@@ -1,4 +1,4 @@
-// BrhpoAgent: the two-level agent of BrHPO (shared/spec/brhpo.md), and the flat SAC baseline.
+// BrhpoAgent: the two-level agent of BrHPO (docs/algorithm.md), and the flat SAC baseline.
 //
 // The agent owns both SAC levels, both replay buffers (D_h, D_l) and the per-subtask buffer.
 // A training or evaluation loop drives it one env step at a time:
@@ -151,7 +151,7 @@ class BrhpoAgent {
   int net_obs_dim_ = 0;       // what both levels observe: obs_dim (+ goal_dim)
   Eigen::VectorXf next_obs_;  // scratch: the network observation after a step
 
-  // The open subtask and its per-subtask buffer (brhpo.md, "The mutual response mechanism").
+  // The open subtask and its buffer (docs/algorithm.md, "The mutual response mechanism").
   bool subtask_started_ = false;
   int subtask_steps_ = 0;                  // transitions held so far (<= k)
   Eigen::VectorXf subgoal_;                // absolute g (goal_dim)

@@ -1,5 +1,5 @@
-// Deterministic evaluation of a BrhpoAgent (brhpo.md, "Evaluation protocol"), with the episodes
-// recorded as Trajectory data (common/trajectory.h) and an optional per-step callback (the
+// Deterministic evaluation of a BrhpoAgent (docs/algorithm.md, "Evaluation protocol"), with the
+// episodes recorded as Trajectory data (common/trajectory.h) and an optional per-step callback (the
 // renderer draws frames from it while the episode runs).
 //
 // Protocol: episodes on the task's evaluation goals (GoalMode::kEval), deterministic actions at

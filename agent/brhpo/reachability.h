@@ -1,4 +1,4 @@
-// Distances in goal space and the subgoal reachability R of BrHPO (shared/spec/brhpo.md).
+// Distances in goal space and the subgoal reachability R of BrHPO (docs/algorithm.md).
 //
 // All functions are O(goal_dim), allocate nothing and take goal vectors of equal length
 // (psi(s) units: metres for the mazes and arms).
@@ -29,8 +29,8 @@ float Reachability(const Eigen::Ref<const Eigen::VectorXf>& start,
                    const Eigen::Ref<const Eigen::VectorXf>& end,
                    const Eigen::Ref<const Eigen::VectorXf>& subgoal, DistanceKind kind, float eps);
 
-// The differentiable reachability of the high-level regularization (brhpo.md, "High-level
-// regularization"): with p = psi(s), p' = psi(s') and a relative subgoal g_rel,
+// The differentiable reachability of the high-level regularization (docs/algorithm.md,
+// "The mutual response mechanism"): with p = psi(s), p' = psi(s') and a relative subgoal g_rel,
 //   R~(g_rel) = D(p', p + g_rel) / D(p, p + g_rel) = D(p', p + g_rel) / ||g_rel||.
 // Returns R~ and writes dR~/d(g_rel) into *grad (size goal_dim). A denominator below eps gives
 // R~ = 0 and a zero gradient. Where a norm is not differentiable (a zero difference, an L1 zero

@@ -1,4 +1,4 @@
-// ReachabilityTerm: the high level's regularization of paper Eq. 7 as brhpo.md defines it,
+// ReachabilityTerm: the high level's regularization of paper Eq. 7 as docs/algorithm.md defines it,
 // lambda1 * mean_b R~(g~_b), an extra term of the high SAC's actor loss. g~ is the policy's
 // reparameterized relative subgoal for the batch's (s, g-hat) and
 // R~ = D(psi(s'), psi(s) + g~) / D(psi(s), psi(s) + g~); the batch's extra rows hold

@@ -1,8 +1,8 @@
 // SubtaskStats: the high level's diagnostics over a set of subtasks (one training episode, or
 // all subtasks of an evaluation): how often subgoals sit at the box faces, how far they ask
 // the low level to go and how far it went, whether they land in free space, and the spread of
-// the reachability R (brhpo.md, "Scales the paper leaves open"; agent/brhpo/README.md reads
-// them). Capacity is reserved once; Add allocates nothing below it.
+// the reachability R (docs/algorithm.md, "Scales the paper leaves open"; agent/brhpo/README.md
+// reads them). Capacity is reserved once; Add allocates nothing below it.
 #pragma once
 
 #include <vector>

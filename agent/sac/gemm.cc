@@ -3,7 +3,8 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
+
+#include "common/check.h"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -14,8 +15,10 @@ namespace brhpo::detail {
 namespace {
 
 [[noreturn]] void TooSmall(int m, int n, int k) {
-  std::fprintf(stderr, "brhpo: GemmWorkspace too small for a %d x %d x %d product\n", m, n, k);
-  std::abort();
+  char message[96];
+  std::snprintf(message, sizeof message, "GemmWorkspace too small for a %d x %d x %d product", m, n,
+                k);
+  InternalError(__FILE__, __LINE__, message);
 }
 
 #if defined(__AVX512F__)
@@ -335,10 +338,8 @@ void Gemm(bool trans_a, bool trans_b, int m, int n, int k, const float* a, int l
           int ldb, bool accumulate, float* c, int ldc, GemmWorkspace& ws,
           const GemmEpilogue& epilogue) {
   if (m == 0 || n == 0) return;
-  if (accumulate && epilogue.row_bias != nullptr) {
-    std::fprintf(stderr, "brhpo: Gemm: accumulate and row_bias are exclusive\n");
-    std::abort();
-  }
+  BRHPO_CHECK(!accumulate || epilogue.row_bias == nullptr,
+              "Gemm: accumulate and row_bias are exclusive");
   ws.flops += 2.0 * m * n * k;
 #if defined(__AVX512F__)
   GemmAvx512(trans_a, trans_b, m, n, k, a, lda, b, ldb, accumulate, c, ldc, ws, epilogue);

@@ -1,5 +1,5 @@
 // SAC: construction, batch-1 action selection and the update, top to bottom
-// (shared/spec/brhpo.md, SAC section; the equations are in sac.h's file comment).
+// (docs/algorithm.md, "SAC, both levels"; the equations are in sac.h's file comment).
 #include "agent/sac/sac.h"
 
 #include <algorithm>

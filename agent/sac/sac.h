@@ -1,14 +1,14 @@
-// Soft actor-critic (SAC) on Eigen, float32, exactly the SAC of shared/spec/brhpo.md:
-// twin Q critics with Polyak-averaged target copies, a tanh-squashed Gaussian policy, Adam, and
-// optional automatic entropy tuning. Used for both levels of BrHPO and for the flat baseline.
+// Soft actor-critic (SAC) on Eigen, float32, exactly as docs/algorithm.md ("SAC, both levels")
+// has it: twin Q critics with Polyak-averaged target copies, a tanh-squashed Gaussian policy,
+// Adam, and optional automatic entropy tuning. Used for both BrHPO levels and the flat baseline.
 //
 // Networks see the concatenation [obs; goal] (policy) and [obs; goal; action] (critics), with
 // actions in env units: the policy's tanh output u in (-1, 1) is mapped to the env's box as
 // a = center + half_range * u (center = (high + low) / 2, half_range = (high - low) / 2).
 //
 // One Update (column-per-sample batch of B transitions, noise drawn from the caller's Rng):
-//   critic  (Eq. SAC-Q):  a' ~ pi(.|s'),  y = r + gamma * mask * (min_j Q'_j(s', a') - alpha log
-//   pi(a'|s'))
+//   critic  (Eq. SAC-Q):  a' ~ pi(.|s'),
+//           y = r + gamma * mask * (min_j Q'_j(s', a') - alpha log pi(a'|s'))
 //           L_Q = sum_j mean_b (Q_j(s, a) - y)^2           -> one Adam step on both critics
 //   actor   (Eq. SAC-pi): a~ ~ pi(.|s) reparameterized,
 //           L_pi = mean_b (alpha log pi(a~|s) - min_j Q_j(s, a~)) + extra(a~)   -> Adam step

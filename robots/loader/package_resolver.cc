@@ -5,15 +5,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/file_util.h"
+
 namespace brhpo {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool IsDir(const fs::path& p) {
-  std::error_code ec;
-  return fs::is_directory(p, ec);
-}
 
 // The <name> of a package.xml, or "" if there is none.
 std::string PackageXmlName(const fs::path& dir) {

@@ -2,6 +2,22 @@
 
 namespace brhpo {
 
+const char* JointTypeName(JointType type) {
+  switch (type) {
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kContinuous:
+      return "continuous";
+    case JointType::kPrismatic:
+      return "prismatic";
+    case JointType::kFixed:
+      return "fixed";
+    case JointType::kFloating:
+      return "floating";
+  }
+  return "?";
+}
+
 int RobotModel::FindLink(const std::string& link_name) const {
   for (size_t i = 0; i < links.size(); ++i) {
     if (links[i].name == link_name) return static_cast<int>(i);

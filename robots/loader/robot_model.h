@@ -66,6 +66,9 @@ struct Link {
 
 enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed, kFloating };
 
+// The URDF spelling of a joint type ("revolute", "continuous", ...), for reports and messages.
+const char* JointTypeName(JointType type);
+
 struct Joint {
   std::string name;
   JointType type = JointType::kFixed;

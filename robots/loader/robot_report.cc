@@ -6,26 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/text.h"
 #include "robots/loader/simulation_check.h"
 
 namespace brhpo {
 namespace {
-
-const char* JointTypeName(JointType t) {
-  switch (t) {
-    case JointType::kRevolute:
-      return "revolute";
-    case JointType::kContinuous:
-      return "continuous";
-    case JointType::kPrismatic:
-      return "prismatic";
-    case JointType::kFixed:
-      return "fixed";
-    case JointType::kFloating:
-      return "floating";
-  }
-  return "?";
-}
 
 const char* GeometryTypeName(GeometryType t) {
   switch (t) {
@@ -43,14 +28,8 @@ const char* GeometryTypeName(GeometryType t) {
   return "?";
 }
 
-std::string Num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", x);
-  return buffer;
-}
-
 std::string Vec(const Eigen::Vector3d& v) {
-  return "(" + Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z()) + ")";
+  return "(" + FormatNumber(v.x()) + " " + FormatNumber(v.y()) + " " + FormatNumber(v.z()) + ")";
 }
 
 Eigen::Vector3d Rpy(const Eigen::Matrix3d& r) {
@@ -64,11 +43,11 @@ std::string GeometryText(const Geometry& g) {
     case GeometryType::kBox:
       return "box " + Vec(g.size);
     case GeometryType::kSphere:
-      return "sphere r " + Num(g.radius);
+      return "sphere r " + FormatNumber(g.radius);
     case GeometryType::kCylinder:
-      return "cylinder r " + Num(g.radius) + " l " + Num(g.length);
+      return "cylinder r " + FormatNumber(g.radius) + " l " + FormatNumber(g.length);
     case GeometryType::kCapsule:
-      return "capsule r " + Num(g.radius) + " l " + Num(g.length);
+      return "capsule r " + FormatNumber(g.radius) + " l " + FormatNumber(g.length);
     case GeometryType::kMesh: {
       std::string out = "mesh " + g.mesh_uri;
       if (g.mesh) out += " (" + std::to_string(g.mesh->indices.size() / 3) + " triangles)";
@@ -116,13 +95,13 @@ std::string RobotReportText(const RobotModel& m) {
   out << "base: " << (m.floating_base ? "floating" : "fixed") << ", root link '"
       << m.links[m.root_link].name << "', initial position "
       << Vec(m.initial_base_pose.translation()) << "\n";
-  out << "total mass: " << Num(m.TotalMass()) << " kg\n";
+  out << "total mass: " << FormatNumber(m.TotalMass()) << " kg\n";
 
   out << "links (" << m.links.size() << "):\n";
   for (const Link& l : m.links) {
     out << "  " << l.name << ": ";
     if (l.inertial) {
-      out << "mass " << Num(l.inertial->mass) << " kg, com "
+      out << "mass " << FormatNumber(l.inertial->mass) << " kg, com "
           << Vec(l.inertial->origin.translation());
     } else {
       out << "massless";
@@ -142,14 +121,15 @@ std::string RobotReportText(const RobotModel& m) {
       const char* unit = j.type == JointType::kPrismatic ? " m" : " rad";
       out << ", axis " << Vec(j.axis);
       if (j.limited) {
-        out << ", limits [" << Num(j.lower) << ", " << Num(j.upper) << "]" << unit;
+        out << ", limits [" << FormatNumber(j.lower) << ", " << FormatNumber(j.upper) << "]"
+            << unit;
       } else {
         out << ", unlimited";
       }
-      out << ", effort " << Num(j.effort) << ", damping " << Num(j.damping) << ", armature "
-          << Num(j.armature);
-      if (j.friction != 0.0) out << ", friction " << Num(j.friction);
-      if (j.velocity != 0.0) out << ", velocity " << Num(j.velocity);
+      out << ", effort " << FormatNumber(j.effort) << ", damping " << FormatNumber(j.damping)
+          << ", armature " << FormatNumber(j.armature);
+      if (j.friction != 0.0) out << ", friction " << FormatNumber(j.friction);
+      if (j.velocity != 0.0) out << ", velocity " << FormatNumber(j.velocity);
     }
     out << "\n";
   }
@@ -159,7 +139,7 @@ std::string RobotReportText(const RobotModel& m) {
     const Actuator& a = m.actuators[i];
     const bool prismatic = m.joints[a.joint].type == JointType::kPrismatic;
     out << "  " << i << ": " << a.name << " on joint '" << m.joints[a.joint].name
-        << "', |u| <= " << Num(a.effort) << (prismatic ? " N" : " N m") << "\n";
+        << "', |u| <= " << FormatNumber(a.effort) << (prismatic ? " N" : " N m") << "\n";
   }
 
   out << "simulatable: " << (check.ok ? "yes" : "no") << "\n";

@@ -5,22 +5,11 @@
 #include <filesystem>
 
 #include "common/error.h"
+#include "common/file_util.h"
 
 namespace brhpo {
-namespace {
+
 namespace fs = std::filesystem;
-
-bool IsDir(const fs::path& p) {
-  std::error_code ec;
-  return fs::is_directory(p, ec);
-}
-
-bool IsFile(const fs::path& p) {
-  std::error_code ec;
-  return fs::is_regular_file(p, ec);
-}
-
-}  // namespace
 
 std::string RobotsDir() {
   if (const char* env = std::getenv("BRHPO_ROBOTS_DIR"); env != nullptr && *env != '\0') {

@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "common/log.h"
+#include "common/text.h"
 #include "robots/loader/mesh_loader.h"
 #include "robots/loader/package_resolver.h"
 #include "robots/loader/urdfdom_cross_check.h"
@@ -28,12 +29,6 @@ constexpr char kNs[] = "brhpo:";  // prefix of our own elements and attributes
 bool StartsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
-
-std::string FormatNumber(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
 
 // Parses one floating-point number, allowing surrounding blanks.
 std::optional<double> ParseNumber(std::string_view text) {

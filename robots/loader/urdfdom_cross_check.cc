@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/text.h"
 
 namespace brhpo {
 namespace {
@@ -27,13 +28,6 @@ class CaptureOutput : public console_bridge::OutputHandler {
   std::string first_error_;
 };
 
-std::string Num(double x) {
-  std::ostringstream out;
-  out.precision(17);
-  out << x;
-  return out.str();
-}
-
 Eigen::Isometry3d ToIsometry(const urdf::Pose& p) {
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   out.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
@@ -49,7 +43,8 @@ class Comparer {
 
   void Same(const std::string& what, double ours, double theirs) const {
     const double tol = 1e-9 * std::max(1.0, std::abs(ours));
-    if (!(std::abs(ours - theirs) <= tol)) Disagree(what, Num(ours), Num(theirs));
+    if (!(std::abs(ours - theirs) <= tol))
+      Disagree(what, FormatNumber(ours, 17), FormatNumber(theirs, 17));
   }
   void Same(const std::string& what, const std::string& ours, const std::string& theirs) const {
     if (ours != theirs) Disagree(what, "'" + ours + "'", "'" + theirs + "'");
@@ -75,23 +70,7 @@ class Comparer {
   const RobotModel& model_;
 };
 
-const char* TypeName(JointType t) {
-  switch (t) {
-    case JointType::kRevolute:
-      return "revolute";
-    case JointType::kContinuous:
-      return "continuous";
-    case JointType::kPrismatic:
-      return "prismatic";
-    case JointType::kFixed:
-      return "fixed";
-    case JointType::kFloating:
-      return "floating";
-  }
-  return "?";
-}
-
-const char* TypeName(int urdfdom_type) {
+const char* UrdfdomTypeName(int urdfdom_type) {
   switch (urdfdom_type) {
     case urdf::Joint::REVOLUTE:
       return "revolute";
@@ -161,7 +140,7 @@ std::optional<std::string> CrossCheckWithUrdfdom(const std::string& xml, const R
     const std::string f = "joint '" + joint.name + "'";
     const urdf::JointConstSharedPtr j = theirs->getJoint(joint.name);
     if (j == nullptr) check.Disagree(f, "present", "absent");
-    check.Same(f + " type", TypeName(joint.type), TypeName(j->type));
+    check.Same(f + " type", JointTypeName(joint.type), UrdfdomTypeName(j->type));
     check.Same(f + " <parent>", model.links[joint.parent_link].name, j->parent_link_name);
     check.Same(f + " <child>", model.links[joint.child_link].name, j->child_link_name);
     check.Same(f + " <origin>", joint.origin, ToIsometry(j->parent_to_joint_origin_transform));

@@ -1219,8 +1219,7 @@ void PhysicsWorld::SetJointVelocities(int robot, const Eigen::Ref<const Eigen::V
   }
 }
 
-// ---- Blocks
-// ---------------------------------------------------------------------------------------
+// ---- Blocks -------------------------------------------------------------------------------------
 
 Eigen::Vector3d PhysicsWorld::BlockPosition(int block) const {
   return impl_->BlockCenter(impl_->GetBlock(block));
@@ -1244,8 +1243,7 @@ void PhysicsWorld::SetBlockJointPositions(int block, const Eigen::Ref<const Eige
   impl_->AfterStateChange();
 }
 
-// ---- State
-// ------------------------------------------------------------------------------------------
+// ---- State --------------------------------------------------------------------------------------
 
 int PhysicsWorld::StateSize() const { return impl_->state_size; }
 
@@ -1272,8 +1270,7 @@ void PhysicsWorld::SetState(const Eigen::Ref<const Eigen::VectorXd>& state) {
   impl_->ReadState(state);
 }
 
-// ---- Scene
-// ---------------------------------------------------------------------------------------------
+// ---- Scene --------------------------------------------------------------------------------------
 
 void PhysicsWorld::AppendToScene(Scene* scene) const {
   const Impl& w = *impl_;

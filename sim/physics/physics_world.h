@@ -5,7 +5,8 @@
 // RobotModel as Featherstone multibodies (floating or fixed base), driven by torque (or force)
 // commands that are clipped at each actuator's effort limit and re-applied every substep.
 //
-// How MuJoCo's joint model is reproduced (see shared/deps.md and README.md, "Physics"):
+// How MuJoCo's joint model is reproduced (docs/dependencies.md, "The MuJoCo ant in Bullet";
+// sim/physics/README.md):
 //   - armature A and viscous damping b of every 1-DOF joint are one implicit joint-space row per
 //     DOF, solved together with the contacts: impulse = -A (v_new - v_old) - b h v_new;
 //   - joint limits are soft one-sided rows active only while violated (MuJoCo's solref 0.02/1
@@ -140,7 +141,7 @@ class PhysicsWorld {
   double control_period() const;  // substep * substeps_per_control, s
   double time() const;            // simulated time, s (part of the state)
 
-  // ---- Building ------------------------------------------------------------------------------
+  // ---- Building ---------------------------------------------------------------------------------
   // An infinite plane z = height with the given friction. At most one.
   void AddGroundPlane(double height = 0.0, double friction = 1.0);
   // Returns the static box's index.
@@ -158,7 +159,7 @@ class PhysicsWorld {
   int num_blocks() const;
   int num_static_boxes() const;
 
-  // ---- Commands --------------------------------------------------------------------------------
+  // ---- Commands ---------------------------------------------------------------------------------
   // Torques (N m) or forces (N) for the robot's actuators, in RobotModel::actuators order
   // (the action order). Each is clipped to [-effort, effort] and applied on every substep until
   // replaced. Throws brhpo::Error on a wrong size or a non-finite entry.
@@ -167,13 +168,12 @@ class PhysicsWorld {
   const Eigen::VectorXd& Commands(int robot) const;
   int num_actuators(int robot) const;
 
-  // ---- Stepping --------------------------------------------------------------------------------
+  // ---- Stepping ---------------------------------------------------------------------------------
   // Runs substeps_per_control substeps. Never throws for physics; see StepStatus.
   StepStatus StepControl();
 
-  // ---- Queries (robot)
-  // ---------------------------------------------------------------------------- The root link
-  // frame (URDF frame, not the centre of mass), world.
+  // ---- Queries (robot) --------------------------------------------------------------------------
+  // The root link frame (URDF frame, not the centre of mass), world.
   Eigen::Vector3d BasePosition(int robot) const;        // m
   Eigen::Quaterniond BaseOrientation(int robot) const;  // world from root link
   Eigen::Vector4d BaseQuaternionWxyz(int robot) const;  // (w, x, y, z), w >= 0 not forced
@@ -190,38 +190,34 @@ class PhysicsWorld {
   Eigen::Isometry3d LinkTransform(int robot, int link) const;
   const RobotModel& Model(int robot) const;
 
-  // ---- Setting robot state (resets, noise)
-  // -------------------------------------------------------- Base pose of a floating robot (world
-  // from root link frame) and its velocities (world frame, linear velocity of the root frame
-  // origin). Throws for a fixed-base robot.
+  // ---- Setting robot state (resets, noise) ------------------------------------------------------
+  // Base pose of a floating robot (world from root link frame) and its velocities (world frame,
+  // linear velocity of the root frame origin). Throws for a fixed-base robot.
   void SetBasePose(int robot, const Eigen::Isometry3d& world_from_root);
   void SetBaseVelocity(int robot, const Eigen::Vector3d& linear, const Eigen::Vector3d& angular);
   void SetJointPositions(int robot, const Eigen::Ref<const Eigen::VectorXd>& q);
   void SetJointVelocities(int robot, const Eigen::Ref<const Eigen::VectorXd>& qd);
 
-  // ---- Queries (blocks)
-  // -----------------------------------------------------------------------------
+  // ---- Queries (blocks) -------------------------------------------------------------------------
   Eigen::Vector3d BlockPosition(int block) const;  // centre, world, m
   Eigen::Vector3d BlockVelocity(int block) const;  // world, m/s
   // Joint positions (offsets from the start centre) in MovableBlockSpec::joints order.
   void SetBlockJointPositions(int block, const Eigen::Ref<const Eigen::VectorXd>& q);
 
-  // ---- Full state
-  // --------------------------------------------------------------------------------- Everything
-  // that determines the future: time, every robot's base pose and velocity, joint positions and
-  // velocities and current commands, every block's joint positions and velocities. A plain vector
-  // of StateSize() numbers (layout private; valid only for this world as built). SetState throws
-  // brhpo::Error on a wrong size or non-finite entries.
+  // ---- Full state -------------------------------------------------------------------------------
+  // Everything that determines the future: time, every robot's base pose and velocity, joint
+  // positions and velocities and current commands, every block's joint positions and
+  // velocities. A plain vector of StateSize() numbers (layout private; valid only for this world
+  // as built). SetState throws brhpo::Error on a wrong size or non-finite entries.
   int StateSize() const;
   void GetState(Eigen::Ref<Eigen::VectorXd> state) const;
   Eigen::VectorXd GetState() const;
   void SetState(const Eigen::Ref<const Eigen::VectorXd>& state);
 
-  // ---- Rendering
-  // ------------------------------------------------------------------------------------ Appends
-  // every visual at its current pose: robot links with their URDF visual geometry and colour
-  // ("robot/link" names), static boxes, blocks. Sets scene->floor_height when there is a ground
-  // plane. Does not touch the rest of the scene.
+  // ---- Rendering --------------------------------------------------------------------------------
+  // Appends every visual at its current pose: robot links with their URDF visual geometry and
+  // colour ("robot/link" names), static boxes, blocks. Sets scene->floor_height when there is a
+  // ground plane. Does not touch the rest of the scene.
   void AppendToScene(Scene* scene) const;
 
  private:

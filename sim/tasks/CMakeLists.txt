@@ -1,4 +1,4 @@
-# sim/tasks: every task of shared/spec/tasks.md as a GoalEnv on top of physics, worlds and robots.
+# sim/tasks: every task of docs/tasks.md as a GoalEnv on top of physics, worlds and robots.
 add_library(brhpo_tasks STATIC
   arm_env.cc
   make_env.cc

@@ -98,8 +98,9 @@ Eigen::Vector3d ArmEnv::TipPosition() const {
 }
 
 void ArmEnv::ResetPhysics(Rng& rng, const Eigen::VectorXf& /*goal*/) {
-  // The arm at its initial pose (released-code.md 3.2, 4.2); Pusher: small joint velocities
-  // U(-0.005, 0.005) and the puck at its start plus N(0, sigma^2) per axis.
+  // The arm at its initial pose (docs/tasks.md, "The original Reacher3D" and "The original
+  // Pusher"); Pusher: small joint velocities U(-0.005, 0.005) and the puck at its start plus
+  // N(0, sigma^2) per axis.
   physics_->SetState(initial_state_);
   const RobotModel& model = physics_->Model(robot_);
   const std::vector<int>& joints = physics_->JointIndices(robot_);

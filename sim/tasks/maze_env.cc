@@ -150,7 +150,8 @@ void MazeEnv::Observe(Eigen::VectorXf* observation, Eigen::VectorXf* achieved) {
   physics_->GetJointVelocities(robot_, qd_);
   Eigen::Vector3d psi;
   if (floating_) {
-    // released-code.md section 1.8: xyz, quaternion wxyz, q, v (world), w (body), qd.
+    // The original ant's observation (docs/tasks.md): xyz, quaternion wxyz, q, v (world), w (body),
+    // qd.
     psi = physics_->BasePosition(robot_);
     o.segment<3>(0) = psi.cast<float>();
     o.segment<4>(3) = physics_->BaseQuaternionWxyz(robot_).cast<float>();

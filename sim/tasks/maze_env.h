@@ -7,13 +7,13 @@
 //   - a floating-base robot (ant, humanoid): observation = base xyz, base quaternion (w, x, y,
 //     z), moving-joint angles in model order, base linear velocity (world frame), base angular
 //     velocity (body frame), joint velocities; 13 + 2 n numbers (the ant: 29, the original
-//     order of released-code.md section 1.8); psi(s) = base (x, y) or (x, y, z);
+//     order of docs/tasks.md, "The original ant"); psi(s) = base (x, y) or (x, y, z);
 //   - a fixed-base robot whose first two moving joints slide along world x and y (the point):
 //     observation = ball (x, y), the other joints' positions, then every joint velocity;
 //     psi(s) = the last link's world (x, y) or (x, y, z).
-// Reset follows the original ant (released-code.md section 1.6): every position coordinate gets
-// U(-r, r) and every velocity r N(0, 1), with r = 0.1 (ant, point) or 0.01 (a robot with more
-// than 12 joints: the humanoid, as gym's humanoid). Blocks go back to their cells.
+// Reset follows the original ant (docs/tasks.md, "The original ant", reset): every position
+// coordinate gets U(-r, r) and every velocity r N(0, 1), with r = 0.1 (ant, point) or 0.01 (a robot
+// with more than 12 joints: the humanoid, as gym's humanoid). Blocks go back to their cells.
 #pragma once
 
 #include <Eigen/Core>

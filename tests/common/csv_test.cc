@@ -1,4 +1,5 @@
-// SplitCsvLine: the one splitter of train.csv / eval.csv lines (agent/brhpo and render/plot).
+// SplitCsvLine and FindCsvColumn: the one splitter of train.csv / eval.csv lines and the one
+// look-up of a column by name (agent/brhpo and render/plot).
 #include "common/csv.h"
 
 #include <gtest/gtest.h>
@@ -28,6 +29,14 @@ TEST(SplitCsvLine, ReportsWhereEachFieldStarts) {
   std::vector<int> columns{99};
   EXPECT_EQ(SplitCsvLine("ab, c,,d", &columns), (Fields{"ab", "c", "", "d"}));
   EXPECT_EQ(columns, (std::vector<int>{1, 4, 7, 8}));
+}
+
+TEST(FindCsvColumn, FindsTheFirstExactMatch) {
+  const Fields header = {"step", "success", "success_final", "step"};
+  EXPECT_EQ(FindCsvColumn(header, "step"), 0u);
+  EXPECT_EQ(FindCsvColumn(header, "success_final"), 2u);
+  EXPECT_FALSE(FindCsvColumn(header, "succ").has_value());
+  EXPECT_FALSE(FindCsvColumn({}, "step").has_value());
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The shipped robot models against the numbers of released-code.md (sections 1, 3, 4).
+// The shipped robot models against the numbers of docs/tasks.md, "The original environments".
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -146,8 +146,8 @@ Eigen::Isometry3d LinkPose(const RobotModel& model, int link, const std::vector<
   return pose;
 }
 
-// released-code.md section 3.2: Reacher3D's analytic end-effector position from the first six
-// joint angles (the wrist roll does not move it). Each forearm/gripper segment turns the
+// docs/tasks.md, "The original Reacher3D": Reacher3D's analytic end-effector position from the
+// first six joint angles (the wrist roll does not move it). Each forearm/gripper segment turns the
 // pointing direction by its flex angle about an axis set by the preceding roll.
 Eigen::Vector3d ReacherAnalyticEE(const double t[7]) {
   Eigen::Vector3d dir(std::cos(t[1]) * std::cos(t[0]), std::cos(t[1]) * std::sin(t[0]),

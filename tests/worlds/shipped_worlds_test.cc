@@ -1,5 +1,5 @@
 // The shipped worlds: every one loads and passes the checks, with the goals, sizes and path
-// lengths of shared/spec/tasks.md.
+// lengths of docs/tasks.md.
 #include <gtest/gtest.h>
 
 #include <cmath>

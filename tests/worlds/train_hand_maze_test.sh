@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Acceptance of the world format (issue 4): a maze written by hand from worlds/README.md
+# Acceptance of the world format: a maze written by hand from worlds/README.md
 # (tests/worlds/hand_written_maze.yaml, a layout of its own, the default robot) passes
 # `brhpo world check` and trains with `brhpo train --world FILE`, no code changes: the run
 # directory gets an eval.csv with rows, evaluated on the file's own goals.

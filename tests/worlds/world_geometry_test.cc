@@ -10,7 +10,7 @@ namespace {
 
 WorldSpec Load(const std::string& text) { return LoadWorldFromString(text, "t.yaml"); }
 
-// AntMaze's grid at S = 8 (released-code.md 2.1).
+// AntMaze's grid at S = 8 (docs/tasks.md, "The original mazes").
 const char* kU = R"(layout: |
   #####
   #S..#
@@ -75,8 +75,8 @@ TEST(WorldGeometry, WallBoxesFollowTheOriginalConstruction) {
   EXPECT_EQ(boxes.front().center, Eigen::Vector3d(-8, -8, 2));
 }
 
-// AntFall's construction (released-code.md 2.3): platforms under every non-chasm cell, walls on
-// top of them, the block centred at (8, 8, 6) with half-size (3.96, 3.96, 2).
+// AntFall's construction (docs/tasks.md, "The original mazes"): platforms under every non-chasm
+// cell, walls on top of them, the block centred at (8, 8, 6) with half-size (3.96, 3.96, 2).
 TEST(WorldGeometry, ElevatedWorldPlatformsWallsAndBlock) {
   const WorldSpec w = LoadWorldByName("AntFall");
   EXPECT_EQ(w.elevation, 4.0);

@@ -1,7 +1,7 @@
 // Pure geometry on a WorldSpec: cell centres, static boxes, free-space tests, goal draws and
 // breadth-first paths. No Bullet, no allocation except where a vector is returned.
 //
-// Cell convention (shared/spec/tasks.md): cell (row i, col j) is centred at
+// Cell convention (docs/tasks.md, "Conventions"): cell (row i, col j) is centred at
 // x = (j - j_start) * S, y = (i - i_start) * S; the cell covers [x - S/2, x + S/2) x
 // [y - S/2, y + S/2). These functions need a maze world unless said otherwise; called on an
 // arm world they throw brhpo::Error (a caller's bug, not user input).

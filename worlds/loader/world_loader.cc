@@ -14,7 +14,9 @@
 #include <set>
 #include <sstream>
 
+#include "common/file_util.h"
 #include "common/rng.h"
+#include "common/text.h"
 #include "worlds/loader/world_geometry.h"
 
 #ifndef BRHPO_SOURCE_ROOT
@@ -30,16 +32,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // ---- Small text helpers ---------------------------------------------------------------------
 
-std::string Num(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 std::string PointText(const Eigen::VectorXd& p) {
   std::string out = "(";
-  for (int i = 0; i < p.size(); ++i) out += (i ? ", " : "") + Num(p[i]);
+  for (int i = 0; i < p.size(); ++i) out += (i ? ", " : "") + FormatNumber(p[i]);
   return out + ")";
 }
 
@@ -58,31 +53,6 @@ std::string CharText(char c) {
     return hex;
   }
   return "'" + std::string(1, c) + "'";
-}
-
-size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-// " (did you mean 'x'?)" for the closest candidate within a small edit distance, else "".
-std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string best;
-  size_t best_d = std::max<size_t>(2, word.size() / 3) + 1;
-  for (const std::string& c : candidates) {
-    const size_t d = EditDistance(word, c);
-    if (d < best_d) best_d = d, best = c;
-  }
-  return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }
 
 std::string JoinQuoted(const std::vector<std::string>& words) {
@@ -221,11 +191,11 @@ Eigen::VectorXd ParseVector(const Ctx& ctx, const YAML::Node& node, const std::s
 
 // Range checks: "must be > 0, got -1".
 void RequirePositive(const Ctx& ctx, const YAML::Node& node, const std::string& field, double v) {
-  if (!(v > 0)) ctx.Fail(node, field, "must be > 0, got " + Num(v));
+  if (!(v > 0)) ctx.Fail(node, field, "must be > 0, got " + FormatNumber(v));
 }
 void RequireNonNegative(const Ctx& ctx, const YAML::Node& node, const std::string& field,
                         double v) {
-  if (!(v >= 0)) ctx.Fail(node, field, "must be >= 0, got " + Num(v));
+  if (!(v >= 0)) ctx.Fail(node, field, "must be >= 0, got " + FormatNumber(v));
 }
 
 // Positive number with a default.
@@ -379,7 +349,8 @@ std::map<char, BlockTemplate> ParseBlockTemplates(const Ctx& ctx, const YAML::No
     if (m.Has("shrink")) {
       b.shrink = ParseNumber(ctx, m.Get("shrink"), m.Field("shrink"));
       if (!(b.shrink > 0 && b.shrink <= 1)) {
-        ctx.Fail(m.Get("shrink"), m.Field("shrink"), "must be in (0, 1], got " + Num(b.shrink));
+        ctx.Fail(m.Get("shrink"), m.Field("shrink"),
+                 "must be in (0, 1], got " + FormatNumber(b.shrink));
       }
     }
     if (m.Has("travel")) {
@@ -406,8 +377,8 @@ std::map<char, BlockTemplate> ParseBlockTemplates(const Ctx& ctx, const YAML::No
         const Eigen::VectorXd lh = ParseVector(ctx, v, f, 2);
         if (!(lh[0] <= 0 && lh[1] >= 0 && lh[0] < lh[1])) {
           ctx.Fail(v, f,
-                   "expected low <= 0 <= high and low < high, got [" + Num(lh[0]) + ", " +
-                       Num(lh[1]) + "]");
+                   "expected low <= 0 <= high and low < high, got [" + FormatNumber(lh[0]) + ", " +
+                       FormatNumber(lh[1]) + "]");
         }
         b.travel[a] = std::make_pair(lh[0], lh[1]);
       }
@@ -773,9 +744,9 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
                             : top.Has("control_period") ? top.Get("control_period")
                                                         : root;
       ctx.Fail(n, top.Has("physics_substep") ? "physics_substep" : "control_period",
-               "control_period " + Num(spec.control_period) +
-                   " s must be a whole multiple of physics_substep " + Num(spec.physics_substep) +
-                   " s");
+               "control_period " + FormatNumber(spec.control_period) +
+                   " s must be a whole multiple of physics_substep " +
+                   FormatNumber(spec.physics_substep) + " s");
     }
   }
   if (top.Has("gravity")) spec.gravity = ParseVector(ctx, top.Get("gravity"), "gravity", 3);
@@ -1081,8 +1052,7 @@ std::string WorldsDir() {
   std::vector<std::string> tried;
   auto ok = [&](const fs::path& p) {
     tried.push_back(p.string());
-    std::error_code ec;
-    return fs::is_directory(p, ec);
+    return IsDir(p);
   };
   if (const char* env = std::getenv("BRHPO_WORLDS_DIR"); env && *env) {
     if (ok(env)) return env;

@@ -5,21 +5,16 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/text.h"
 #include "worlds/loader/world_geometry.h"
 #include "worlds/loader/world_loader.h"
 
 namespace brhpo {
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 std::string Point(const Eigen::VectorXd& p) {
   std::string out = "(";
-  for (int i = 0; i < p.size(); ++i) out += (i ? ", " : "") + Num(p[i]);
+  for (int i = 0; i < p.size(); ++i) out += (i ? ", " : "") + FormatNumber(p[i]);
   return out + ")";
 }
 
@@ -47,7 +42,7 @@ std::string Axes(const BlockSpec& b) {
 
 std::string Travel(double lo, double hi) {
   if (std::isinf(lo) && std::isinf(hi)) return "unlimited";
-  return "[" + Num(lo) + ", " + Num(hi) + "]";
+  return "[" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]";
 }
 
 }  // namespace
@@ -57,9 +52,9 @@ std::string WorldSummary(const WorldSpec& spec) {
   const std::string robot = std::filesystem::path(spec.robot.urdf_as_written).filename().string();
   if (spec.kind == WorldKind::kMaze) {
     s += "maze " + std::to_string(spec.grid.rows) + "x" + std::to_string(spec.grid.cols) +
-         " cells of " + Num(spec.cell_size) + " m";
+         " cells of " + FormatNumber(spec.cell_size) + " m";
     if (!spec.blocks.empty()) s += ", " + Plural(spec.blocks.size(), "block");
-    if (spec.elevation > 0) s += ", elevation " + Num(spec.elevation) + " m";
+    if (spec.elevation > 0) s += ", elevation " + FormatNumber(spec.elevation) + " m";
   } else {
     s += "arm";
     if (spec.table.present) s += ", table";
@@ -77,7 +72,7 @@ std::string WorldSummary(const WorldSpec& spec) {
       const std::vector<Eigen::Vector2d> path = BfsPath(spec, g.head<2>());
       // Cell path to the goal's cell, then the last stretch to the goal point itself.
       const double len = PathLength(path) + (g.head<2>() - path.back()).norm();
-      s += (i ? ", " : " ") + Num(len) + " m";
+      s += (i ? ", " : " ") + FormatNumber(len) + " m";
     }
   }
   return s;
@@ -129,21 +124,24 @@ std::string TextPreview(const WorldSpec& spec) {
   o << WorldSummary(spec) << "\n";
   if (!spec.description.empty()) o << spec.description << "\n";
   o << "robot: " << spec.robot.urdf << " (offset " << Point(spec.robot.base_offset) << ", yaw "
-    << Num(spec.robot.base_yaw) << ")\n";
+    << FormatNumber(spec.robot.base_yaw) << ")\n";
   if (spec.kind == WorldKind::kMaze) {
     const MazeGrid& g = spec.grid;
     // Grid with the y of each row on the left and the x of each column listed below.
     o << "\n";
     for (int i = 0; i < g.rows; ++i) {
       char label[32];
-      std::snprintf(label, sizeof(label), "y=%7s  ", Num(CellCenter(spec, {i, 0}).y()).c_str());
+      std::snprintf(label, sizeof(label), "y=%7s  ",
+                    FormatNumber(CellCenter(spec, {i, 0}).y()).c_str());
       o << label;
       for (int j = 0; j < g.cols; ++j) o << g.SymbolAt(i, j);
       o << "\n";
     }
-    o << "x of columns 0.." << g.cols - 1 << ": " << Num(CellCenter(spec, {0, 0}).x()) << " to "
-      << Num(CellCenter(spec, {0, g.cols - 1}).x()) << " step " << Num(spec.cell_size) << "\n";
-    o << "legend: # wall (" << Num(spec.wall_height) << " m high), . free, S start, ~ chasm, "
+    o << "x of columns 0.." << g.cols - 1 << ": " << FormatNumber(CellCenter(spec, {0, 0}).x())
+      << " to " << FormatNumber(CellCenter(spec, {0, g.cols - 1}).x()) << " step "
+      << FormatNumber(spec.cell_size) << "\n";
+    o << "legend: # wall (" << FormatNumber(spec.wall_height)
+      << " m high), . free, S start, ~ chasm, "
       << "A-Z goal cells or blocks\n\n";
     o << "start: row " << g.start.row << ", column " << g.start.col << " at (0, 0)\n";
     for (const MazeGrid::NamedCell& c : g.goal_cells) {
@@ -152,7 +150,7 @@ std::string TextPreview(const WorldSpec& spec) {
     }
     for (const BlockSpec& b : spec.blocks) {
       o << "block " << b.symbol << ": centre " << Point(b.initial_center) << ", half-size "
-        << Point(b.half_size) << ", axes " << Axes(b) << ", mass " << Num(b.mass) << " kg";
+        << Point(b.half_size) << ", axes " << Axes(b) << ", mass " << FormatNumber(b.mass) << " kg";
       const char* names[3] = {"x", "y", "z"};
       const bool moves[3] = {b.moves_x, b.moves_y, b.moves_z};
       for (int a = 0; a < 3; ++a) {
@@ -166,14 +164,15 @@ std::string TextPreview(const WorldSpec& spec) {
     o << "static boxes: " << walls << " walls, " << boxes.size() - walls << " platforms\n";
   } else {
     if (spec.table.present) {
-      o << "table: top z " << Num(spec.table.top_z) << ", centre "
+      o << "table: top z " << FormatNumber(spec.table.top_z) << ", centre "
         << Point(Eigen::VectorXd(spec.table.center)) << ", half-size "
         << Point(Eigen::VectorXd(spec.table.half_size)) << "\n";
     }
     if (spec.puck.present) {
-      o << "puck: radius " << Num(spec.puck.radius) << ", half-height "
-        << Num(spec.puck.half_height) << ", start " << Point(Eigen::VectorXd(spec.puck.start_mean))
-        << " + N(0, " << Point(Eigen::VectorXd(spec.puck.start_sigma)) << "^2)\n";
+      o << "puck: radius " << FormatNumber(spec.puck.radius) << ", half-height "
+        << FormatNumber(spec.puck.half_height) << ", start "
+        << Point(Eigen::VectorXd(spec.puck.start_mean)) << " + N(0, "
+        << Point(Eigen::VectorXd(spec.puck.start_sigma)) << "^2)\n";
     }
   }
   const GoalSamplingSpec& t = spec.train_goals;
@@ -185,11 +184,11 @@ std::string TextPreview(const WorldSpec& spec) {
   o << "\nevaluation goals (" << (spec.eval_goals.pick == EvalPick::kRandom ? "random" : "cycle")
     << "):";
   for (const Eigen::VectorXd& p : spec.eval_goals.points) o << " " << Point(p);
-  o << "\nsuccess radius " << Num(spec.success_radius) << ", reward "
+  o << "\nsuccess radius " << FormatNumber(spec.success_radius) << ", reward "
     << (spec.reward == RewardKind::kDense ? "dense" : "sparse") << ", subgoal box "
     << Point(spec.subgoal_low) << " to " << Point(spec.subgoal_high) << ", control period "
-    << Num(spec.control_period) << " s (" << spec.substeps() << " substeps), noise sigma "
-    << Num(spec.noise_sigma) << "\n";
+    << FormatNumber(spec.control_period) << " s (" << spec.substeps() << " substeps), noise sigma "
+    << FormatNumber(spec.noise_sigma) << "\n";
   return o.str();
 }
 

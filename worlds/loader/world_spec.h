@@ -5,8 +5,8 @@
 // and by the trainer (the optional `agent:` defaults). Every invariant listed here has been
 // checked by the loader, so users of a WorldSpec need not re-check them.
 //
-// Conventions (shared/spec/tasks.md): SI units, z up. A maze grid is read row by row from the
-// top of the file; cell (row i, column j) is centred at x = (j - j_start) * S,
+// Conventions (docs/tasks.md, "Conventions"): SI units, z up. A maze grid is read row by row
+// from the top of the file; cell (row i, column j) is centred at x = (j - j_start) * S,
 // y = (i - i_start) * S, S the cell size and (i_start, j_start) the start cell, so the robot
 // starts at the origin and y grows down the file. Pure geometry helpers (cell centres, static
 // boxes, IsFree, goal sampling, breadth-first paths) are in worlds/loader/world_geometry.h.
@@ -138,7 +138,7 @@ struct PuckSpec {
   double start_z = 0.0;
 };
 
-// Optional trainer defaults for this task (shared/spec/brhpo.md, "Defaults per task"). A value
+// Optional trainer defaults for this task (docs/algorithm.md, "Defaults per task"). A value
 // left out of the world file is std::nullopt: the trainer uses its own default. Command-line
 // and config-file values override these.
 struct AgentDefaults {

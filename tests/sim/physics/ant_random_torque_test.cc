@@ -1,6 +1,7 @@
 // The ant under 100,000 control steps (10,000 s) of uniform random torques, as in the MuJoCo
-// reference run of shared/deps.md: no non-finite value, no flip onto its back, the torso inside
-// the world, and torso-height and speed percentiles close to MuJoCo's.
+// reference run of docs/dependencies.md ("The random-torque reference"): no non-finite value, no
+// flip onto its back, the torso inside the world, and torso-height and speed percentiles close to
+// MuJoCo's.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -50,7 +51,7 @@ TEST(AntRandomTorques, SurvivesWithMujocoLikeStatistics) {
   EXPECT_LT(max_distance, 1000.0);
   EXPECT_LT(*std::max_element(height.begin(), height.end()), 1.5);
   EXPECT_GT(*std::min_element(height.begin(), height.end()), 0.2);
-  // MuJoCo 2.2.2 on testdata/mujoco/ant.xml under the same kind of torques (deps.md).
+  // MuJoCo 2.2.2 on the original ant.xml under the same kind of torques (docs/dependencies.md).
   EXPECT_NEAR(Percentile(height, 0.01), 0.393, 0.03);
   EXPECT_NEAR(Percentile(height, 0.05), 0.442, 0.03);
   EXPECT_NEAR(Percentile(height, 0.50), 0.545, 0.03);

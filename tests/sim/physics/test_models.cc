@@ -90,7 +90,7 @@ RobotModel MakeAntModel() {
   const Eigen::Vector3d kLong(0.00267479066004, 0.00267479066004, 0.000209432140633);
   const double kShortMass = 0.0391577537285;
   const double kLongMass = 0.0675922045327;
-  // Leg i: direction (sx, sy); ankle axis and range from released-code.md 1.3.
+  // Leg i: direction (sx, sy); ankle axis and range from docs/tasks.md, "The original ant".
   struct Leg {
     double sx, sy;
     Eigen::Vector3d ankle_axis;

@@ -5,7 +5,7 @@
 
 namespace brhpo::test {
 
-// The MuJoCo ant of released-code.md section 1: torso sphere r 0.25 (0.327 kg), four legs of
+// The MuJoCo ant of docs/tasks.md, "The original ant": torso sphere r 0.25 (0.327 kg), four legs of
 // capsules r 0.08 (a welded thigh, a hip hinge about z, an ankle hinge about the leg's
 // diagonal), armature 1 and damping 1 on every hinge, 8 torque motors of 30 N m in the
 // original action order (hip_4, ankle_4, hip_1, ankle_1, ...). Joints in observation order.

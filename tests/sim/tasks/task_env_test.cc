@@ -57,7 +57,8 @@ TEST(TaskEnvTest, AntObservationIsTheOriginalLayout) {
   Rng rng(3);
   ResetResult r;
   env->Reset(rng, GoalMode::kTrain, &r);
-  // Reset noise of released-code.md 1.6: xy within 0.1 of the origin, z within 0.1 of 0.75.
+  // Reset noise of the original ant (docs/tasks.md, "The original ant"): xy within 0.1 of the
+  // origin, z within 0.1 of 0.75.
   EXPECT_LE(std::abs(r.observation[0]), 0.1f);
   EXPECT_LE(std::abs(r.observation[1]), 0.1f);
   EXPECT_NEAR(r.observation[2], 0.75f, 0.1f);

@@ -207,6 +207,7 @@ void RunEval(const EvalArgs& a) {
   const BrhpoConfig& config = dir.config();
   const std::string path = ResolveCheckpoint(a.run, a.checkpoint);
   const Checkpoint ckpt = Checkpoint::Load(path);
+  CheckCheckpointBelongsTo(ckpt, config);
   auto env = MakeEnv(config.world);
   Rng init(0);
   BrhpoAgent agent(config, EnvSpec::Of(*env), init);

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The single list of system dependencies: installs every Debian 12 package brhpo needs to
 # build, test and run. Idempotent and non-interactive; uses sudo when not root.
-# Optional benchmark comparators (never needed to build or test) with --comparators.
+# Optional benchmark comparators (never needed to build or test) with --comparators; clang and
+# its sanitizer and libFuzzer runtimes (the sanitizer/fuzz build of .ci/run and scripts/fuzz.sh)
+# with --sanitizers.
 set -euo pipefail
 
 packages=(
@@ -14,9 +16,13 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
 )
-if [[ "${1:-}" == "--comparators" ]]; then
-  packages+=(libmujoco-dev libqhull-dev libtorch-dev libopenblas0-openmp)
-fi
+for flag in "$@"; do
+  case "$flag" in
+    --comparators) packages+=(libmujoco-dev libqhull-dev libtorch-dev libopenblas0-openmp) ;;
+    --sanitizers) packages+=(clang-14 libclang-rt-14-dev llvm-14) ;;
+    *) echo "install-deps: unknown flag '$flag' (--comparators, --sanitizers)" >&2; exit 2 ;;
+  esac
+done
 
 sudo_cmd=()
 if [[ $(id -u) -ne 0 ]]; then

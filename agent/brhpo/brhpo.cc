@@ -363,6 +363,21 @@ void BrhpoAgent::RelabelEpisode(Rng& rng) {
   ep_subtasks_ = 0;
 }
 
+// A loss that is not finite means the networks have diverged (an absurd action box or reward
+// scale): the run stops with an error, so that no NaN reaches a CSV, and its last checkpoint
+// stays as it was.
+namespace {
+void RequireFiniteUpdate(const SacUpdateStats& s, const char* level, int64_t env_step) {
+  if (std::isfinite(s.critic_loss) && std::isfinite(s.actor_loss)) return;
+  throw Error(Location{"", 0, 0, std::string(level) + " level"},
+              "the update at env step " + std::to_string(env_step) +
+                  " gave a non-finite loss (critic " + std::to_string(s.critic_loss) + ", actor " +
+                  std::to_string(s.actor_loss) +
+                  "): the networks diverged; check the world's action box and reward scale. The "
+                  "run's last checkpoint is intact");
+}
+}  // namespace
+
 // ---- Update schedule ----
 // Low level: one SAC update per low_update_every env steps once D_l holds a batch.
 // High level: one per high_update_every env steps (default k) once D_h holds a batch, with the
@@ -371,6 +386,7 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   if (env_step % config_.low_update_every == 0 && low_replay_->size() >= config_.batch_size) {
     low_replay_->Sample(rng, &low_batch_);
     const SacUpdateStats s = low_->Update(low_batch_, rng);
+    RequireFiniteUpdate(s, "low", env_step);
     ++totals_.low_updates;
     totals_.low_critic_loss += s.critic_loss;
     totals_.low_actor_loss += s.actor_loss;
@@ -382,6 +398,7 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   if (env_step % config_.HighUpdateEvery() == 0 && high_replay_->size() >= config_.batch_size) {
     high_replay_->Sample(rng, &high_batch_);
     const SacUpdateStats s = high_->Update(high_batch_, rng, reachability_term_.get());
+    RequireFiniteUpdate(s, "high", env_step);
     ++totals_.high_updates;
     totals_.high_critic_loss += s.critic_loss;
     totals_.high_actor_loss += s.actor_loss;

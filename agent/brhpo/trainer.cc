@@ -1,5 +1,7 @@
 #include "agent/brhpo/trainer.h"
 
+#include <string>
+
 #include "common/error.h"
 
 namespace brhpo {
@@ -19,6 +21,44 @@ int64_t CheckpointEnvSteps(const Checkpoint& checkpoint) {
   r.U64();
   r.String();
   return r.I64();
+}
+
+void CheckCheckpointBelongsTo(const Checkpoint& checkpoint, const BrhpoConfig& config) {
+  SectionReader r(checkpoint, "trainer");
+  if (r.U32() != kTrainerStateVersion) r.Fail("unsupported trainer state version");
+  const std::string algo = r.String();
+  const std::string world = r.String();
+  const uint64_t seed = r.U64();
+  const std::string text = r.String();
+  if (algo != AlgoName(config.algo)) {
+    r.Fail("algo is '" + algo + "' in the file, '" + AlgoName(config.algo) + "' in this run");
+  }
+  if (WorldName(world) != WorldName(config.world)) {
+    r.Fail("world is '" + WorldName(world) + "' in the file, '" + WorldName(config.world) +
+           "' in this run");
+  }
+  if (seed != config.seed) {
+    r.Fail("seed is " + std::to_string(seed) + " in the file, " + std::to_string(config.seed) +
+           " in this run");
+  }
+  BrhpoConfig stored = DefaultConfigFor(config.world);
+  try {
+    ApplyConfigText(&stored, text, checkpoint.path() + " (trainer config)");
+  } catch (const Error& e) {
+    r.Fail(std::string("its config does not read back: ") + e.what());
+  }
+  // What the networks' shapes and the meaning of their outputs depend on. Learning rates,
+  // lambdas and the like only shape training, and a resume may change them with --set.
+  static const char* const kActing[] = {
+      "k",        "subgoal_range", "high_normalized", "clip_subgoals", "observe_achieved",
+      "distance", "hidden_width",  "hidden_layers"};
+  for (const std::string key : kActing) {
+    const std::string mine = GetConfigValue(config, key), theirs = GetConfigValue(stored, key);
+    if (mine != theirs) {
+      r.Fail(key + " is " + theirs + " in the file, " + mine +
+             " in this run (a checkpoint of another run?)");
+    }
+  }
 }
 
 Trainer::Trainer(const BrhpoConfig& config, GoalEnv* env, GoalEnv* eval_env)

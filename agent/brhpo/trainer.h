@@ -37,6 +37,13 @@ Rng EvalRng(uint64_t seed);
 // brhpo::Error naming the file when it is missing or malformed).
 int64_t CheckpointEnvSteps(const Checkpoint& checkpoint);
 
+// Refuses (brhpo::Error naming the file and the "trainer" section) a checkpoint that another run
+// wrote: another algorithm, world or seed, or a config that differs in a key that decides how
+// the agent acts (k, subgoal_range, high_normalized, clip_subgoals, observe_achieved, distance,
+// the network sizes). Both values are named. `brhpo eval` and `brhpo render` use it on the
+// checkpoint they are given.
+void CheckCheckpointBelongsTo(const Checkpoint& checkpoint, const BrhpoConfig& config);
+
 // One finished training episode.
 struct EpisodeMetrics {
   int64_t step = 0;          // env steps of training after the episode

@@ -185,6 +185,34 @@ TEST(TrainCli, ASecondWriterOfARunningRunIsRefused) {
   EXPECT_NE(after.output.find("resuming"), std::string::npos) << after.output;
 }
 
+// `brhpo eval RUN --checkpoint FILE` refuses a checkpoint that another run wrote: another seed,
+// or a config that changes how the agent acts (here k), both values named.
+TEST(TrainCli, EvalRefusesACheckpointOfAnotherRun) {
+  const std::string a = brhpo::testing::UniqueTempPath("cli_eval_a");
+  const std::string b = brhpo::testing::UniqueTempPath("cli_eval_b");
+  const std::string c = brhpo::testing::UniqueTempPath("cli_eval_c");
+  for (const std::string& d : {a, b, c}) fs::remove_all(d);
+  const std::string fast = std::string(kFast) + " --steps 500 --set eval_episodes=1";
+  ASSERT_EQ(Brhpo("train " + fast + " --out " + a).code, 0);
+  std::string other_seed = fast;
+  other_seed.replace(other_seed.find("--seed 3"), 8, "--seed 4");
+  ASSERT_EQ(Brhpo("train " + other_seed + " --out " + b).code, 0);
+  ASSERT_EQ(Brhpo("train " + fast + " --set k=5 --out " + c).code, 0);
+
+  const CliRun seed = Brhpo("eval " + a + " --checkpoint " + b + "/checkpoints/latest.ckpt");
+  EXPECT_EQ(seed.code, 1) << seed.output;
+  EXPECT_NE(seed.output.find(b + "/checkpoints/latest.ckpt: error: trainer: seed is 4 in the "
+                                 "file, 3 in this run"),
+            std::string::npos)
+      << seed.output;
+  const CliRun k = Brhpo("eval " + a + " --checkpoint " + c + "/checkpoints/latest.ckpt");
+  EXPECT_EQ(k.code, 1) << k.output;
+  EXPECT_NE(k.output.find("trainer: k is 5 in the file, 10 in this run"), std::string::npos)
+      << k.output;
+  EXPECT_EQ(Brhpo("eval " + a + " --episodes 1").code, 0);
+  for (const std::string& d : {a, b, c}) fs::remove_all(d);
+}
+
 TEST(TrainCli, SigtermWritesACheckpointAndExitsCleanly) {
   StopWithSignalWritesACheckpoint(SIGTERM, "sigterm");
 }

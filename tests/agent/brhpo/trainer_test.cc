@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -391,6 +392,38 @@ TEST(Trainer, CheckpointRefusalsNameWhatDiffers) {
             std::string::npos);
   // The right run loads it.
   EXPECT_EQ(refusal(TinyConfig(Algo::kBrhpo), ckpt), "(loaded)");
+}
+
+}  // namespace
+}  // namespace brhpo
+
+namespace brhpo {
+namespace {
+
+// Networks that diverge (here a reward scale of 1e30, which overflows the critic's loss) stop the
+// run with an error naming the level and the step, before a NaN reaches a metric.
+TEST(Trainer, ANonFiniteLossStopsTheRunWithAClearError) {
+  for (const char* level : {"low", "high"}) {
+    BrhpoConfig c = TinyConfig(Algo::kBrhpo);
+    (std::string(level) == "low" ? c.low_reward_scale : c.high_reward_scale) = 1e30f;
+    PointEnv env, eval_env;
+    Trainer t(c, &env, &eval_env);
+    std::string message = "(no error)";
+    try {
+      while (t.Step()) {
+        if (t.episode_finished()) {
+          EXPECT_TRUE(std::isfinite(t.last_episode().updates.low_critic_loss));
+          EXPECT_TRUE(std::isfinite(t.last_episode().updates.high_critic_loss));
+        }
+      }
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    EXPECT_NE(message.find(std::string(level) + " level: the update at env step "),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("gave a non-finite loss"), std::string::npos) << message;
+  }
 }
 
 }  // namespace

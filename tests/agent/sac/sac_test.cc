@@ -3,10 +3,12 @@
 #include "agent/sac/sac.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -472,6 +474,66 @@ TEST(SacCheckpointTest, TruncatedCorruptedAndForeignFilesAreRefused) {
                 std::to_string(8 + c.impl().critic[1].num_params() * 8 + 8) + ", " +
                 std::to_string(c.impl().critic[1].num_params() * 4 - 4) + " left");
   EXPECT_EQ(c.impl().policy.params(), c_before);
+  std::filesystem::remove(path);
+}
+
+// An untrusted file's size claims are checked against the file's real length and against the
+// agent's own sizes before anything is allocated from them: a header that claims 2^40 payload
+// bytes, a network layer of 10^9 units and a replay buffer of 10^12 transitions are refused,
+// and the process's peak memory does not grow.
+long PeakRssKb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+TEST(SacCheckpointTest, HugeSizeClaimsAreRefusedBeforeAnythingIsAllocated) {
+  Rng rng(37);
+  Sac a(SmallConfig(), rng);
+  ReplayBuffer replay(64, 3, 2, 2, 0);
+  Checkpoint ck;
+  a.Save(&ck);
+  replay.Save(&ck, "replay");
+  const std::string path = TempPath("huge.ckpt");
+  ck.Save(path);
+  const long rss_before = PeakRssKb();
+
+  // The header's payload size.
+  std::string bytes = [&] {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  const uint64_t payload = bytes.size() - 24 - 8;
+  const uint64_t claim = 1ULL << 40;
+  std::memcpy(bytes.data() + 16, &claim, 8);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  EXPECT_EQ(Message([&] { Checkpoint::Load(path); }),
+            path + ": error: truncated file: header says 1099511627776 payload bytes, file holds " +
+                std::to_string(payload));
+
+  // A layer of 10^9 units in the network's config section (a valid file otherwise).
+  Checkpoint huge = ck;
+  std::string config = huge.Get("sac/config");
+  const uint64_t units = 1000000000ULL;
+  std::memcpy(config.data() + 4 * 8, &units, 8);  // obs, goal, action, layers, hidden[0]
+  huge.Put("sac/config", config);
+  huge.Save(path);
+  Rng rng2(38);
+  Sac b(SmallConfig(), rng2);
+  EXPECT_EQ(Message([&] { b.Load(Checkpoint::Load(path)); }),
+            path + ": error: sac/config: hidden[0] is 1000000000 in the file, 8 in this agent");
+
+  // A replay buffer of 10^12 transitions.
+  Checkpoint big = ck;
+  std::string rb = big.Get("replay");
+  const uint64_t capacity = 1000000000000ULL;
+  std::memcpy(rb.data(), &capacity, 8);
+  big.Put("replay", rb);
+  big.Save(path);
+  ReplayBuffer other(64, 3, 2, 2, 0);
+  EXPECT_EQ(Message([&] { other.Load(Checkpoint::Load(path), "replay"); }),
+            path + ": error: replay: capacity is 1000000000000 in the file, 64 in this buffer");
+  EXPECT_LT(PeakRssKb() - rss_before, 64 * 1024) << "peak memory grew by more than 64 MiB";
   std::filesystem::remove(path);
 }
 

@@ -64,6 +64,10 @@ esac
 
 echo "fuzz_$target: $seconds s from $(find "$corpus" -type f | wc -l) corpus inputs"
 log="$artifacts/last-run.log"
+# UBSan stops at its first report; LeakSanitizer ignores the leaks of Debian's libassimp 5.2 on
+# malformed meshes (fuzz/lsan.supp says which), so that only our own leaks fail a run.
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp}
 set +e
 "$build/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
   -max_len=1048576 -print_final_stats=1 -artifact_prefix="$artifacts/" "$corpus" > "$log" 2>&1

@@ -212,7 +212,8 @@ std::string SectionReader::String() {
 }
 void SectionReader::Floats(float* data, int64_t n) {
   const size_t bytes = static_cast<size_t>(n) * sizeof(float);
-  std::memcpy(data, Take(bytes, "float array"), bytes);
+  const char* from = Take(bytes, "float array");
+  if (bytes > 0) std::memcpy(data, from, bytes);  // an empty array may have no storage at all
 }
 void SectionReader::MatrixInto(Eigen::MatrixXf* m, int64_t rows, int64_t cols,
                                const std::string& what) {

@@ -4,9 +4,13 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 namespace brhpo {
 namespace {
@@ -43,6 +47,53 @@ void CollectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
   }
 }
 
+// COLLADA (XML) files: the number lists must hold numbers only. assimp 5.2 (Debian 12) never
+// stops reading a <p> or <float_array> list that holds another character: it loops, growing
+// its arrays without bound (tens of GB in minutes; found by fuzz_urdf_loader, input in
+// tests/fuzz/urdf_loader/). Throws at `where`, naming the file's line and the list.
+void CheckColladaNumberLists(const std::string& path, const Location& where) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  static const char* const kLists[] = {"p", "vcount", "float_array", "int_array", "v", "h"};
+  for (const char* list : kLists) {
+    const std::string open = std::string("<") + list;
+    for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+      const size_t after = at + open.size();
+      if (after >= text.size() ||
+          (text[after] != '>' && text[after] != ' ' && text[after] != '\t' && text[after] != '\n' &&
+           text[after] != '\r')) {
+        continue;  // another element whose name starts the same way
+      }
+      const size_t close = text.find('>', after);
+      if (close == std::string::npos || text[close - 1] == '/') continue;
+      const size_t end = text.find('<', close + 1);
+      for (size_t i = close + 1; i < end && i < text.size(); ++i) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        if (std::isdigit(c) || std::isspace(c) || c == '-' || c == '+' || c == '.' || c == 'e' ||
+            c == 'E') {
+          continue;
+        }
+        const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + i, '\n'));
+        char shown[8];
+        std::snprintf(shown, sizeof(shown), c >= 0x20 && c < 0x7f ? "'%c'" : "0x%02x", c);
+        throw Error(where, "cannot read mesh '" + path + "': line " + std::to_string(line) + ": <" +
+                               list + "> holds " + shown +
+                               ", not a number (a COLLADA number list holds numbers only)");
+      }
+    }
+  }
+}
+
+bool IsCollada(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".dae") return true;
+  std::ifstream in(path, std::ios::binary);
+  char head[512] = {0};
+  in.read(head, sizeof(head) - 1);
+  return std::string(head).find("<COLLADA") != std::string::npos;
+}
+
 }  // namespace
 
 std::shared_ptr<const TriangleMesh> LoadTriangleMesh(const std::string& path,
@@ -55,6 +106,8 @@ std::shared_ptr<const TriangleMesh> LoadTriangleMesh(const std::string& path,
   if (!std::ifstream(path).good()) {
     throw Error(where, "mesh file '" + path + "' cannot be opened for reading");
   }
+
+  if (IsCollada(path)) CheckColladaNumberLists(path, where);
 
   Assimp::Importer importer;
   // URDF reads mesh coordinates in the link frame as they are (RViz and Gazebo do the same):

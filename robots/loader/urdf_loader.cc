@@ -503,6 +503,12 @@ Joint UrdfReader::ReadJoint(const XMLElement* e, const RobotModel& model) {
     joint.velocity = Number(limit, "velocity", f);
     if (joint.effort < 0.0)
       Fail(limit, f, "effort must be >= 0, got " + FormatNumber(joint.effort));
+    // The largest motors of real robots give about 1e4 N m; beyond 1e6 the float networks'
+    // action box overflows their losses.
+    if (joint.effort > 1e6) {
+      Fail(limit, f,
+           "effort " + FormatNumber(joint.effort) + " is beyond 1e6 (N or N m); is it in units?");
+    }
     if (joint.velocity < 0.0) {
       Fail(limit, f, "velocity must be >= 0, got " + FormatNumber(joint.velocity));
     }

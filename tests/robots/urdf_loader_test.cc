@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -206,6 +207,12 @@ TEST(UrdfLoaderErrorTest, LowerLimitAboveUpper) {
 )")),
       "t.urdf:5: error: joint 'j' <dynamics>: unknown attribute 'brhpo:armture' (known: "
       "brhpo:armature)");
+  EXPECT_EQ(
+      LoadError(TwoLinks(R"(  <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+    <limit lower="0" upper="1" effort="1e12" velocity="1"/></joint>
+)")),
+      "t.urdf:5: error: joint 'j' <limit>: effort 1e+12 is beyond 1e6 (N or N m); is it in "
+      "units?");
 }
 
 TEST(UrdfLoaderErrorTest, GeometryAndMaterial) {
@@ -295,6 +302,33 @@ TEST(UrdfLoaderErrorTest, MeshMissingOrUnreadable) {
             "t.urdf:2: error: link 'a' <visual> <mesh>: unsupported URI scheme 'http://' in "
             "'http://example.org/m.stl' (use a relative path, an absolute path, file:// or "
             "package://)");
+}
+
+// A COLLADA number list with something else in it is refused before assimp reads the file
+// (assimp 5.2 would loop on it without end, allocating without bound).
+TEST(UrdfLoaderErrorTest, ColladaNumberListWithAWordInItIsRefused) {
+  TempDir dir;
+  std::ifstream in(std::string(BRHPO_SOURCE_DIR) + "/tests/fuzz/urdf_loader/collada-junk-in-p.bin",
+                   std::ios::binary);
+  ASSERT_TRUE(in.good());
+  std::string dae((std::istreambuf_iterator<char>(in)), {});
+  dae.erase(0, 1);  // the fuzz target's mode byte
+  dir.Write("meshes/junk.dae", dae);
+  const std::string urdf = dir.Write("j.urdf", R"(<robot name="r">
+  <link name="a"><visual><geometry><mesh filename="meshes/junk.dae"/></geometry></visual></link>
+</robot>)");
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    LoadRobot(urdf);
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), urdf +
+                                         ":2: error: link 'a' <visual> <mesh>: cannot read mesh '" +
+                                         (dir.path() / "meshes/junk.dae").string() +
+                                         "': line 16: <p> holds 'a', not a number (a COLLADA "
+                                         "number list holds numbers only)");
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }
 
 TEST(UrdfLoaderErrorTest, FileProblems) {

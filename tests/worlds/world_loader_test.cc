@@ -552,3 +552,14 @@ TEST(WorldLoader, ReadmeExamplesLoad) {
 
 }  // namespace
 }  // namespace brhpo
+
+namespace brhpo {
+namespace {
+// Absurd scales are refused where they are written.
+TEST(WorldLoaderErrors, AbsurdCellSize) {
+  EXPECT_EQ(ErrorOf(kGrid + "cell_size: 1e6\n"),
+            "w.yaml:5:12: error: cell_size: cell_size 1e+06 m is beyond 1000 m");
+  EXPECT_NO_THROW(LoadWorldFromString(kGrid + "cell_size: 1000\n", "w.yaml"));
+}
+}  // namespace
+}  // namespace brhpo

@@ -497,6 +497,11 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
       ctx.Fail(root, "layout", "missing key 'layout' (the maze grid; or set kind: arm)");
     }
     spec.cell_size = OptPositive(ctx, top, "cell_size", 8.0);
+    // Bullet's float solver is made for bodies of centimetres to metres; a 1 km cell is no maze.
+    if (spec.cell_size > 1000.0) {
+      ctx.Fail(top.Get("cell_size"), top.Field("cell_size"),
+               "cell_size " + FormatNumber(spec.cell_size) + " m is beyond 1000 m");
+    }
     spec.wall_height = OptPositive(ctx, top, "wall_height", 0.5 * spec.cell_size);
     if (top.Has("blocks")) templates = ParseBlockTemplates(ctx, top.Get("blocks"));
 

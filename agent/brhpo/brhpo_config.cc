@@ -315,6 +315,12 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
   // 10 steps) the high level saturated at the faces (70-80 % of subgoals) and the low critic
   // diverged (mean Q +58,000 for rewards <= 0); with the world's box it stays bounded
   // (bench/results/trials/r3-range03-s1, r3-range0).
+  // The arms' low-level rewards are tip distances of 0.1-0.5 m, a tenth of the mazes': at the
+  // paper's alpha 0.2 the entropy term outweighs them and the low policy stays near uniform
+  // (7 joints: 23.5 of at most 25.8 nats after 200k steps, R ~1, success_final 0). At 0.02
+  // the same seed reached success_final 0.2 and any-step 0.9 by 50k
+  // (bench/results/trials/r3-default-s1, r3-lowalpha002).
+  if (name == "Reacher3D" || name == "Pusher") c.low_alpha = 0.02f;
   // Reacher3D observes q, the target and qd, not the tip psi(s) (Pusher observes it).
   if (name == "Reacher3D") c.observe_achieved = true;
   if (name == "Pusher") c.high_relabel = 0;  // psi(s) is the tip, the task judges the puck
@@ -340,6 +346,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->observe_achieved = false;
   c->failure_terminal = true;
   c->high_relabel = 0;
+  c->low_alpha = 0.2f;
 }
 
 void SetConfigValue(BrhpoConfig* config, const std::string& key, const std::string& value,

@@ -52,6 +52,9 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_GT(c.high_relabel, 0);
   EXPECT_FALSE(c.observe_achieved);
   EXPECT_TRUE(DefaultConfigFor("Reacher3D").observe_achieved);
+  EXPECT_EQ(c.low_alpha, 0.2f);
+  EXPECT_EQ(DefaultConfigFor("Reacher3D").low_alpha, 0.02f);
+  EXPECT_EQ(DefaultConfigFor("Pusher").low_alpha, 0.02f);
   ApplyPreset(&c, "paper");
   EXPECT_FALSE(c.high_normalized);
   EXPECT_FALSE(c.clip_subgoals);
@@ -64,6 +67,7 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   BrhpoConfig arm = DefaultConfigFor("Reacher3D");
   ApplyPreset(&arm, "paper");
   EXPECT_FALSE(arm.observe_achieved);
+  EXPECT_EQ(arm.low_alpha, 0.2f);
   BrhpoConfig d = DefaultConfigFor("PointMaze");
   ApplyPreset(&d, "default");
   EXPECT_EQ(ConfigToText(d), ConfigToText(DefaultConfigFor("PointMaze")));

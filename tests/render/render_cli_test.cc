@@ -214,7 +214,10 @@ TEST(RenderCli, RenderErrorsAreClear) {
 // Train a few steps, then render from the checkpoint: evaluation with physics, recorded poses.
 TEST(RenderCliSmoke, RenderFromACheckpoint) {
   const fs::path run = TempDir("trained") / "run";
-  const CliRun train = Brhpo("train --world PointMaze --steps 600 --seed 3 --out " + run.string());
+  const CliRun train = Brhpo(
+      "train --world PointMaze --steps 600 --seed 3 --set eval_episodes=1 --set hidden_width=32 "
+      "--set batch_size=32 --set low_replay=20000 --out " +
+      run.string());
   ASSERT_EQ(train.code, 0) << train.output;
   const fs::path out = run / "episode.mp4";
   const CliRun r =

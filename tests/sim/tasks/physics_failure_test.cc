@@ -1,5 +1,6 @@
 // Bad physics ends the episode with a flag and never returns non-finite numbers: a light ball
-// on x/y slide joints driven by an absurd force leaves the world in one control step.
+// on x/y slide joints driven by an absurd force (1e6 N on 2 g, the most a URDF may declare)
+// leaves the world in a few control steps.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -27,11 +28,11 @@ constexpr const char* kRocketUrdf = R"(<?xml version="1.0"?>
   </link>
   <joint name="x" type="prismatic">
     <parent link="world"/><child link="slider_x"/><origin xyz="0 0 0.1"/><axis xyz="1 0 0"/>
-    <limit lower="-1e12" upper="1e12" effort="1e12" velocity="0"/>
+    <limit lower="-1e12" upper="1e12" effort="1e6" velocity="0"/>
   </joint>
   <joint name="y" type="prismatic">
     <parent link="slider_x"/><child link="ball"/><axis xyz="0 1 0"/>
-    <limit lower="-1e12" upper="1e12" effort="1e12" velocity="0"/>
+    <limit lower="-1e12" upper="1e12" effort="1e6" velocity="0"/>
   </joint>
 </robot>
 )";
@@ -55,7 +56,7 @@ episode_steps: 50
   env->Reset(rng, GoalMode::kTrain, &r);
   StepResult s;
   Eigen::VectorXf push(2);
-  push << 1e12f, 1e12f;
+  push << 1e6f, 1e6f;
   bool failed = false;
   for (int t = 0; t < 50 && !failed; ++t) {
     env->Step(push, &s);

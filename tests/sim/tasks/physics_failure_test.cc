@@ -79,3 +79,37 @@ episode_steps: 50
 
 }  // namespace
 }  // namespace brhpo
+
+namespace brhpo {
+namespace {
+
+// Gravity of 1e4 m/s^2 (a thousand times the Earth's) on the point robot: the episode runs (or
+// ends flagged), and every number it returns is finite.
+TEST(PhysicsFailureTest, AbsurdGravityRunsWithFiniteNumbers) {
+  const std::string world = R"(robot: robots/models/point/point.urdf
+cell_size: 4
+gravity: [0, 0, -10000]
+layout: |
+  #####
+  #S.G#
+  #####
+episode_steps: 200
+)";
+  auto env = MakeEnv(LoadWorldFromString(world, "heavy.yaml"));
+  Rng rng(2);
+  ResetResult r;
+  env->Reset(rng, GoalMode::kTrain, &r);
+  StepResult s;
+  Eigen::VectorXf a(2);
+  for (int t = 0; t < 200; ++t) {
+    a << static_cast<float>(rng.Uniform(-5, 5)), static_cast<float>(rng.Uniform(-5, 5));
+    env->Step(a, &s);
+    ASSERT_TRUE(s.observation.allFinite()) << "step " << t;
+    ASSERT_TRUE(s.achieved_goal.allFinite()) << "step " << t;
+    ASSERT_TRUE(std::isfinite(s.reward)) << "step " << t;
+    if (s.terminated || s.truncated) break;
+  }
+}
+
+}  // namespace
+}  // namespace brhpo

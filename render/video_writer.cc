@@ -77,9 +77,34 @@ void VideoWriter::Write(const Image& frame) {
   ++frames_;
 }
 
+namespace {
+
+// Frames in a finished video file as its container records them; -1 if it does not open.
+int FramesInFile(const std::string& path) {
+  cv::VideoCapture capture(path, cv::CAP_FFMPEG);
+  if (!capture.isOpened()) return -1;
+  return static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT));
+}
+
+}  // namespace
+
 void VideoWriter::Close() {
   if (!impl_->writer.isOpened()) return;
   impl_->writer.release();
+  // OpenCV's writer reports no write errors: a full disk (ENOSPC) or a file-size limit (EFBIG)
+  // shows only as a short or unreadable file. Count what reached the file before naming it.
+  if (frames_ > 0) {
+    const int in_file = FramesInFile(temp_path_);
+    if (in_file != frames_) {
+      std::remove(temp_path_.c_str());
+      throw Error(Location{path_, 0, 0, ""},
+                  "the video could not be written completely (" +
+                      (in_file < 0 ? std::string("the file is unreadable")
+                                   : std::to_string(in_file) + " of " + std::to_string(frames_) +
+                                         " frames in the file") +
+                      "); is the disk full? Nothing was left under this name or " + temp_path_);
+    }
+  }
   std::error_code ec;
   std::filesystem::rename(temp_path_, path_, ec);
   if (ec) {

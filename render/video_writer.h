@@ -24,7 +24,9 @@ class VideoWriter {
 
   // Appends a frame. Throws brhpo::Error when its size differs from the video's.
   void Write(const Image& frame);
-  // Finishes the file and moves it to its final name. Throws brhpo::Error on failure.
+  // Finishes the file, checks that every frame reached it (a full disk shows only as a short
+  // file), and moves it to its final name. Throws brhpo::Error, and removes the partial file,
+  // on failure.
   void Close();
 
   const std::string& path() const { return path_; }

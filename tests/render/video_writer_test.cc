@@ -2,10 +2,13 @@
 #include "render/video_writer.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <opencv2/videoio.hpp>
+#include <random>
 
 #include "common/error.h"
 #include "render/scene_renderer.h"
@@ -86,6 +89,51 @@ TEST(VideoWriter, RefusesBadExtensionsSizesAndFrames) {
   EXPECT_THROW(VideoWriter("/nonexistent-folder/x.mp4", 64, 64, 30.0), Error);
   VideoWriter video(TempPath("wrong.mp4"), 64, 64, 30.0);
   EXPECT_THROW(video.Write(Solid(32, 32, 0, 0, 0)), Error);
+}
+
+// A full disk, simulated by a file-size limit (writes fail with EFBIG, as with ENOSPC): Close()
+// says so, leaves no file under either name, and the same video succeeds once there is room.
+TEST(VideoWriter, AFullDiskIsReportedAndLeavesNoFile) {
+  std::signal(SIGXFSZ, SIG_IGN);  // as `brhpo` does: failed writes return EFBIG
+  const std::string path = TempPath("full.mp4");
+  const std::string part = TempPath("full.part.mp4");
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::vector<Image> frames;
+  for (int i = 0; i < 40; ++i) {
+    Image noise(320, 240);  // noise does not compress: 40 frames are far above the limit
+    for (uint8_t& v : noise.rgb) v = static_cast<uint8_t>(byte(rng));
+    frames.push_back(std::move(noise));
+  }
+  rlimit old{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  std::string message;
+  {
+    VideoWriter video(path, 320, 240, 30.0);
+    rlimit small = old;
+    small.rlim_cur = 64 * 1024;
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+    for (const Image& f : frames) video.Write(f);
+    try {
+      video.Close();
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &old), 0);
+  }
+  EXPECT_NE(message.find("full.mp4"), std::string::npos) << message;
+  EXPECT_NE(message.find("disk full"), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(part));
+  // Room again: the same frames make a complete file.
+  {
+    VideoWriter video(path, 320, 240, 30.0);
+    for (const Image& f : frames) video.Write(f);
+    video.Close();
+  }
+  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
+  ASSERT_TRUE(cap.isOpened());
+  EXPECT_EQ(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_COUNT)), 40);
 }
 
 TEST(TrajectoryVideo, ReplaysEveryStepAndMovesRecordedVisuals) {

@@ -388,16 +388,13 @@ class PoseRecorder final : public GoalEnv {
 // goals), recording every visual's pose per step.
 std::vector<Trajectory> EvaluateCheckpoint(const BrhpoConfig& config, const std::string& path,
                                            int episodes, TaskEnv* env) {
-  const Checkpoint ckpt = Checkpoint::Load(path);
-  Rng init(0);
-  BrhpoAgent agent(config, EnvSpec::Of(*env), init);
-  agent.Load(ckpt);
-  const int64_t step = CheckpointEnvSteps(ckpt);
+  const TrainedPolicy policy = LoadTrainedPolicy(Checkpoint::Load(path), config, EnvSpec::Of(*env));
   env->set_eval_episode(0);
   Rng rng = EvalRng(config.seed);
   Progress progress("evaluate", "step");
   PoseRecorder recorder(env, &progress, episodes * env->max_episode_steps());
-  const EvalResult result = Evaluate(recorder, agent, episodes, episodes, rng, step);
+  const EvalResult result =
+      Evaluate(recorder, *policy.agent, episodes, episodes, rng, policy.env_steps);
   progress.Finish();
   std::vector<Trajectory> trajectories = result.trajectories;
   for (size_t e = 0; e < trajectories.size(); ++e) {

@@ -206,17 +206,14 @@ void RunEval(const EvalArgs& a) {
   RunDirectory dir = RunDirectory::Open(a.run);
   const BrhpoConfig& config = dir.config();
   const std::string path = ResolveCheckpoint(a.run, a.checkpoint);
-  const Checkpoint ckpt = Checkpoint::Load(path);
-  CheckCheckpointBelongsTo(ckpt, config);
   auto env = MakeEnv(config.world);
-  Rng init(0);
-  BrhpoAgent agent(config, EnvSpec::Of(*env), init);
-  agent.Load(ckpt);
-  const int64_t step = CheckpointEnvSteps(ckpt);
+  const TrainedPolicy policy = LoadTrainedPolicy(Checkpoint::Load(path), config, EnvSpec::Of(*env));
+  const int64_t step = policy.env_steps;
   const int episodes = a.episodes > 0 ? a.episodes : config.eval_episodes;
   env->set_eval_episode(0);
   Rng rng = EvalRng(config.seed);
-  const EvalResult result = Evaluate(*env, agent, episodes, a.record ? episodes : 0, rng, step);
+  const EvalResult result =
+      Evaluate(*env, *policy.agent, episodes, a.record ? episodes : 0, rng, step);
   if (a.record) dir.WriteTrajectories(result);
   if (a.json) {
     nlohmann::json j;

@@ -13,37 +13,62 @@ constexpr uint32_t kTrainerStateVersion = 1;
 
 Rng EvalRng(uint64_t seed) { return Rng(seed ^ 0x9E3779B97F4A7C15ULL); }
 
+namespace {
+
+// The fixed head of a checkpoint's "trainer" section, in the order Trainer::Save writes it.
+struct TrainerHeader {
+  std::string algo;
+  std::string world;
+  uint64_t seed = 0;
+  std::string config_text;  // the run's resolved config, as `config.txt` has it
+  int64_t env_steps = 0;
+  int64_t episodes = 0;
+  int64_t last_eval_step = 0;
+};
+
+TrainerHeader ReadTrainerHeader(SectionReader& r) {
+  if (r.U32() != kTrainerStateVersion) r.Fail("unsupported trainer state version");
+  TrainerHeader h;
+  h.algo = r.String();
+  h.world = r.String();
+  h.seed = r.U64();
+  h.config_text = r.String();
+  h.env_steps = r.I64();
+  h.episodes = r.I64();
+  h.last_eval_step = r.I64();
+  return h;
+}
+
+// Refuses a checkpoint of another algorithm, world (by name: a world file may have moved; the
+// sizes are checked by the agent) or seed, naming both values.
+void CheckIdentity(const SectionReader& r, const TrainerHeader& h, const BrhpoConfig& config) {
+  if (h.algo != AlgoName(config.algo)) {
+    r.Fail("algo is '" + h.algo + "' in the file, '" + AlgoName(config.algo) + "' in this run");
+  }
+  if (WorldName(h.world) != WorldName(config.world)) {
+    r.Fail("world is '" + WorldName(h.world) + "' in the file, '" + WorldName(config.world) +
+           "' in this run");
+  }
+  if (h.seed != config.seed) {
+    r.Fail("seed is " + std::to_string(h.seed) + " in the file, " + std::to_string(config.seed) +
+           " in this run");
+  }
+}
+
+}  // namespace
+
 int64_t CheckpointEnvSteps(const Checkpoint& checkpoint) {
   SectionReader r(checkpoint, "trainer");
-  if (r.U32() != kTrainerStateVersion) r.Fail("unsupported trainer state version");
-  r.String();
-  r.String();
-  r.U64();
-  r.String();
-  return r.I64();
+  return ReadTrainerHeader(r).env_steps;
 }
 
 void CheckCheckpointBelongsTo(const Checkpoint& checkpoint, const BrhpoConfig& config) {
   SectionReader r(checkpoint, "trainer");
-  if (r.U32() != kTrainerStateVersion) r.Fail("unsupported trainer state version");
-  const std::string algo = r.String();
-  const std::string world = r.String();
-  const uint64_t seed = r.U64();
-  const std::string text = r.String();
-  if (algo != AlgoName(config.algo)) {
-    r.Fail("algo is '" + algo + "' in the file, '" + AlgoName(config.algo) + "' in this run");
-  }
-  if (WorldName(world) != WorldName(config.world)) {
-    r.Fail("world is '" + WorldName(world) + "' in the file, '" + WorldName(config.world) +
-           "' in this run");
-  }
-  if (seed != config.seed) {
-    r.Fail("seed is " + std::to_string(seed) + " in the file, " + std::to_string(config.seed) +
-           " in this run");
-  }
+  const TrainerHeader h = ReadTrainerHeader(r);
+  CheckIdentity(r, h, config);
   BrhpoConfig stored = DefaultConfigFor(config.world);
   try {
-    ApplyConfigText(&stored, text, checkpoint.path() + " (trainer config)");
+    ApplyConfigText(&stored, h.config_text, checkpoint.path() + " (trainer config)");
   } catch (const Error& e) {
     r.Fail(std::string("its config does not read back: ") + e.what());
   }
@@ -59,6 +84,17 @@ void CheckCheckpointBelongsTo(const Checkpoint& checkpoint, const BrhpoConfig& c
              " in this run (a checkpoint of another run?)");
     }
   }
+}
+
+TrainedPolicy LoadTrainedPolicy(const Checkpoint& checkpoint, const BrhpoConfig& config,
+                                const EnvSpec& spec) {
+  CheckCheckpointBelongsTo(checkpoint, config);
+  TrainedPolicy policy;
+  Rng unused(0);  // the weights come from the file
+  policy.agent = std::make_unique<BrhpoAgent>(config, spec, unused);
+  policy.agent->Load(checkpoint);
+  policy.env_steps = CheckpointEnvSteps(checkpoint);
+  return policy;
 }
 
 Trainer::Trainer(const BrhpoConfig& config, GoalEnv* env, GoalEnv* eval_env)
@@ -184,35 +220,17 @@ void Trainer::Save(Checkpoint* checkpoint) const {
 void Trainer::Load(const Checkpoint& checkpoint) {
   // Read and check the trainer's own section before anything changes.
   SectionReader r(checkpoint, "trainer");
-  if (r.U32() != kTrainerStateVersion) r.Fail("unsupported trainer state version");
-  const std::string algo = r.String();
-  const std::string world = r.String();
-  const uint64_t seed = r.U64();
-  r.String();  // the config text, for people reading the file
-  const int64_t env_steps = r.I64();
-  const int64_t episodes = r.I64();
-  const int64_t last_eval_step = r.I64();
+  const TrainerHeader h = ReadTrainerHeader(r);
   Rng env_rng, act_rng, update_rng;
   env_rng.RestoreState(r.String());
   act_rng.RestoreState(r.String());
   update_rng.RestoreState(r.String());
   r.Finish();
-  if (algo != AlgoName(config_.algo)) {
-    r.Fail("algo is '" + algo + "' in the file, '" + AlgoName(config_.algo) + "' in this run");
-  }
-  if (seed != config_.seed) {
-    r.Fail("seed is " + std::to_string(seed) + " in the file, " + std::to_string(config_.seed) +
-           " in this run");
-  }
-  // By name: a world file may have moved; the sizes are checked by the agent.
-  if (WorldName(world) != WorldName(config_.world)) {
-    r.Fail("world is '" + WorldName(world) + "' in the file, '" + WorldName(config_.world) +
-           "' in this run");
-  }
+  CheckIdentity(r, h, config_);
   agent_->Load(checkpoint);
-  env_steps_ = env_steps;
-  episodes_ = episodes;
-  last_eval_step_ = last_eval_step;
+  env_steps_ = h.env_steps;
+  episodes_ = h.episodes;
+  last_eval_step_ = h.last_eval_step;
   env_rng_ = env_rng;
   act_rng_ = act_rng;
   update_rng_ = update_rng;

@@ -44,6 +44,17 @@ int64_t CheckpointEnvSteps(const Checkpoint& checkpoint);
 // checkpoint they are given.
 void CheckCheckpointBelongsTo(const Checkpoint& checkpoint, const BrhpoConfig& config);
 
+// A trained agent read back from a checkpoint of this run, and the env steps it was taken at.
+struct TrainedPolicy {
+  std::unique_ptr<BrhpoAgent> agent;
+  int64_t env_steps = 0;
+};
+// CheckCheckpointBelongsTo, then the agent's weights and state (brhpo::Error naming the file on
+// any mismatch, including the observation and action sizes of spec). What `brhpo eval` and
+// `brhpo render` evaluate.
+TrainedPolicy LoadTrainedPolicy(const Checkpoint& checkpoint, const BrhpoConfig& config,
+                                const EnvSpec& spec);
+
 // One finished training episode.
 struct EpisodeMetrics {
   int64_t step = 0;          // env steps of training after the episode

@@ -236,6 +236,16 @@ TEST(RenderCliSmoke, RenderFromACheckpoint) {
   EXPECT_NE(r.output.find("evaluate: step "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("render: frame "), std::string::npos) << r.output;
   EXPECT_FALSE(cv::imread((run / "episode.png").string()).empty());
+  // Another run's checkpoint (seed 5's run, this run's file) is refused, both seeds named.
+  const fs::path other = TempDir("other");
+  WriteText(other / "config.txt", "world = PointMaze\nalgo = brhpo\nseed = 5\n");
+  const CliRun foreign = Brhpo("render " + other.string() + " --checkpoint " +
+                               (run / "checkpoints" / "latest.ckpt").string() + " -o " +
+                               (other / "x.mp4").string());
+  EXPECT_EQ(foreign.code, 1) << foreign.output;
+  EXPECT_NE(foreign.output.find("seed is 3 in the file, 5 in this run"), std::string::npos)
+      << foreign.output;
+  EXPECT_FALSE(fs::exists(other / "x.mp4"));
 }
 
 }  // namespace

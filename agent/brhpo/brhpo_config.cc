@@ -8,6 +8,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/text.h"
 
 namespace brhpo {
 namespace {
@@ -17,36 +18,6 @@ const std::vector<std::pair<Algo, std::string>>& AlgoNames() {
       {Algo::kBrhpo, "brhpo"},     {Algo::kVanilla, "vanilla"}, {Algo::kNoReg, "noreg"},
       {Algo::kNoBonus, "nobonus"}, {Algo::kSac, "sac"},         {Algo::kReleased, "released"}};
   return names;
-}
-
-int EditDistance(const std::string& a, const std::string& b) {
-  std::vector<int> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
-  for (size_t i = 1; i <= a.size(); ++i) {
-    int diag = row[0];
-    row[0] = static_cast<int>(i);
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const int up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-// " (did you mean 'x'?)" for the closest candidate within a few edits, else "".
-std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string best;
-  int best_distance = 4;
-  for (const std::string& c : candidates) {
-    // A prefix of a key ("batch" for "batch_size") counts as close.
-    const int d = c.rfind(word, 0) == 0 && word.size() >= 3 ? 1 : EditDistance(word, c);
-    if (d < best_distance) {
-      best_distance = d;
-      best = c;
-    }
-  }
-  return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }
 
 // ---- Value parsing: the whole text must parse ----

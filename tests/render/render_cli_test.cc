@@ -239,9 +239,9 @@ TEST(RenderCliSmoke, RenderFromACheckpoint) {
   // Another run's checkpoint (seed 5's run, this run's file) is refused, both seeds named.
   const fs::path other = TempDir("other");
   WriteText(other / "config.txt", "world = PointMaze\nalgo = brhpo\nseed = 5\n");
-  const CliRun foreign = Brhpo("render " + other.string() + " --checkpoint " +
-                               (run / "checkpoints" / "latest.ckpt").string() + " -o " +
-                               (other / "x.mp4").string());
+  const CliRun foreign =
+      Brhpo("render " + other.string() + " --checkpoint " +
+            (run / "checkpoints" / "latest.ckpt").string() + " -o " + (other / "x.mp4").string());
   EXPECT_EQ(foreign.code, 1) << foreign.output;
   EXPECT_NE(foreign.output.find("seed is 3 in the file, 5 in this run"), std::string::npos)
       << foreign.output;

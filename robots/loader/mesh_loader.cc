@@ -51,9 +51,8 @@ void CollectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
 // stops reading a <p> or <float_array> list that holds another character: it loops, growing
 // its arrays without bound (tens of GB in minutes; found by fuzz_urdf_loader, input in
 // tests/fuzz/urdf_loader/). Throws at `where`, naming the file's line and the list.
-void CheckColladaNumberLists(const std::string& path, const Location& where) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
+void CheckColladaNumberLists(const std::string& text, const std::string& path,
+                             const Location& where) {
   static const char* const kLists[] = {"p", "vcount", "float_array", "int_array", "v", "h"};
   for (const char* list : kLists) {
     const std::string open = std::string("<") + list;
@@ -84,14 +83,12 @@ void CheckColladaNumberLists(const std::string& path, const Location& where) {
   }
 }
 
-bool IsCollada(const std::string& path) {
+// By extension, or by a <COLLADA> element near the start of the text (as assimp detects it).
+bool IsCollada(const std::string& path, const std::string& text) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".dae") return true;
-  std::ifstream in(path, std::ios::binary);
-  char head[512] = {0};
-  in.read(head, sizeof(head) - 1);
-  return std::string(head).find("<COLLADA") != std::string::npos;
+  return text.substr(0, 511).find("<COLLADA") != std::string::npos;
 }
 
 }  // namespace
@@ -103,11 +100,11 @@ std::shared_ptr<const TriangleMesh> LoadTriangleMesh(const std::string& path,
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(where, "mesh file '" + path + "' does not exist");
   if (fs::is_directory(path, ec)) throw Error(where, "mesh file '" + path + "' is a directory");
-  if (!std::ifstream(path).good()) {
-    throw Error(where, "mesh file '" + path + "' cannot be opened for reading");
-  }
-
-  if (IsCollada(path)) CheckColladaNumberLists(path, where);
+  std::ifstream in(path, std::ios::binary);
+  if (!in.good()) throw Error(where, "mesh file '" + path + "' cannot be opened for reading");
+  // Read once, for the checks assimp needs done before it sees the file.
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  if (IsCollada(path, text)) CheckColladaNumberLists(text, path, where);
 
   Assimp::Importer importer;
   // URDF reads mesh coordinates in the link frame as they are (RViz and Gazebo do the same):

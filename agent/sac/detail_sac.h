@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -70,8 +71,15 @@ class SacImpl {
   std::vector<Eigen::VectorXf> q_scratch;
 
  private:
+  // The phases of Step, in order (sac.cc has each one's equation).
+  void TargetPhase(const Batch& batch, float alpha);
+  void CurrentPhase(const Batch& batch, const std::atomic<bool>& noise_ready);
   void CriticForward(int j, const Batch& batch);
   void CriticPhase(int j, bool apply);
+  void ActorPhase(const Batch& batch, float alpha, ActorExtraTerm* extra, SacUpdateStats* stats);
+  void PolicyStep();
+  void AlphaStep(SacUpdateStats* stats);
+  void PolyakStep();
 };
 
 }  // namespace brhpo::detail

@@ -133,9 +133,10 @@ void SacImpl::CriticForward(int j, const Batch& b) {
   Forward(critic[j], critic_work[j], batch);
 }
 
-// Critic j's share of the update (runs on thread j) after CriticForward(j): its TD loss,
-// gradient and Adam step, then its value and action-gradient at the policy's sample for the
-// actor loss.
+// Phase 2, critic j on thread j (after CriticForward(j) in phase 1): its TD loss
+//   L_Qj = mean_b (Q_j(s, a) - y)^2,
+// gradient and Adam step, then its value Q_j(s, a~) and action gradient dQ_j/da~ at the
+// policy's sample, for the actor loss.
 void SacImpl::CriticPhase(int j, bool apply) {
   const int a_dim = config.action_dim;
   MlpWork& w = critic_work[j];
@@ -159,67 +160,53 @@ void SacImpl::CriticPhase(int j, bool apply) {
   dq_da[j] = w.input_grad().bottomRows(a_dim);
 }
 
-SacUpdateStats SacImpl::Step(const Batch& b, ActorExtraTerm* extra, bool apply, Rng* noise) {
+// ---- The update's phases, in the order Step runs them ----------------------------------
+// Phase 1 runs as two halves at once (TargetPhase on the calling thread, CurrentPhase on the
+// worker), phase 2 as one critic per thread; the rest on the calling thread, with the policy's
+// Adam step and the Polyak step split over both.
+
+// Phase 1, calling thread. The critic target, with a' ~ pi(.|s'):
+//   y = r + gamma * mask * (min_j Q'_j(s', a') - alpha log pi(a'|s')).
+void SacImpl::TargetPhase(const Batch& b, float alpha) {
   const int o = config.obs_dim, g = config.goal_dim;
-  const float alpha = std::exp(log_alpha);
-  SacUpdateStats stats;
-  stats.alpha = alpha;
-
-  // Noise: drawn on this thread, in the fixed order of DrawNoise, while the worker already runs
-  // the policy's forward pass at s (which needs none); the worker waits for it only before
-  // sampling. Without a worker, drawn before anything runs.
-  std::atomic<bool> noise_ready{noise == nullptr};
-  if (noise != nullptr && !pair->parallel()) {
-    DrawNoise(*noise);
-    noise_ready = true;
-    noise = nullptr;
+  Eigen::MatrixXf& in = sample_next.work.input();
+  in.topRows(o) = b.next_obs;
+  in.bottomRows(g) = b.next_goal;
+  SampleForward(policy, shape, sample_next, batch);
+  for (int j = 0; j < 2; ++j) {
+    Eigen::MatrixXf& tin = target_work[j].input();
+    tin.topRows(o) = b.next_obs;
+    tin.middleRows(o, g) = b.next_goal;
+    tin.bottomRows(config.action_dim) = sample_next.action;
+    Forward(target[j], target_work[j], batch);
   }
+  const auto q1 = target_work[0].output().row(0).array();
+  const auto q2 = target_work[1].output().row(0).array();
+  y = (b.reward.array() +
+       config.gamma * b.mask.array() * (q1.min(q2) - alpha * sample_next.log_prob.array()))
+          .matrix();
+}
 
-  // Critic target: y = r + gamma * mask * (min_j Q'_j(s', a') - alpha log pi(a'|s')) with
-  // a' ~ pi(.|s'), on this thread; meanwhile, on the worker, the policy sample a~ at s (for
-  // the actor loss) and both critics' Q_j(s, a) (for the critic loss), which need no y.
-  auto target_side = [&] {
-    if (noise != nullptr) {
-      DrawNoise(*noise);
-      noise_ready.store(true, std::memory_order_release);
-      noise_ready.notify_one();
-    }
-    Eigen::MatrixXf& in = sample_next.work.input();
-    in.topRows(o) = b.next_obs;
-    in.bottomRows(g) = b.next_goal;
-    SampleForward(policy, shape, sample_next, batch);
-    for (int j = 0; j < 2; ++j) {
-      Eigen::MatrixXf& tin = target_work[j].input();
-      tin.topRows(o) = b.next_obs;
-      tin.middleRows(o, g) = b.next_goal;
-      tin.bottomRows(config.action_dim) = sample_next.action;
-      Forward(target[j], target_work[j], batch);
-    }
-    const auto q1 = target_work[0].output().row(0).array();
-    const auto q2 = target_work[1].output().row(0).array();
-    y = (b.reward.array() +
-         config.gamma * b.mask.array() * (q1.min(q2) - alpha * sample_next.log_prob.array()))
-            .matrix();
-  };
-  auto current_side = [&] {
-    Eigen::MatrixXf& in = sample_cur.work.input();
-    in.topRows(o) = b.obs;
-    in.bottomRows(g) = b.goal;
-    Forward(policy, sample_cur.work, batch);
-    noise_ready.wait(false, std::memory_order_acquire);
-    SampleFromOutput(shape, sample_cur, batch);
-    CriticForward(0, b);
-    CriticForward(1, b);
-  };
-  pair->Run(target_side, current_side);
+// Phase 1, worker. What needs no y: the policy sample a~ ~ pi(.|s) for the actor loss (its
+// noise must be drawn first: waits for noise_ready) and both critics' Q_j(s, a) for the critic
+// loss.
+void SacImpl::CurrentPhase(const Batch& b, const std::atomic<bool>& noise_ready) {
+  const int o = config.obs_dim, g = config.goal_dim;
+  Eigen::MatrixXf& in = sample_cur.work.input();
+  in.topRows(o) = b.obs;
+  in.bottomRows(g) = b.goal;
+  Forward(policy, sample_cur.work, batch);
+  noise_ready.wait(false, std::memory_order_acquire);
+  SampleFromOutput(shape, sample_cur, batch);
+  CriticForward(0, b);
+  CriticForward(1, b);
+}
 
-  // Critic loss and step (one critic per thread), then each critic's value and action
-  // gradient at the policy sample a~.
-  pair->Run([&] { CriticPhase(0, apply); }, [&] { CriticPhase(1, apply); });
-  stats.critic_loss = critic_loss[0] + critic_loss[1];
-  stats.mean_q = (q_sum[0] + q_sum[1]) / (2.0f * batch);
-
-  // Actor loss L_pi = mean_b (alpha log pi(a~|s) - min_j Q_j(s, a~)) + extra(a~).
+// Phase 3. The actor loss and its gradient through the policy (the critics, already stepped,
+// get none):
+//   L_pi = mean_b (alpha log pi(a~|s) - min_j Q_j(s, a~)) + extra(a~).
+void SacImpl::ActorPhase(const Batch& b, float alpha, ActorExtraTerm* extra,
+                         SacUpdateStats* stats) {
   const float inv_b = 1.0f / batch;
   float loss = 0;
   float q_grad_sum = 0;
@@ -229,48 +216,86 @@ SacUpdateStats SacImpl::Step(const Batch& b, ActorExtraTerm* extra, bool apply, 
     sample_cur.action_grad.col(s) = -inv_b * dq_da[j].col(s);
     q_grad_sum += dq_da[j].col(s).norm();
   }
-  stats.q_grad_norm = q_grad_sum * inv_b;
+  stats->q_grad_norm = q_grad_sum * inv_b;
   loss *= inv_b;
   sample_cur.log_prob_grad.setConstant(alpha * inv_b);
   if (extra != nullptr) {
-    stats.extra_term = extra->Evaluate(sample_cur.action, b, &extra_grad);
+    stats->extra_term = extra->Evaluate(sample_cur.action, b, &extra_grad);
     sample_cur.action_grad += extra_grad;
-    loss += stats.extra_term;
+    loss += stats->extra_term;
     float extra_sum = 0;
     for (int s = 0; s < batch; ++s) extra_sum += extra_grad.col(s).norm();
-    stats.extra_grad_norm = extra_sum;  // = mean_b ||B * grad_b||
+    stats->extra_grad_norm = extra_sum;  // = mean_b ||B * grad_b||
   }
-  stats.actor_loss = loss;
-  stats.entropy = -sample_cur.log_prob.mean();
+  stats->actor_loss = loss;
+  stats->entropy = -sample_cur.log_prob.mean();
   SampleBackward(policy, shape, sample_cur, batch, /*input_grad=*/false, pair.get(),
                  &sample_next.work);
-  if (!apply) return stats;
+}
 
-  // Adam step of the policy, the two halves of the parameters on the two threads.
+// Phase 4. Adam step of the policy, the two halves of its parameters on the two threads.
+void SacImpl::PolicyStep() {
   policy_adam.BeginStep();
   const int64_t n = policy.num_params(), half = n / 2;
   pair->Run([&] { policy_adam.Apply(policy.params(), policy.grads(), 0, half); },
             [&] { policy_adam.Apply(policy.params(), policy.grads(), half, n); });
+}
 
-  // Temperature: L_alpha = -log_alpha * mean_b (log pi(a~|s) + target_entropy).
-  if (config.auto_entropy) {
-    const float mean_term = sample_cur.log_prob.mean() + config.ResolvedTargetEntropy();
-    stats.alpha_loss = -log_alpha * mean_term;
-    const float grad = -mean_term;  // dL_alpha / d log_alpha
-    alpha_adam.BeginStep();
-    alpha_adam.Apply(Eigen::Map<Eigen::VectorXf>(&log_alpha, 1),
-                     Eigen::Map<const Eigen::VectorXf>(&grad, 1), 0, 1);
+// Phase 5 (auto_entropy only). The temperature's Adam step on
+//   L_alpha = -log_alpha * mean_b (log pi(a~|s) + target_entropy).
+void SacImpl::AlphaStep(SacUpdateStats* stats) {
+  const float mean_term = sample_cur.log_prob.mean() + config.ResolvedTargetEntropy();
+  stats->alpha_loss = -log_alpha * mean_term;
+  const float grad = -mean_term;  // dL_alpha / d log_alpha
+  alpha_adam.BeginStep();
+  alpha_adam.Apply(Eigen::Map<Eigen::VectorXf>(&log_alpha, 1),
+                   Eigen::Map<const Eigen::VectorXf>(&grad, 1), 0, 1);
+}
+
+// Phase 6 (every target_update_interval updates). theta'_j <- tau theta_j + (1 - tau) theta'_j.
+void SacImpl::PolyakStep() {
+  const float tau = config.tau;
+  auto polyak = [&](int j) {
+    target[j].params() = tau * critic[j].params() + (1.0f - tau) * target[j].params();
+  };
+  pair->Run([&] { polyak(0); }, [&] { polyak(1); });
+}
+
+// One update: the schedule of the phases above.
+SacUpdateStats SacImpl::Step(const Batch& b, ActorExtraTerm* extra, bool apply, Rng* noise) {
+  const float alpha = std::exp(log_alpha);
+  SacUpdateStats stats;
+  stats.alpha = alpha;
+
+  // Noise: drawn on the calling thread, in the fixed order of DrawNoise, while the worker
+  // already runs the policy's forward pass at s (which needs none). Without a worker, drawn
+  // before anything runs.
+  std::atomic<bool> noise_ready{noise == nullptr};
+  if (noise != nullptr && !pair->parallel()) {
+    DrawNoise(*noise);
+    noise_ready = true;
+    noise = nullptr;
   }
+  auto draw_then_target = [&] {
+    if (noise != nullptr) {
+      DrawNoise(*noise);
+      noise_ready.store(true, std::memory_order_release);
+      noise_ready.notify_one();
+    }
+    TargetPhase(b, alpha);
+  };
+  pair->Run(draw_then_target, [&] { CurrentPhase(b, noise_ready); });  // phase 1
 
-  // Polyak update of the targets every target_update_interval updates.
+  pair->Run([&] { CriticPhase(0, apply); }, [&] { CriticPhase(1, apply); });  // phase 2
+  stats.critic_loss = critic_loss[0] + critic_loss[1];
+  stats.mean_q = (q_sum[0] + q_sum[1]) / (2.0f * batch);
+
+  ActorPhase(b, alpha, extra, &stats);  // phase 3
+  if (!apply) return stats;
+  PolicyStep();                                // phase 4
+  if (config.auto_entropy) AlphaStep(&stats);  // phase 5
   ++updates;
-  if (updates % config.target_update_interval == 0) {
-    const float tau = config.tau;
-    auto polyak = [&](int j) {
-      target[j].params() = tau * critic[j].params() + (1.0f - tau) * target[j].params();
-    };
-    pair->Run([&] { polyak(0); }, [&] { polyak(1); });
-  }
+  if (updates % config.target_update_interval == 0) PolyakStep();  // phase 6
   return stats;
 }
 

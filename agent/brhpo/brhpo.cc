@@ -237,14 +237,7 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
   const bool episode_over = result.terminated || result.truncated || result.physics_failed;
   NetObservation(result.observation, result.achieved_goal, &next_obs_);
 
-  // Flat SAC: one transition per step on the task reward, conditioned on the task goal.
-  if (!hierarchical()) {
-    if (learn) {
-      low_replay_->Add(obs_, desired_, action_, config_.low_reward_scale * result.reward, next_obs_,
-                       desired_, mask);
-    }
-    return false;
-  }
+  if (!hierarchical()) return ObserveFlat(result, mask, learn);
 
   const int j = subtask_steps_;
   held_obs_.col(j) = obs_;
@@ -270,7 +263,42 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
   return true;
 }
 
+// Flat SAC (--algo sac): one transition per step on the task reward, conditioned on the task
+// goal; no subtasks.
+bool BrhpoAgent::ObserveFlat(const StepResult& result, float mask, bool learn) {
+  if (learn) {
+    low_replay_->Add(obs_, desired_, action_, config_.low_reward_scale * result.reward, next_obs_,
+                     desired_, mask);
+  }
+  return false;
+}
+
 // ---- Subtask end: reachability (Eq. 4) and the mutual response mechanism ----
+
+namespace {
+
+// Eq. 8, the low-level bonus, for transition j of a subtask of n with base rewards r_l (held)
+// and reachability R:
+//   r^_l = r_l - lambda2 * R                  (brhpo, noreg; lambda2 = 0 for nobonus, vanilla)
+// with R clipped to [0, bonus_r_max] when that is set (R is unbounded above: a subtask that
+// starts next to its subgoal and drifts away would swamp r_l). The released code (--algo
+// released) stores instead
+//   r^_l = 2 r_l + lambda2 * R',   R' = r_l(last) / r_l(first),
+// i.e. a bonus of the other sign whose denominator is taken after the first step.
+float ShapedLowReward(const BrhpoConfig& c, const Eigen::VectorXf& held, int n, int j,
+                      float reachability) {
+  const float lambda2 = c.EffectiveLambda2();
+  if (c.algo == Algo::kReleased) {
+    const float first = -held[0];
+    const float released_r = first >= c.reachability_eps ? -held[n - 1] / first : 0.0f;
+    return 2.0f * held[j] + lambda2 * released_r;
+  }
+  const float r = c.bonus_r_max > 0.0f ? std::min(reachability, c.bonus_r_max) : reachability;
+  return held[j] - lambda2 * r;
+}
+
+}  // namespace
+
 void BrhpoAgent::EndSubtask(bool learn) {
   const int n = subtask_steps_;
   const DistanceKind kind = config_.distance;
@@ -297,24 +325,9 @@ void BrhpoAgent::EndSubtask(bool learn) {
   subtask_steps_ = 0;
   if (!learn) return;
 
-  // Eq. 8, low-level bonus: every transition of the subtask is stored with
-  // r^_l = r_l - lambda2 * R_i (times low_reward_scale, 1 in the paper). The released code instead
-  // stores 2 r_l + lambda2 * R' with R' = r_l(last) / r_l(first), i.e. its denominator is taken
-  // after the first step.
-  const float lambda2 = config_.EffectiveLambda2();
-  // R in the bonus, clipped to [0, bonus_r_max] when set (R is unbounded above: a subtask that
-  // starts next to its subgoal and drifts away would swamp r_l).
-  const float bonus_r =
-      config_.bonus_r_max > 0.0f ? std::min(reachability, config_.bonus_r_max) : reachability;
+  // Eq. 8: every transition of the subtask goes to D_l with its shaped reward.
   for (int j = 0; j < n; ++j) {
-    float reward;
-    if (config_.algo == Algo::kReleased) {
-      const float first = -held_reward_[0];
-      const float released_r = first >= eps ? -held_reward_[n - 1] / first : 0.0f;
-      reward = 2.0f * held_reward_[j] + lambda2 * released_r;
-    } else {
-      reward = held_reward_[j] - lambda2 * bonus_r;
-    }
+    const float reward = ShapedLowReward(config_, held_reward_, n, j, reachability);
     low_replay_->Add(held_obs_.col(j), subgoal_, held_action_.col(j),
                      config_.low_reward_scale * reward, held_next_obs_.col(j), subgoal_,
                      held_mask_[j]);

@@ -130,6 +130,7 @@ class BrhpoAgent {
   void BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved, ActMode mode,
                     Rng& rng);
   void EndSubtask(bool learn);
+  bool ObserveFlat(const StepResult& result, float mask, bool learn);
   // [obs; psi(s)] with observe_achieved, obs otherwise, into *out (net_obs_dim_).
   void NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
                       Eigen::VectorXf* out) const;

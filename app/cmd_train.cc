@@ -1,4 +1,4 @@
-// `brhpo train` and `brhpo eval` (issue 6): argument parsing and wiring of MakeEnv, the
+// `brhpo train` and `brhpo eval`: argument parsing and wiring of MakeEnv, the
 // trainer (agent/brhpo/trainer.h) and the run directory (agent/brhpo/run_directory.h).
 #include <unistd.h>
 
@@ -30,7 +30,8 @@ extern "C" void OnStopSignal(int sig) {
   if (g_stop.exchange(true)) _exit(128 + sig);
 }
 
-// The world file's `agent:` block (shared/spec/brhpo.md's table, as the world declares it).
+// The world file's `agent:` block (docs/algorithm.md's table of defaults, as the world declares
+// it).
 void ApplyWorldDefaults(const AgentDefaults& a, BrhpoConfig* c) {
   if (a.k) c->k = *a.k;
   if (a.lambda1) c->lambda1 = static_cast<float>(*a.lambda1);

@@ -10,7 +10,7 @@
 #                                           #   eval.csv, train.csv) to bench/results/learning/
 #   bench/learning.sh TASK...               # compatibility: seed $SEED of brhpo and sac
 #
-# The suite (issue 11's targets; success = success_final, the paper's measure):
+# The suite (the learning targets of bench/README.md; success = success_final, the paper's measure):
 #   PointMaze     200k   brhpo seeds 1-5
 #   AntMazeSmall  1M     brhpo and sac, seeds 1-3
 #   AntMaze       2M     brhpo, seeds 1-2

@@ -1,4 +1,4 @@
-// BrHPO (shared/spec/brhpo.md), read top to bottom: the levels, acting, the subtask's rewards
+// BrHPO (docs/algorithm.md), read top to bottom: the levels, acting, the subtask's rewards
 // and reachability, the mutual response mechanism (Eqs. 7-8), the update schedule, checkpoints.
 #include "agent/brhpo/brhpo.h"
 

@@ -1,5 +1,5 @@
 // BrhpoConfig: every setting of a BrHPO (or baseline) training run, as a plain struct with the
-// paper's defaults (shared/spec/brhpo.md), plus the key=value table that the CLI, config files
+// paper's defaults (docs/algorithm.md), plus the key=value table that the CLI, config files
 // and the resolved-config file of a run directory all go through.
 //
 // Precedence when a run is set up (app/cmd_train.cc): DefaultConfigFor(world) < the world

@@ -1,4 +1,4 @@
-# sim/physics: the only Bullet code (RobotModel -> btMultiBody, stepping, state). Issue 3.
+# sim/physics: the only Bullet code (RobotModel -> btMultiBody, stepping, state).
 #
 # Bullet comes in float and double precision builds (both in Debian). The choice is measured
 # (README.md, "Physics"); BRHPO_BULLET_DOUBLE switches to the double-precision libraries.

@@ -18,15 +18,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string Trim(const std::string& s) {
-  size_t a = 0, b = s.size();
-  while (a < b && (s[a] == ' ' || s[a] == '\t' || s[a] == '"')) ++a;
-  while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t' || s[b - 1] == '"' || s[b - 1] == '\r')) {
-    --b;
-  }
-  return s.substr(a, b - a);
-}
-
 // Nice tick step: 1, 2 or 5 times a power of ten, giving about `target` intervals.
 double NiceStep(double range, int target) {
   if (!(range > 0)) return 1.0;
@@ -85,62 +76,20 @@ cv::Scalar Rgb(const Eigen::Vector3i& c) { return cv::Scalar(c.x(), c.y(), c.z()
 }  // namespace
 
 EvalCurve ReadEvalCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(Location{path, 0, 0, ""}, "cannot open the evaluation log");
+  const CsvColumns csv = ReadCsvColumns(
+      path, {"step", "success", "success_final", "final_distance", "return", "reachability"},
+      "evaluation log", {"step"});
   EvalCurve curve;
   curve.source = path;
-  std::string line;
-  std::vector<std::string> fields;
-  std::vector<int> cols;
-  if (!std::getline(in, line) || Trim(line).empty()) {
-    throw Error(Location{path, 1, 0, ""},
-                "empty file, expected a header (step,success,success_final,final_distance,"
-                "return,reachability)");
-  }
-  fields = SplitCsvLine(line, &cols);
-  const char* names[] = {"step",           "success", "success_final",
-                         "final_distance", "return",  "reachability"};
-  std::vector<double>* targets[] = {&curve.step,           &curve.success,
-                                    &curve.success_final,  &curve.final_distance,
-                                    &curve.episode_return, &curve.reachability};
-  int index[6];
-  for (int k = 0; k < 6; ++k) {
-    const std::optional<size_t> column = FindCsvColumn(fields, names[k]);
-    if (!column) {
-      throw Error(Location{path, 1, 0, names[k]},
-                  "missing column in the header '" + Trim(line) + "'");
-    }
-    index[k] = static_cast<int>(*column);
-  }
-  const size_t width = fields.size();
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (Trim(line).empty()) continue;
-    fields = SplitCsvLine(line, &cols);
-    if (fields.size() != width) {
-      throw Error(Location{path, line_no, 0, ""}, "expected " + std::to_string(width) +
-                                                      " fields like the header, got " +
-                                                      std::to_string(fields.size()));
-    }
-    for (int k = 0; k < 6; ++k) {
-      const std::string& f = fields[static_cast<size_t>(index[k])];
-      const int col = cols[static_cast<size_t>(index[k])];
-      double v = kNaN;
-      if (!f.empty()) {
-        char* end = nullptr;
-        v = std::strtod(f.c_str(), &end);
-        if (end == f.c_str() || *end != '\0') {
-          throw Error(Location{path, line_no, col, names[k]}, "expected a number, got '" + f + "'");
-        }
-      } else if (k == 0) {
-        throw Error(Location{path, line_no, col, "step"}, "empty step");
-      }
-      targets[k]->push_back(v);
-    }
-    const size_t n = curve.step.size();
-    if (!std::isfinite(curve.step.back()) || (n >= 2 && curve.step[n - 1] < curve.step[n - 2])) {
-      throw Error(Location{path, line_no, cols[static_cast<size_t>(index[0])], "step"},
+  curve.step = csv.values[0];
+  curve.success = csv.values[1];
+  curve.success_final = csv.values[2];
+  curve.final_distance = csv.values[3];
+  curve.episode_return = csv.values[4];
+  curve.reachability = csv.values[5];
+  for (size_t i = 0; i < csv.rows(); ++i) {
+    if (!std::isfinite(curve.step[i]) || (i > 0 && curve.step[i] < curve.step[i - 1])) {
+      throw Error(Location{path, csv.lines[i], csv.columns[0][i], "step"},
                   "steps must be finite and must not decrease");
     }
   }

@@ -220,43 +220,21 @@ void RunDirectory::WriteTrajectories(const EvalResult& eval) const {
 }
 
 std::string BestCheckpoint(const std::string& run_path) {
-  const std::string csv = run_path + "/eval.csv";
-  std::ifstream in(csv);
-  std::string line;
-  if (!in || !std::getline(in, line)) {
-    throw Error(Location{csv, 0, 0, ""}, "cannot read the run's evaluations");
-  }
-  const std::vector<std::string> header = SplitCsvLine(line);
-  const auto column = [&](const std::string& name) {
-    for (size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return i;
-    }
-    throw Error(Location{csv, 1, 0, name}, "no such column in the header");
-  };
-  const size_t step_col = column("step"), success_col = column("success"),
-               final_col = column("success_final"), distance_col = column("final_distance");
-  const size_t needed = std::max({step_col, success_col, final_col, distance_col}) + 1;
+  const std::string file = run_path + "/eval.csv";
+  const CsvColumns csv = ReadCsvColumns(
+      file, {"step", "success", "success_final", "final_distance"}, "run's evaluations", {"step"});
   std::string best;
   double best_final = -1.0, best_success = -1.0;
   double best_distance = std::numeric_limits<double>::infinity();
-  for (int line_no = 2; std::getline(in, line); ++line_no) {
-    if (line.empty()) continue;
-    const std::vector<std::string> f = SplitCsvLine(line);
-    if (f.size() < needed) {
-      throw Error(Location{csv, line_no, 0, ""}, "expected " + std::to_string(header.size()) +
-                                                     " fields, got " + std::to_string(f.size()));
+  for (size_t row = 0; row < csv.rows(); ++row) {
+    const double step_value = csv.values[0][row];
+    if (!(step_value >= 0.0 && step_value <= 1e15 && step_value == std::floor(step_value))) {
+      throw Error(Location{file, csv.lines[row], csv.columns[0][row], "step"},
+                  "expected a whole number of env steps");
     }
-    int64_t step = 0;
-    double success = 0, final_success = 0, distance = 0;
-    try {
-      step = std::stoll(f[step_col]);
-      success = std::stod(f[success_col]);
-      final_success = std::stod(f[final_col]);
-      distance = std::stod(f[distance_col]);
-    } catch (const std::exception&) {
-      throw Error(Location{csv, line_no, 0, ""},
-                  "step, success, success_final or final_distance is not a number");
-    }
+    const int64_t step = static_cast<int64_t>(step_value);
+    const double success = csv.values[1][row], final_success = csv.values[2][row],
+                 distance = csv.values[3][row];
     const std::string path = run_path + "/checkpoints/step_" + Padded(step) + ".ckpt";
     if (!std::filesystem::exists(path)) continue;
     const bool better =
@@ -271,7 +249,7 @@ std::string BestCheckpoint(const std::string& run_path) {
     }
   }
   if (best.empty()) {
-    throw Error(Location{csv, 0, 0, ""},
+    throw Error(Location{file, 0, 0, ""},
                 "no numbered checkpoint at an evaluated step (checkpoints/step_N.ckpt are written "
                 "every checkpoint_every steps)");
   }

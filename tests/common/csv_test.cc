@@ -1,11 +1,18 @@
-// SplitCsvLine and FindCsvColumn: the one splitter of train.csv / eval.csv lines and the one
-// look-up of a column by name (agent/brhpo and render/plot).
+// SplitCsvLine, FindCsvColumn and ReadCsvColumns: the one splitter of train.csv / eval.csv
+// lines, the one look-up of a column by name, and the one numeric reader (agent/brhpo's best
+// checkpoint and render/plot's curves).
 #include "common/csv.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include "common/error.h"
 
 namespace brhpo {
 namespace {
@@ -37,6 +44,50 @@ TEST(FindCsvColumn, FindsTheFirstExactMatch) {
   EXPECT_EQ(FindCsvColumn(header, "success_final"), 2u);
   EXPECT_FALSE(FindCsvColumn(header, "succ").has_value());
   EXPECT_FALSE(FindCsvColumn({}, "step").has_value());
+}
+
+std::string WriteFile(const std::string& name, const std::string& text) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("brhpo_csv_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string ErrorOf(const std::string& path, const std::vector<std::string>& required = {}) {
+  try {
+    ReadCsvColumns(path, {"step", "r"}, "log", required);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ReadCsvColumns, ReadsNamedColumnsInTheirOrderWithLinesAndNaNForEmpty) {
+  const std::string path = WriteFile("ok.csv", "r,x,step\n0.5,a,10\n\n,b,20\n");
+  const CsvColumns c = ReadCsvColumns(path, {"step", "r"}, "log");
+  ASSERT_EQ(c.rows(), 2u);
+  EXPECT_EQ(c.values[0], (std::vector<double>{10, 20}));
+  EXPECT_EQ(c.values[1][0], 0.5);
+  EXPECT_TRUE(std::isnan(c.values[1][1]));
+  EXPECT_EQ(c.lines, (std::vector<int>{2, 4}));
+  EXPECT_EQ(c.columns[0], (std::vector<int>{7, 4}));
+}
+
+TEST(ReadCsvColumns, RefusalsNameTheFileLineColumnAndField) {
+  EXPECT_EQ(ErrorOf("/nonexistent/x.csv"), "/nonexistent/x.csv: error: cannot open the log");
+  const std::string empty = WriteFile("empty.csv", "");
+  EXPECT_EQ(ErrorOf(empty), empty + ":1: error: empty file, expected a header (step,r)");
+  const std::string missing = WriteFile("missing.csv", "step,q\n1,2\n");
+  EXPECT_EQ(ErrorOf(missing), missing + ":1: error: r: missing column in the header 'step,q'");
+  const std::string width = WriteFile("width.csv", "step,r\n1,2,3\n");
+  EXPECT_EQ(ErrorOf(width), width + ":2: error: expected 2 fields like the header, got 3");
+  const std::string word = WriteFile("word.csv", "step,r\n1,2\n2,x2\n");
+  EXPECT_EQ(ErrorOf(word), word + ":3:3: error: r: expected a number, got 'x2'");
+  const std::string hole = WriteFile("hole.csv", "step,r\n,2\n");
+  EXPECT_EQ(ErrorOf(hole), "");
+  EXPECT_EQ(ErrorOf(hole, {"step"}), hole + ":2:1: error: step: empty field");
 }
 
 }  // namespace

@@ -72,14 +72,17 @@ TEST_F(BestCheckpointTest, HighestFinalSuccessThenSuccessThenLowestDistanceThenL
 
 TEST_F(BestCheckpointTest, RefusalsNameTheFileAndLine) {
   const std::string csv = (dir_ / "eval.csv").string();
-  EXPECT_EQ(Message(), csv + ": error: cannot read the run's evaluations");
+  EXPECT_EQ(Message(), csv + ": error: cannot open the run's evaluations");
   Eval("step,episodes,success\n");
-  EXPECT_EQ(Message(), csv + ":1: error: success_final: no such column in the header");
+  EXPECT_EQ(Message(), csv +
+                           ":1: error: success_final: missing column in the header "
+                           "'step,episodes,success'");
   Eval(std::string(kHeader) + "50,10,0.5\n");
-  EXPECT_EQ(Message(), csv + ":2: error: expected 8 fields, got 3");
+  EXPECT_EQ(Message(), csv + ":2: error: expected 8 fields like the header, got 3");
   Eval(std::string(kHeader) + "50,10,half,0.5,3.0,-1,0.9,1\n");
-  EXPECT_EQ(Message(),
-            csv + ":2: error: step, success, success_final or final_distance is not a number");
+  EXPECT_EQ(Message(), csv + ":2:7: error: success: expected a number, got 'half'");
+  Eval(std::string(kHeader) + "nan,10,0.5,0.5,3.0,-1,0.9,1\n");
+  EXPECT_EQ(Message(), csv + ":2:1: error: step: expected a whole number of env steps");
   Eval(std::string(kHeader) + "50,10,0.5,0.5,3.0,-1,0.9,1\n");
   EXPECT_EQ(Message(), csv +
                            ": error: no numbered checkpoint at an evaluated step "

@@ -12,6 +12,7 @@
 
 #include "common/csv.h"
 #include "common/error.h"
+#include "common/text.h"
 
 namespace brhpo::render {
 namespace {
@@ -29,17 +30,12 @@ double NiceStep(double range, int target) {
   return 10.0 * decade;
 }
 
+// An axis label of env steps: 250k, 1.5M.
 std::string FormatSteps(double v) {
-  char buf[32];
   const double a = std::fabs(v);
-  if (a >= 1e6) {
-    std::snprintf(buf, sizeof(buf), "%gM", v / 1e6);
-  } else if (a >= 1e3) {
-    std::snprintf(buf, sizeof(buf), "%gk", v / 1e3);
-  } else {
-    std::snprintf(buf, sizeof(buf), "%g", v);
-  }
-  return buf;
+  if (a >= 1e6) return FormatNumber(v / 1e6) + "M";
+  if (a >= 1e3) return FormatNumber(v / 1e3) + "k";
+  return FormatNumber(v);
 }
 
 double Value(const EvalCurve& c, Metric m, size_t i) {
@@ -215,8 +211,7 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
     for (double y = pn.y_min; y <= pn.y_max + 1e-9; y += ys) {
       const int py = static_cast<int>(std::lround(pn.ToPixel(0, y).y()));
       cv::line(mat, {pn.left, py}, {pn.right, py}, grid, 1);
-      char label[32];
-      std::snprintf(label, sizeof(label), "%g", y);
+      const std::string label = FormatNumber(y);
       int base = 0;
       const cv::Size sz = cv::getTextSize(label, font, 0.42, 1, &base);
       cv::putText(mat, label, {pn.left - sz.width - 6, py + sz.height / 2}, font, 0.42, ink, 1,

@@ -21,18 +21,15 @@
 #include "common/atomic_file.h"
 #include "common/csv.h"
 #include "common/error.h"
+#include "common/text.h"
 #include "common/trajectory.h"
 
 namespace brhpo {
 namespace fs = std::filesystem;
 namespace {
 
-std::string Num(double v) {
-  if (std::isnan(v)) return "nan";
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.9g", v);
-  return buf;
-}
+// CSV numbers: nine significant digits, so that a float reads back exactly.
+std::string Num(double v) { return FormatNumber(v, 9); }
 
 std::string Padded(int64_t step) {
   char buf[32];

@@ -13,7 +13,7 @@ packages=(
   libassimp-dev                           # meshes (OBJ, STL, DAE)
   libosmesa6-dev libopencv-dev ffmpeg     # headless rendering, video and image files
   libeigen3-dev                           # our neural networks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
 )
 for flag in "$@"; do

@@ -201,6 +201,7 @@ struct EvalArgs {
   int episodes = 0;
   bool json = false;
   bool record = false;
+  bool stochastic = false;
 };
 
 void RunEval(const EvalArgs& a) {
@@ -213,8 +214,9 @@ void RunEval(const EvalArgs& a) {
   const int episodes = a.episodes > 0 ? a.episodes : config.eval_episodes;
   env->set_eval_episode(0);
   Rng rng = EvalRng(config.seed);
-  const EvalResult result =
-      Evaluate(*env, *policy.agent, episodes, a.record ? episodes : 0, rng, step);
+  Rng explore(config.seed + 1);  // --stochastic only
+  const EvalResult result = Evaluate(*env, *policy.agent, episodes, a.record ? episodes : 0, rng,
+                                     step, nullptr, a.stochastic ? &explore : nullptr);
   if (a.record) dir.WriteTrajectories(result);
   if (a.json) {
     nlohmann::json j;
@@ -226,10 +228,11 @@ void RunEval(const EvalArgs& a) {
     j["final_distance"] = result.metrics.final_distance;
     j["return"] = result.metrics.episode_return;
     j["reachability"] = result.metrics.reachability;
+    j["stochastic"] = a.stochastic;
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("%s\n", path.c_str());
-    PrintEval("eval", result);
+    PrintEval(a.stochastic ? "eval (stochastic actions)" : "eval", result);
   }
 }
 
@@ -266,6 +269,9 @@ void RegisterTrainCommands(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   eval->add_flag("--json", eargs->json, "print one JSON object");
   eval->add_flag("--record", eargs->record, "also write the episodes under <run>/trajectories/");
+  eval->add_flag("--stochastic", eargs->stochastic,
+                 "sample actions at both levels as in training, not the policies' means (a "
+                 "diagnostic; the run's eval.csv is always deterministic)");
   eval->callback([eargs] { RunEval(*eargs); });
 }
 

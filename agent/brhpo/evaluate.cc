@@ -5,7 +5,7 @@
 namespace brhpo {
 
 EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, Rng& rng,
-                    int64_t train_step, const EvalStepCallback& callback) {
+                    int64_t train_step, const EvalStepCallback& callback, Rng* explore_rng) {
   EvalResult out;
   out.train_step = train_step;
   ResetResult reset;
@@ -14,6 +14,8 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   // Every subtask of every episode (at most ceil(T / k) + 1 an episode).
   SubtaskStats stats(episodes * (env.max_episode_steps() / agent.config().k + 2));
   Rng unused_noise(0);  // deterministic acting draws nothing; Act still takes an Rng
+  Rng& act_rng = explore_rng != nullptr ? *explore_rng : unused_noise;
+  const ActMode mode = explore_rng != nullptr ? ActMode::kExplore : ActMode::kDeterministic;
 
   for (int e = 0; e < episodes; ++e) {
     env.Reset(rng, GoalMode::kEval, &reset);
@@ -36,7 +38,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
     bool over = false;
     while (!over) {
       const Eigen::VectorXf& action =
-          agent.Act(reset.observation, reset.achieved_goal, ActMode::kDeterministic, unused_noise);
+          agent.Act(reset.observation, reset.achieved_goal, mode, act_rng);
       env.Step(action, &step);
       ++t;
       const Eigen::VectorXf subgoal = agent.subgoal();  // before Observe closes the subtask

@@ -57,7 +57,10 @@ struct EvalResult {
 // Runs `episodes` deterministic episodes of agent on env. Resets draw from rng. The first
 // `record` episodes are returned as trajectories labelled with task, algo and train_step.
 // The agent's replays and weights are not changed. Throws what env and agent throw.
+// explore_rng (a diagnostic, `brhpo eval --stochastic`): when given, both levels sample their
+// actions from it as in training (ActMode::kExplore) instead of taking the policies' means.
 EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, Rng& rng,
-                    int64_t train_step, const EvalStepCallback& callback = nullptr);
+                    int64_t train_step, const EvalStepCallback& callback = nullptr,
+                    Rng* explore_rng = nullptr);
 
 }  // namespace brhpo

@@ -128,5 +128,29 @@ TEST(Evaluate, PassingThroughTheGoalIsSuccessButNotFinalSuccess) {
   EXPECT_TRUE(r.trajectories.empty());
 }
 
+// The policies' means by default: every episode from the same reset picks the same subgoals.
+// With an explore Rng (`brhpo eval --stochastic`) they are sampled: they differ between
+// episodes, and the same seed gives the same ones again.
+TEST(Evaluate, StochasticActingSamplesFromTheGivenRngOnly) {
+  ScriptedEnv env(false);
+  Rng init(1);
+  BrhpoAgent agent(Config(Algo::kBrhpo), EnvSpec::Of(env), init);
+  const auto first_subgoals = [&](Rng* explore) {
+    Rng rng(2);
+    const EvalResult r = Evaluate(env, agent, 2, 2, rng, 0, nullptr, explore);
+    return std::make_pair(r.trajectories[0].subtasks[0].subgoal,
+                          r.trajectories[1].subtasks[0].subgoal);
+  };
+  const auto det = first_subgoals(nullptr);
+  EXPECT_EQ(det.first, det.second);
+  Rng explore_a(7), explore_b(7);
+  const auto sto = first_subgoals(&explore_a);
+  EXPECT_NE(sto.first, sto.second);
+  EXPECT_NE(sto.first, det.first);
+  const auto again = first_subgoals(&explore_b);
+  EXPECT_EQ(sto.first, again.first);
+  EXPECT_EQ(sto.second, again.second);
+}
+
 }  // namespace
 }  // namespace brhpo

@@ -30,17 +30,6 @@ extern "C" void OnStopSignal(int sig) {
   if (g_stop.exchange(true)) _exit(128 + sig);
 }
 
-// The world file's `agent:` block (docs/algorithm.md's table of defaults, as the world declares
-// it).
-void ApplyWorldDefaults(const AgentDefaults& a, BrhpoConfig* c) {
-  if (a.k) c->k = *a.k;
-  if (a.lambda1) c->lambda1 = static_cast<float>(*a.lambda1);
-  if (a.lambda2) c->lambda2 = static_cast<float>(*a.lambda2);
-  if (a.high_auto_entropy) c->high_auto_entropy = *a.high_auto_entropy;  // a world may say
-  if (a.start_steps) c->start_steps = *a.start_steps;
-  if (a.eval_every) c->eval_every = *a.eval_every;
-}
-
 std::string Duration(double s) {
   if (!(s >= 0) || s > 1e7) return "?";
   char buf[32];
@@ -75,26 +64,17 @@ struct TrainArgs {
   std::string preset = "default";
 };
 
-// Defaults of the world < its file's agent block < --preset < --config < flags < --set.
 BrhpoConfig ResolveConfig(const TrainArgs& a) {
-  std::string world = a.world;
-  if (world.empty() && !a.config_file.empty()) {
-    BrhpoConfig probe;
-    ApplyConfigFile(&probe, a.config_file);
-    world = probe.world;
-  }
-  if (world.empty()) world = "AntMaze";
-  BrhpoConfig c = DefaultConfigFor(world);
-  ApplyWorldDefaults(LoadWorldByNameOrPath(world).agent, &c);
-  ApplyPreset(&c, a.preset);
-  if (!a.config_file.empty()) ApplyConfigFile(&c, a.config_file);
-  c.world = world;
-  if (!a.algo.empty()) SetConfigValue(&c, "algo", a.algo, Location{"--algo", 0, 0, ""});
-  if (a.steps > 0) c.steps = a.steps;
-  if (a.seed >= 0) c.seed = static_cast<uint64_t>(a.seed);
-  for (const std::string& s : a.sets) ApplyConfigAssignment(&c, s);
-  c.Validate();
-  return c;
+  ConfigSources sources;
+  sources.world = a.world;
+  sources.preset = a.preset;
+  sources.config_file = a.config_file;
+  sources.algo = a.algo;
+  sources.steps = a.steps;
+  sources.seed = a.seed;
+  sources.sets = a.sets;
+  return brhpo::ResolveConfig(
+      sources, [](const std::string& w) { return LoadWorldByNameOrPath(w).agent.Assignments(); });
 }
 
 void RunTrain(const TrainArgs& a) {

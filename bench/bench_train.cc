@@ -33,14 +33,13 @@ double LoadAverage() {
 
 void RunTrainBench(const Options& options, Report& report) {
   const std::string world = options.world.empty() ? "AntMaze" : options.world;
-  BrhpoConfig config = DefaultConfigFor(world);
-  const AgentDefaults& a = LoadWorldByNameOrPath(world).agent;
-  if (a.k) config.k = *a.k;
-  if (a.lambda1) config.lambda1 = static_cast<float>(*a.lambda1);
-  if (a.lambda2) config.lambda2 = static_cast<float>(*a.lambda2);
-  if (a.high_auto_entropy) config.high_auto_entropy = *a.high_auto_entropy;
-  config.start_steps = 2000;
-  for (const auto& [key, value] : options.params) SetConfigValue(&config, key, value);
+  // As `brhpo train --world W` resolves it, with a short start phase and the bench's --param.
+  ConfigSources sources;
+  sources.world = world;
+  sources.sets.push_back("start_steps=2000");
+  for (const auto& [key, value] : options.params) sources.sets.push_back(key + "=" + value);
+  BrhpoConfig config = ResolveConfig(
+      sources, [](const std::string& w) { return LoadWorldByNameOrPath(w).agent.Assignments(); });
   config.steps = 1LL << 40;
   config.eval_every = 1LL << 40;  // no evaluation inside the timed window
   config.checkpoint_every = 0;

@@ -375,4 +375,29 @@ void ApplyConfigFile(BrhpoConfig* config, const std::string& path) {
   ApplyConfigText(config, ReadWholeFile(path), path);
 }
 
+BrhpoConfig ResolveConfig(const ConfigSources& a, const WorldAgentBlock& world_block) {
+  std::string world = a.world;
+  if (world.empty() && !a.config_file.empty()) {
+    BrhpoConfig probe;
+    ApplyConfigFile(&probe, a.config_file);
+    world = probe.world;
+  }
+  if (world.empty()) world = "AntMaze";
+  BrhpoConfig c = DefaultConfigFor(world);
+  if (world_block) {
+    for (const auto& [key, value] : world_block(world)) {
+      SetConfigValue(&c, key, value, Location{world + " (its agent: block)", 0, 0, key});
+    }
+  }
+  ApplyPreset(&c, a.preset);
+  if (!a.config_file.empty()) ApplyConfigFile(&c, a.config_file);
+  c.world = world;
+  if (!a.algo.empty()) SetConfigValue(&c, "algo", a.algo, Location{"--algo", 0, 0, ""});
+  if (a.steps > 0) c.steps = a.steps;
+  if (a.seed >= 0) c.seed = static_cast<uint64_t>(a.seed);
+  for (const std::string& s : a.sets) ApplyConfigAssignment(&c, s);
+  c.Validate();
+  return c;
+}
+
 }  // namespace brhpo

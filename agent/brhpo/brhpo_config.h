@@ -2,13 +2,16 @@
 // paper's defaults (docs/algorithm.md), plus the key=value table that the CLI, config files
 // and the resolved-config file of a run directory all go through.
 //
-// Precedence when a run is set up (app/cmd_train.cc): DefaultConfigFor(world) < the world
-// file's `agent:` block < --config FILE < --set key=value. The resolved struct is written
-// to <run>/config.txt in the same `key = value` format that --config reads back.
+// Precedence when a run is set up (ResolveConfig): DefaultConfigFor(world) < the world file's
+// `agent:` block < --preset < --config FILE < --algo, --steps, --seed < --set key=value. The
+// resolved struct is written to <run>/config.txt in the same `key = value` format that --config
+// reads back.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agent/brhpo/reachability.h"
@@ -150,5 +153,25 @@ std::string ConfigToText(const BrhpoConfig& config);
 void ApplyConfigText(BrhpoConfig* config, const std::string& text, const std::string& file);
 // Reads and applies a config file.
 void ApplyConfigFile(BrhpoConfig* config, const std::string& path);
+
+// What a new run's configuration is made of (`brhpo train`'s flags), in increasing precedence
+// after the world's defaults.
+struct ConfigSources {
+  std::string world;  // a shipped world's name or a world file; "": config_file's, else AntMaze
+  std::string preset = "default";
+  std::string config_file;        // --config ("" = none)
+  std::string algo;               // --algo ("" = unchanged)
+  int64_t steps = 0;              // --steps (0 = unchanged)
+  int64_t seed = -1;              // --seed (< 0 = unchanged)
+  std::vector<std::string> sets;  // --set key=value, in order
+};
+// The world file's `agent:` block as config assignments (worlds' AgentDefaults::Assignments),
+// for the world as named; the caller loads the file, so that this module needs no world loader.
+using WorldAgentBlock =
+    std::function<std::vector<std::pair<std::string, std::string>>(const std::string& world)>;
+// DefaultConfigFor(world) < world_block(world) < preset < config_file < algo, steps, seed <
+// sets, validated. Errors name the source (the world file's agent block, the config file and
+// line, --algo, the --set text).
+BrhpoConfig ResolveConfig(const ConfigSources& sources, const WorldAgentBlock& world_block);
 
 }  // namespace brhpo

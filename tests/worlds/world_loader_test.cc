@@ -62,6 +62,7 @@ TEST(WorldLoader, MinimalFileGetsTheDocumentedDefaults) {
   EXPECT_EQ(w.noise_sigma, 0.0);
   EXPECT_FALSE(w.agent.k.has_value());
   EXPECT_FALSE(w.agent.lambda1.has_value());
+  EXPECT_TRUE(w.agent.Assignments().empty());
 }
 
 TEST(WorldLoader, ArmDefaults) {
@@ -105,6 +106,14 @@ TEST(WorldLoader, ListLayoutAndExplicitKeys) {
   EXPECT_EQ(w.agent.high_auto_entropy, true);
   EXPECT_EQ(w.agent.start_steps, 0);
   EXPECT_EQ(w.agent.eval_every, 100);
+  // As the trainer applies it: config keys and values, in this order.
+  using Pairs = std::vector<std::pair<std::string, std::string>>;
+  EXPECT_EQ(w.agent.Assignments(), (Pairs{{"k", "5"},
+                                          {"lambda1", "0.5"},
+                                          {"lambda2", "3"},
+                                          {"high_auto_entropy", "true"},
+                                          {"start_steps", "0"},
+                                          {"eval_every", "100"}}));
 }
 
 // ---- Grid checks ----------------------------------------------------------------------------

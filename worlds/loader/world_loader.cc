@@ -1121,4 +1121,18 @@ std::vector<Error> CheckWorldFiles(const WorldSpec& spec) {
   return errors;
 }
 
+std::vector<std::pair<std::string, std::string>> AgentDefaults::Assignments() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  // Reals as the float the agent holds, in nine digits (which read back to that float).
+  const auto real = [](double v) { return FormatNumber(static_cast<float>(v), 9); };
+  if (k) out.emplace_back("k", std::to_string(*k));
+  if (lambda1) out.emplace_back("lambda1", real(*lambda1));
+  if (lambda2) out.emplace_back("lambda2", real(*lambda2));
+  if (high_auto_entropy)
+    out.emplace_back("high_auto_entropy", *high_auto_entropy ? "true" : "false");
+  if (start_steps) out.emplace_back("start_steps", std::to_string(*start_steps));
+  if (eval_every) out.emplace_back("eval_every", std::to_string(*eval_every));
+  return out;
+}
+
 }  // namespace brhpo

@@ -16,6 +16,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace brhpo {
@@ -148,6 +149,10 @@ struct AgentDefaults {
   std::optional<bool> high_auto_entropy;  // automatic entropy tuning at the high level
   std::optional<int> start_steps;         // uniform-random env steps at the start, >= 0
   std::optional<int> eval_every;          // env steps between evaluations, >= 1
+
+  // The keys the file gives, as `key = value` pairs named like the agent's config keys (what
+  // the trainer applies over its per-world defaults; worlds knows nothing else of the agent).
+  std::vector<std::pair<std::string, std::string>> Assignments() const;
 };
 
 struct WorldSpec {

@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "agent/brhpo/brhpo_config.h"
 #include "common/error.h"
 
@@ -149,6 +151,55 @@ TEST(BrhpoConfig, TextRoundTrip) {
   EXPECT_EQ(b.lambda1, a.lambda1);
   EXPECT_EQ(b.seed, 42u);
   EXPECT_EQ(b.world, "AntFall");
+}
+
+// ResolveConfig's precedence: world defaults < the world's agent block < preset < config file
+// < --algo/--steps/--seed < --set; the world block's errors name the world and the key.
+TEST(ResolveConfig, EachSourceOverridesTheOnesBeforeIt) {
+  std::vector<std::string> asked;
+  const WorldAgentBlock block = [&](const std::string& world) {
+    asked.push_back(world);
+    return std::vector<std::pair<std::string, std::string>>{
+        {"k", "15"}, {"lambda1", "3"}, {"start_steps", "700"}, {"eval_every", "900"}};
+  };
+  const std::string file = ::testing::TempDir() + "resolve_config_test.txt";
+  {
+    std::FILE* f = std::fopen(file.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("lambda1 = 4\nstart_steps = 800\nseed = 9\n", f);
+    std::fclose(f);
+  }
+  ConfigSources s;
+  s.world = "PointMaze";
+  s.config_file = file;
+  s.algo = "noreg";
+  s.seed = 5;
+  s.sets = {"start_steps=1000"};
+  const BrhpoConfig c = ResolveConfig(s, block);
+  EXPECT_EQ(asked, std::vector<std::string>{"PointMaze"});
+  EXPECT_EQ(c.world, "PointMaze");
+  EXPECT_EQ(c.k, 15);              // the block over the world's defaults
+  EXPECT_EQ(c.eval_every, 900);    // the block alone
+  EXPECT_EQ(c.lambda1, 4.0f);      // the file over the block
+  EXPECT_EQ(c.seed, 5u);           // --seed over the file
+  EXPECT_EQ(c.start_steps, 1000);  // --set over all
+  EXPECT_EQ(c.algo, Algo::kNoReg);
+  EXPECT_EQ(c.steps, DefaultConfigFor("PointMaze").steps);
+
+  // No world named: the config file's, else AntMaze.
+  ConfigSources none;
+  EXPECT_EQ(ResolveConfig(none, nullptr).world, "AntMaze");
+
+  const WorldAgentBlock bad = [](const std::string&) {
+    return std::vector<std::pair<std::string, std::string>>{{"k", "0"}};
+  };
+  try {
+    ResolveConfig(s, bad);
+    FAIL() << "k = 0 accepted";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("PointMaze"));
+    EXPECT_THAT(e.what(), HasSubstr("PointMaze (its agent: block): error: k: must be >= 1"));
+  }
 }
 
 }  // namespace

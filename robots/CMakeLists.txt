@@ -5,6 +5,8 @@ find_package(tinyxml2 REQUIRED)
 find_package(assimp REQUIRED)
 
 add_library(brhpo_robots STATIC
+  loader/body_tree.cc
+  loader/inertia_repair.cc
   loader/mesh_loader.cc
   loader/package_resolver.cc
   loader/robot_model.cc

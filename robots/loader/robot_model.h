@@ -50,14 +50,19 @@ struct Collision {
 };
 
 struct Inertial {
-  double mass = 0.0;                                         // kg, > 0
+  // kg, >= 0. 0 is a massless link as written (PyBullet's convention: a mass-0 root is a fixed,
+  // static base); such an inertial adds nothing to its body and its inertia is not used.
+  double mass = 0.0;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // link from centre-of-mass frame
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();         // about the COM, in that frame, kg m^2
+  // True when `inertia` is not the file's: it was missing, zero or near-singular and the loader
+  // replaced it (RobotModel::repairs says with what).
+  bool inertia_repaired = false;
 };
 
 struct Link {
   std::string name;
-  std::optional<Inertial> inertial;  // absent: massless (only valid behind fixed joints)
+  std::optional<Inertial> inertial;  // absent (or mass 0): massless (a frame on a fixed joint)
   std::vector<Visual> visuals;
   std::vector<Collision> collisions;
   int parent_joint = -1;  // index into RobotModel::joints; -1 for the root
@@ -102,7 +107,13 @@ struct RobotModel {
   std::vector<Actuator> actuators;  // in action order
   int root_link = 0;
   bool floating_base = false;         // true: the root moves freely (6 DOF)
-  std::vector<std::string> warnings;  // unsupported tags met while loading
+  std::vector<std::string> warnings;  // unsupported tags, repairs, leniencies met while loading
+  // The subset of `warnings` that changed the file's meaning to make it usable: repaired
+  // inertias, a robot name taken from the file stem, extra shapes kept, duplicate materials.
+  std::vector<std::string> repairs;
+  // Why the base is fixed or floating, one sentence (e.g. "the root link 'lbr_iiwa_link_0' has
+  // mass 0 (PyBullet's static-base convention)").
+  std::string base_reason;
   // World from root link at reset (<brhpo:initial_base xyz rpy>, robots/README.md); identity
   // when the file does not say. For a fixed base this is where the root is welded to the world.
   Eigen::Isometry3d initial_base_pose = Eigen::Isometry3d::Identity();
@@ -110,6 +121,9 @@ struct RobotModel {
   int FindLink(const std::string& name) const;   // -1 if absent
   int FindJoint(const std::string& name) const;  // -1 if absent
   double TotalMass() const;                      // sum of all inertial masses, kg
+  // The link named `name`, or -1. Every link is a frame, also one merged into its parent body by
+  // a fixed joint (an end effector, a camera mount): sim reports its pose.
+  int FindFrame(const std::string& name) const { return FindLink(name); }
 
   // Indices of the joints that are not fixed, in model (file) order.
   std::vector<int> MovableJoints() const;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/text.h"
+#include "robots/loader/body_tree.h"
 #include "robots/loader/simulation_check.h"
 
 namespace brhpo {
@@ -95,6 +96,7 @@ std::string RobotReportText(const RobotModel& m) {
   out << "base: " << (m.floating_base ? "floating" : "fixed") << ", root link '"
       << m.links[m.root_link].name << "', initial position "
       << Vec(m.initial_base_pose.translation()) << "\n";
+  if (!m.base_reason.empty()) out << "  (" << m.base_reason << ")\n";
   out << "total mass: " << FormatNumber(m.TotalMass()) << " kg\n";
 
   out << "links (" << m.links.size() << "):\n";
@@ -103,6 +105,7 @@ std::string RobotReportText(const RobotModel& m) {
     if (l.inertial) {
       out << "mass " << FormatNumber(l.inertial->mass) << " kg, com "
           << Vec(l.inertial->origin.translation());
+      if (l.inertial->inertia_repaired) out << ", inertia repaired";
     } else {
       out << "massless";
     }
@@ -142,8 +145,30 @@ std::string RobotReportText(const RobotModel& m) {
         << "', |u| <= " << FormatNumber(a.effort) << (prismatic ? " N" : " N m") << "\n";
   }
 
+  // The bodies sim builds: fixed joints merged (body_tree.h).
+  const BodyTree tree = MergeFixedJoints(m);
+  out << "bodies after merging fixed joints (" << tree.bodies.size() << "):\n";
+  for (size_t b = 0; b < tree.bodies.size(); ++b) {
+    const RigidBody& body = tree.bodies[b];
+    out << "  " << b << ": " << m.links[body.root_link].name << " ("
+        << (body.joint >= 0 ? "joint '" + m.joints[body.joint].name + "'" : std::string("base"))
+        << "), mass " << FormatNumber(body.mass) << " kg";
+    if (body.mass > 0.0) {
+      out << ", com " << Vec(body.root_from_com.translation()) << ", principal inertia "
+          << Vec(body.principal_inertia);
+    }
+    if (body.links.size() > 1) {
+      out << ", merged:";
+      for (int l : body.links) {
+        if (l != body.root_link) out << " " << m.links[l].name;
+      }
+    }
+    out << "\n";
+  }
   out << "simulatable: " << (check.ok ? "yes" : "no") << "\n";
   for (const std::string& r : check.reasons) out << "  - " << r << "\n";
+  out << "repairs (" << m.repairs.size() << ")" << (m.repairs.empty() ? "" : ":") << "\n";
+  for (const std::string& r : m.repairs) out << "  " << r << "\n";
   out << "warnings (" << m.warnings.size() << ")" << (m.warnings.empty() ? "" : ":") << "\n";
   for (const std::string& w : m.warnings) out << "  " << w << "\n";
   return out.str();
@@ -155,6 +180,7 @@ std::string RobotReportJson(const RobotModel& m) {
   j["name"] = m.name;
   j["source_file"] = m.source_file;
   j["floating_base"] = m.floating_base;
+  j["base_reason"] = m.base_reason;
   j["root_link"] = m.links[m.root_link].name;
   j["total_mass"] = m.TotalMass();
   const Eigen::Vector3d base = m.initial_base_pose.translation();
@@ -169,6 +195,7 @@ std::string RobotReportJson(const RobotModel& m) {
       const Eigen::Matrix3d world_inertia = l.inertial->origin.linear() * l.inertial->inertia *
                                             l.inertial->origin.linear().transpose();
       link["mass"] = l.inertial->mass;
+      link["inertia_repaired"] = l.inertial->inertia_repaired;
       link["com"] = {com.x(), com.y(), com.z()};
       link["inertia"] = {world_inertia(0, 0), world_inertia(0, 1), world_inertia(0, 2),
                          world_inertia(1, 1), world_inertia(1, 2), world_inertia(2, 2)};
@@ -219,7 +246,24 @@ std::string RobotReportJson(const RobotModel& m) {
     j["actuators"].push_back(
         {{"name", a.name}, {"joint", m.joints[a.joint].name}, {"effort", a.effort}});
   }
+  const BodyTree tree = MergeFixedJoints(m);
+  j["bodies"] = nlohmann::json::array();
+  for (const RigidBody& body : tree.bodies) {
+    nlohmann::json links = nlohmann::json::array();
+    for (int l : body.links) links.push_back(m.links[l].name);
+    const Eigen::Vector3d com = body.root_from_com.translation();
+    j["bodies"].push_back({{"root_link", m.links[body.root_link].name},
+                           {"joint", body.joint >= 0 ? nlohmann::json(m.joints[body.joint].name)
+                                                     : nlohmann::json()},
+                           {"mass", body.mass},
+                           {"com", {com.x(), com.y(), com.z()}},
+                           {"principal_inertia",
+                            {body.principal_inertia.x(), body.principal_inertia.y(),
+                             body.principal_inertia.z()}},
+                           {"links", links}});
+  }
   j["simulatable"] = check.ok;
+  j["repairs"] = m.repairs;
   j["reasons"] = check.reasons;
   j["warnings"] = m.warnings;
   return j.dump(2) + "\n";

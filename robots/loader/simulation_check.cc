@@ -1,6 +1,7 @@
 #include "robots/loader/simulation_check.h"
 
 #include "common/error.h"
+#include "robots/loader/body_tree.h"
 
 namespace brhpo {
 namespace {
@@ -11,6 +12,14 @@ double GroupMass(const RobotModel& model, const std::vector<int>& group) {
     if (model.links[l].inertial) mass += model.links[l].inertial->mass;
   }
   return mass;
+}
+
+// "have no <inertial>" or, when some link declares mass 0, "have no mass (every <mass> is 0)".
+std::string NoMass(const RobotModel& model, const std::vector<int>& group) {
+  for (int l : group) {
+    if (model.links[l].inertial) return "have no mass (every <mass> is 0)";
+  }
+  return "have no <inertial>";
 }
 
 std::string GroupNames(const RobotModel& model, const std::vector<int>& group) {
@@ -32,7 +41,8 @@ SimulationCheck CheckSimulation(const RobotModel& model) {
     const std::vector<int> group = model.WeldedGroup(model.root_link);
     if (!(GroupMass(model, group) > 0.0)) {
       fail("the floating root link '" + model.links[model.root_link].name +
-           "' and the links welded to it (" + GroupNames(model, group) + ") have no <inertial>");
+           "' and the links welded to it (" + GroupNames(model, group) + ") " +
+           NoMass(model, group));
     }
   }
   // Every moving joint must move something with mass.
@@ -47,8 +57,22 @@ SimulationCheck CheckSimulation(const RobotModel& model) {
     const std::vector<int> group = model.WeldedGroup(joint.child_link);
     if (!(GroupMass(model, group) > 0.0)) {
       fail("link '" + model.links[joint.child_link].name + "' moves behind joint '" + joint.name +
-           "' but it and the links welded to it (" + GroupNames(model, group) +
-           ") have no <inertial>");
+           "' but it and the links welded to it (" + GroupNames(model, group) + ") " +
+           NoMass(model, group));
+    }
+  }
+  // Validation on the merged bodies: a body with mass needs a positive definite inertia.
+  if (check.ok) {
+    const BodyTree tree = MergeFixedJoints(model);
+    for (const RigidBody& body : tree.bodies) {
+      if (body.mass > 0.0 && !(body.principal_inertia.minCoeff() > 0.0)) {
+        fail("the body of link '" + model.links[body.root_link].name + "' (" +
+             GroupNames(model, body.links) +
+             " merged) has an inertia that is not positive definite (principal moments " +
+             std::to_string(body.principal_inertia.x()) + ", " +
+             std::to_string(body.principal_inertia.y()) + ", " +
+             std::to_string(body.principal_inertia.z()) + ")");
+      }
     }
   }
   for (const Actuator& a : model.actuators) {

@@ -15,6 +15,7 @@
 #include "common/error.h"
 #include "common/log.h"
 #include "common/text.h"
+#include "robots/loader/inertia_repair.h"
 #include "robots/loader/mesh_loader.h"
 #include "robots/loader/package_resolver.h"
 #include "robots/loader/urdfdom_cross_check.h"
@@ -43,6 +44,13 @@ std::optional<double> ParseNumber(std::string_view text) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc() || end != text.data() + text.size() || text.empty()) return std::nullopt;
   return value;
+}
+
+// A hint when a value is xacro syntax left in the file ("$(find pkg)", "${radius * 2}").
+std::string XacroHint(const std::string& text) {
+  if (text.find("$(") == std::string::npos && text.find("${") == std::string::npos) return "";
+  return "; this is xacro syntax, not URDF: the file needs xacro first "
+         "(xacro robot.urdf.xacro > robot.urdf)";
 }
 
 std::vector<std::string> SplitBlanks(const std::string& text) {
@@ -125,6 +133,12 @@ class UrdfReader {
   }
   // An element we do not support: a warning (once per kind) or, in strict mode, an error.
   void Unsupported(const XMLElement* e, const std::string& field, const std::string& kind);
+  // A leniency or a repair (robots/README.md, "Repairs and leniency"): a warning that is also
+  // listed in RobotModel::repairs, or in strict mode the error "`strict_message` (strict mode)".
+  void Lenient(const XMLElement* e, const std::string& field, const std::string& strict_message,
+               const std::string& warning);
+  // Replaces a link's missing, zero or near-singular inertia (after its collisions are read).
+  void RepairInertia(Link& link);
 
   // ---- attributes ---------------------------------------------------------------------------
   std::string Attr(const XMLElement* e, const char* name, const std::string& field) const;
@@ -143,7 +157,8 @@ class UrdfReader {
                     Eigen::Vector4d* rgba, std::string* name);
   Link ReadLink(const XMLElement* e);
   Inertial ReadInertial(const XMLElement* e, const std::string& field);
-  Geometry ReadGeometry(const XMLElement* parent, const std::string& field);
+  std::vector<Geometry> ReadGeometry(const XMLElement* parent, const std::string& field);
+  Geometry ReadShape(const XMLElement* shape, const std::string& field);
   Joint ReadJoint(const XMLElement* e, const RobotModel& model);
   void ReadActuators(const XMLElement* e, RobotModel& model);
   void BuildTree(RobotModel& model, const std::vector<const XMLElement*>& link_elements,
@@ -155,11 +170,34 @@ class UrdfReader {
   std::map<std::string, std::optional<Eigen::Vector4d>> materials_;  // name -> colour
   std::vector<Ignored> ignored_;
   std::vector<std::pair<int, std::string>> notes_;  // (line, warning) about suspicious values
+  std::vector<std::pair<int, std::string>> repairs_;  // (line, warning), also in notes_
+  // The inertia problem of the link being read, repaired once its collisions are known.
+  struct PendingRepair {
+    int line = 0;
+    std::string field;    // "link 'a' <inertial> <inertia>"
+    std::string problem;  // "all-zero inertia (eigenvalues 0, 0, 0)"
+  };
+  std::optional<PendingRepair> pending_repair_;
   std::map<std::string, std::shared_ptr<const TriangleMesh>> mesh_cache_;
 };
 
+void UrdfReader::Lenient(const XMLElement* e, const std::string& field,
+                         const std::string& strict_message, const std::string& warning) {
+  if (options_.strict) Fail(e, field, strict_message + " (strict mode)");
+  const int line = e != nullptr ? e->GetLineNum() : 0;
+  std::string text = file_ + ":" + std::to_string(line) + ": warning: " + field + ": " + warning;
+  notes_.emplace_back(line, text);
+  repairs_.emplace_back(line, std::move(text));
+}
+
 void UrdfReader::Unsupported(const XMLElement* e, const std::string& field,
                              const std::string& kind) {
+  if (StartsWith(kind, "<xacro:") || StartsWith(e->Name(), "xacro:")) {
+    Fail(e, field,
+         "<" + std::string(e->Name()) +
+             "> is xacro, not URDF: the file needs xacro first (xacro robot.urdf.xacro > "
+             "robot.urdf)");
+  }
   if (options_.strict) Fail(e, field, "unsupported element (strict mode)");
   for (Ignored& ig : ignored_) {
     if (ig.what == kind) {
@@ -186,7 +224,9 @@ double UrdfReader::Number(const XMLElement* e, const char* name, const std::stri
   }
   const std::optional<double> value = ParseNumber(text);
   if (!value || !std::isfinite(*value)) {
-    Fail(e, field, std::string("attribute '") + name + "' = '" + text + "' is not a finite number");
+    Fail(e, field,
+         std::string("attribute '") + name + "' = '" + text + "' is not a finite number" +
+             XacroHint(text));
   }
   return *value;
 }
@@ -210,7 +250,7 @@ Eigen::VectorXd UrdfReader::Numbers(const XMLElement* e, const char* name, int c
   if (!ok) {
     Fail(e, field,
          std::string("attribute '") + name + "' = '" + text + "' needs " + std::to_string(count) +
-             " finite numbers");
+             " finite numbers" + XacroHint(text));
   }
   return out;
 }
@@ -272,7 +312,16 @@ void UrdfReader::ReadMaterial(const XMLElement* e, const std::string& field, boo
     }
   }
   if (top_level) {
-    if (materials_.count(name) != 0) Fail(e, field, "material " + Quote(name) + " defined twice");
+    if (const auto it = materials_.find(name); it != materials_.end()) {
+      const bool same = it->second.has_value() == colour.has_value() &&
+                        (!colour || it->second->isApprox(*colour, 0.0));
+      if (!same) {
+        Fail(e, field, "material " + Quote(name) + " defined twice, with different colours");
+      }
+      Lenient(e, field, "material " + Quote(name) + " defined twice",
+              "material " + Quote(name) + " defined twice, identically; the copy is ignored");
+      return;
+    }
     materials_[name] = colour;
     return;
   }
@@ -299,32 +348,49 @@ Inertial UrdfReader::ReadInertial(const XMLElement* e, const std::string& field)
   const XMLElement* mass = e->FirstChildElement("mass");
   if (mass == nullptr) Fail(e, field, "missing <mass>");
   inertial.mass = Number(mass, "value", field + " <mass>");
-  if (!(inertial.mass > 0.0)) {
-    Fail(mass, field + " <mass>", "mass must be > 0, got " + FormatNumber(inertial.mass));
+  if (!(inertial.mass >= 0.0)) {
+    Fail(mass, field + " <mass>",
+         "mass must be >= 0 (0 marks a massless link), got " + FormatNumber(inertial.mass));
   }
   const XMLElement* inertia = e->FirstChildElement("inertia");
-  if (inertia == nullptr) Fail(e, field, "missing <inertia>");
   const std::string f = field + " <inertia>";
-  const double ixx = Number(inertia, "ixx", f), ixy = Number(inertia, "ixy", f),
-               ixz = Number(inertia, "ixz", f), iyy = Number(inertia, "iyy", f),
-               iyz = Number(inertia, "iyz", f), izz = Number(inertia, "izz", f);
-  inertial.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
-  const Eigen::Vector3d eig =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertial.inertia, Eigen::EigenvaluesOnly)
-          .eigenvalues();
-  if (!(eig.minCoeff() > 0.0)) {
-    Fail(inertia, f,
-         "inertia is not positive definite (eigenvalues " + FormatNumber(eig[0]) + ", " +
-             FormatNumber(eig[1]) + ", " + FormatNumber(eig[2]) + ")");
+  if (inertia == nullptr) {
+    // Massless: nothing to use. With mass: repaired from the collision shapes.
+    if (inertial.mass > 0.0) {
+      if (options_.strict) Fail(e, field, "missing <inertia> (strict mode: not repaired)");
+      pending_repair_ = PendingRepair{e->GetLineNum(), f, "no <inertia>"};
+    }
+  } else {
+    const double ixx = Number(inertia, "ixx", f), ixy = Number(inertia, "ixy", f),
+                 ixz = Number(inertia, "ixz", f), iyy = Number(inertia, "iyy", f),
+                 iyz = Number(inertia, "iyz", f), izz = Number(inertia, "izz", f);
+    inertial.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
   }
-  // Eigenvalues come sorted: a rigid body's smallest two principal moments sum to at least
-  // the largest. Kept (the file's numbers are used as they are), but worth a warning.
-  if (eig[0] + eig[1] < eig[2] * (1.0 - 1e-6)) {
-    notes_.emplace_back(inertia->GetLineNum(),
-                        file_ + ":" + std::to_string(inertia->GetLineNum()) + ": warning: " + f +
-                            ": principal moments " + FormatNumber(eig[0]) + ", " +
-                            FormatNumber(eig[1]) + ", " + FormatNumber(eig[2]) +
-                            " break the triangle inequality (no rigid body has this inertia)");
+  if (inertia != nullptr && inertial.mass > 0.0) {
+    Eigen::Vector3d eig;
+    const InertiaProblem problem = ClassifyInertia(inertial.inertia, &eig);
+    const std::string values =
+        FormatNumber(eig[0]) + ", " + FormatNumber(eig[1]) + ", " + FormatNumber(eig[2]);
+    if (problem == InertiaProblem::kNotPositive) {
+      Fail(inertia, f, "inertia is not positive definite (eigenvalues " + values + ")");
+    }
+    if (problem != InertiaProblem::kNone) {
+      const std::string what = problem == InertiaProblem::kZero
+                                   ? "inertia is not positive definite (eigenvalues " + values + ")"
+                                   : "inertia is near-singular (eigenvalues " + values + ")";
+      if (options_.strict) Fail(inertia, f, what + " (strict mode: not repaired)");
+      pending_repair_ = PendingRepair{inertia->GetLineNum(), f,
+                                      problem == InertiaProblem::kZero
+                                          ? "all-zero inertia"
+                                          : "near-singular inertia (eigenvalues " + values + ")"};
+    } else if (eig[0] + eig[1] < eig[2] * (1.0 - 1e-6)) {
+      // Eigenvalues come sorted: a rigid body's smallest two principal moments sum to at least
+      // the largest. Kept (the file's numbers are used as they are), but worth a warning.
+      notes_.emplace_back(inertia->GetLineNum(),
+                          file_ + ":" + std::to_string(inertia->GetLineNum()) + ": warning: " + f +
+                              ": principal moments " + values +
+                              " break the triangle inequality (no rigid body has this inertia)");
+    }
   }
   for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
     const std::string tag = c->Name();
@@ -335,17 +401,59 @@ Inertial UrdfReader::ReadInertial(const XMLElement* e, const std::string& field)
   return inertial;
 }
 
-Geometry UrdfReader::ReadGeometry(const XMLElement* parent, const std::string& field) {
+void UrdfReader::RepairInertia(Link& link) {
+  if (!pending_repair_) return;
+  const PendingRepair p = *pending_repair_;
+  pending_repair_.reset();
+  Inertial& in = *link.inertial;
+  const InertiaEstimate estimate = EstimateInertia(in.mass, in.origin, link.collisions);
+  in.inertia = estimate.inertia;
+  in.inertia_repaired = true;
+  const Eigen::Matrix3d& i = in.inertia;
+  const std::string value = "ixx " + FormatNumber(i(0, 0)) + ", iyy " + FormatNumber(i(1, 1)) +
+                            ", izz " + FormatNumber(i(2, 2)) + ", ixy " + FormatNumber(i(0, 1)) +
+                            ", ixz " + FormatNumber(i(0, 2)) + ", iyz " + FormatNumber(i(1, 2));
+  std::string text = file_ + ":" + std::to_string(p.line) + ": warning: " + p.field + ": " +
+                     p.problem + " on a link of mass " + FormatNumber(in.mass) +
+                     " kg; repaired with the inertia of " + estimate.method + ": " + value;
+  notes_.emplace_back(p.line, text);
+  repairs_.emplace_back(p.line, std::move(text));
+}
+
+std::vector<Geometry> UrdfReader::ReadGeometry(const XMLElement* parent,
+                                               const std::string& field) {
   const XMLElement* g = parent->FirstChildElement("geometry");
   if (g == nullptr) Fail(parent, field, "missing <geometry>");
   if (g->NextSiblingElement("geometry") != nullptr) {
     Fail(g->NextSiblingElement("geometry"), field, "more than one <geometry>");
   }
-  const XMLElement* shape = g->FirstChildElement();
-  if (shape == nullptr) Fail(g, field + " <geometry>", "no shape inside <geometry>");
-  if (shape->NextSiblingElement() != nullptr) {
-    Fail(shape->NextSiblingElement(), field + " <geometry>", "more than one shape; one expected");
+  // The shapes inside; anything else (a misplaced <material>) is reported and ignored.
+  std::vector<const XMLElement*> shapes;
+  for (const XMLElement* c = g->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
+    const std::string tag = c->Name();
+    if (tag == "box" || tag == "sphere" || tag == "cylinder" || tag == "capsule" ||
+        tag == "mesh") {
+      shapes.push_back(c);
+    } else if (tag == "material" || tag == "origin") {
+      Unsupported(c, field + " <geometry> <" + tag + ">", "<geometry> <" + tag + ">");
+    } else {
+      Fail(c, field + " <geometry>",
+           "unknown geometry <" + tag + "> (expected box, sphere, cylinder, capsule or mesh)");
+    }
   }
+  if (shapes.empty()) Fail(g, field + " <geometry>", "no shape inside <geometry>");
+  if (shapes.size() > 1) {
+    Lenient(shapes[1], field + " <geometry>", "more than one shape; one expected",
+            std::to_string(shapes.size()) +
+                " shapes in one <geometry> (URDF allows one); each is kept as its own element "
+                "with the same origin");
+  }
+  std::vector<Geometry> out;
+  for (const XMLElement* shape : shapes) out.push_back(ReadShape(shape, field));
+  return out;
+}
+
+Geometry UrdfReader::ReadShape(const XMLElement* shape, const std::string& field) {
   const std::string tag = shape->Name();
   const std::string f = field + " <" + tag + ">";
   Geometry geometry;
@@ -375,6 +483,9 @@ Geometry UrdfReader::ReadGeometry(const XMLElement* parent, const std::string& f
   } else if (tag == "mesh") {
     geometry.type = GeometryType::kMesh;
     geometry.mesh_uri = Attr(shape, "filename", f);
+    if (const std::string hint = XacroHint(geometry.mesh_uri); !hint.empty()) {
+      Fail(shape, f, "filename '" + geometry.mesh_uri + "'" + hint);
+    }
     geometry.mesh_scale = Numbers(shape, "scale", 3, f, Eigen::Vector3d::Ones());
     if ((geometry.mesh_scale.array() == 0.0).any()) {
       Fail(shape, f, "scale components must be non-zero");
@@ -407,22 +518,26 @@ Link UrdfReader::ReadLink(const XMLElement* e) {
       const std::string f = field + " <" + tag + ">";
       const char* name = c->Attribute("name");
       const Eigen::Isometry3d origin = Origin(c, f);
-      Geometry geometry = ReadGeometry(c, f);
+      std::vector<Geometry> geometries = ReadGeometry(c, f);
       if (tag == "visual") {
         Visual v;
         v.name = name != nullptr ? name : "";
         v.origin = origin;
-        v.geometry = std::move(geometry);
         if (const XMLElement* m = c->FirstChildElement("material")) {
           ReadMaterial(m, f + " <material>", false, &v.rgba, &v.material);
         }
-        link.visuals.push_back(std::move(v));
+        for (Geometry& g : geometries) {
+          v.geometry = std::move(g);
+          link.visuals.push_back(v);
+        }
       } else {
         Collision col;
         col.name = name != nullptr ? name : "";
         col.origin = origin;
-        col.geometry = std::move(geometry);
-        link.collisions.push_back(std::move(col));
+        for (Geometry& g : geometries) {
+          col.geometry = std::move(g);
+          link.collisions.push_back(col);
+        }
       }
       for (const XMLElement* k = c->FirstChildElement(); k != nullptr;
            k = k->NextSiblingElement()) {
@@ -435,6 +550,7 @@ Link UrdfReader::ReadLink(const XMLElement* e) {
       Unsupported(c, field + " <" + tag + ">", "<link> <" + tag + ">");
     }
   }
+  RepairInertia(link);
   return link;
 }
 
@@ -655,7 +771,17 @@ RobotModel UrdfReader::Read(const std::string& xml) {
     Fail(robot, "<" + std::string(robot->Name()) + ">", "the root element must be <robot>");
   }
   RobotModel model;
-  model.name = Attr(robot, "name", "<robot>");
+  // A <robot> without a name (xacro's output often has none) takes the file's stem.
+  const char* robot_name = robot->Attribute("name");
+  if (robot_name == nullptr || std::string(robot_name).empty()) {
+    model.name = std::filesystem::path(file_).stem().string();
+    if (model.name.empty()) model.name = "robot";
+    Lenient(robot, "<robot>", std::string("missing attribute 'name'"),
+            std::string(robot_name == nullptr ? "no" : "an empty") +
+                " 'name'; the robot is named after the file: '" + model.name + "'");
+  } else {
+    model.name = robot_name;
+  }
   model.source_file = file_;
 
   // Top-level materials first: visuals may refer to materials defined after them.
@@ -729,15 +855,40 @@ RobotModel UrdfReader::Read(const std::string& xml) {
   BuildTree(model, link_elements, joint_elements);
 
   // Base: ROS convention (a root named "world" is the fixed world) unless told otherwise.
+  // PyBullet's convention: a root whose links (the root and those welded to it) declare mass 0
+  // and nothing more is a fixed, static base.
+  const std::string root_name = Quote(model.links[model.root_link].name);
+  bool massless_root = false;
+  {
+    bool declared_zero = false, has_mass = false;
+    for (int l : model.WeldedGroup(model.root_link)) {
+      const std::optional<Inertial>& in = model.links[l].inertial;
+      if (in) (in->mass > 0.0 ? has_mass : declared_zero) = true;
+    }
+    massless_root = declared_zero && !has_mass;
+  }
   switch (options_.base) {
     case LoadOptions::Base::kAuto:
-      model.floating_base = model.links[model.root_link].name != "world";
+      if (model.links[model.root_link].name == "world") {
+        model.floating_base = false;
+        model.base_reason = "fixed: the root link is named 'world' (the ROS convention)";
+      } else if (massless_root) {
+        model.floating_base = false;
+        model.base_reason = "fixed: the root link " + root_name +
+                            " has mass 0 (PyBullet's static-base convention)";
+      } else {
+        model.floating_base = true;
+        model.base_reason = "floating: the root link " + root_name + " is not named 'world'" +
+                            " and has no <mass value=\"0\">";
+      }
       break;
     case LoadOptions::Base::kFloating:
       model.floating_base = true;
+      model.base_reason = "floating: asked for (--base floating)";
       break;
     case LoadOptions::Base::kFixed:
       model.floating_base = false;
+      model.base_reason = "fixed: asked for (--base fixed)";
       break;
   }
   if (initial_base != nullptr) {
@@ -768,6 +919,9 @@ RobotModel UrdfReader::Read(const std::string& xml) {
   std::stable_sort(lines.begin(), lines.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& line : lines) model.warnings.push_back(std::move(line.second));
+  std::stable_sort(repairs_.begin(), repairs_.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& line : repairs_) model.repairs.push_back(std::move(line.second));
 
   // urdfdom's second opinion: a refusal is a warning (ROS tools would not load the file).
   if (options_.cross_check_urdfdom) {

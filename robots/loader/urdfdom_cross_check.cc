@@ -127,6 +127,8 @@ std::optional<std::string> CrossCheckWithUrdfdom(const std::string& xml, const R
       check.Same(f + " <mass>", link.inertial->mass, l->inertial->mass);
       check.Same(f + " <inertial> <origin>", link.inertial->origin,
                  ToIsometry(l->inertial->origin));
+      // A repaired inertia is ours, not the file's (robots/README.md, "Repairs").
+      if (link.inertial->inertia_repaired) continue;
       const Eigen::Matrix3d& i = link.inertial->inertia;
       check.Same(f + " <inertia> ixx", i(0, 0), l->inertial->ixx);
       check.Same(f + " <inertia> ixy", i(0, 1), l->inertial->ixy);

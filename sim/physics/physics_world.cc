@@ -1,5 +1,7 @@
 #include "sim/physics/physics_world.h"
 
+#include "robots/loader/body_tree.h"
+
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/BroadphaseCollision/btOverlappingPairCache.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
@@ -25,6 +27,7 @@
 #include <utility>
 
 #include "common/error.h"
+#include "robots/loader/body_tree.h"
 #include "sim/physics/joint_rows_constraint.h"
 
 namespace brhpo {
@@ -821,70 +824,33 @@ int PhysicsWorld::AddRobot(const RobotModel& model, const RobotOptions& options)
   r->contacts = options.contacts;
   const int robot_index = int(w.robots.size());
 
-  // Group links into bodies (welded by fixed joints), parents before children (DFS preorder).
-  r->link_body.assign(num_links, -1);
-  r->root_from_link.assign(num_links, Eigen::Isometry3d::Identity());
+  // Bodies: links welded by fixed joints merged into one (robots/loader/body_tree.h).
+  const BodyTree tree = MergeFixedJoints(m);
+  r->link_body = tree.link_body;
+  r->root_from_link = tree.root_from_link;
+  const int num_bodies = int(tree.bodies.size());
   std::vector<int> body_root_link;  // model link at each body's root
   std::vector<int> body_joint;      // moving joint into each body (-1 for the base)
-  {
-    struct Item {
-      int link;
-      int body;
-    };
-    std::vector<Item> stack;
-    body_root_link.push_back(m.root_link);
-    body_joint.push_back(-1);
-    r->body_parent.push_back(-1);
-    r->link_body[m.root_link] = 0;
-    stack.push_back({m.root_link, 0});
-    while (!stack.empty()) {
-      const Item item = stack.back();
-      stack.pop_back();
-      // A body is numbered when its parent body is expanded, so parents come first.
-      for (const int ji : m.links[item.link].child_joints) {
-        const Joint& j = m.joints[ji];
-        const int child = j.child_link;
-        if (r->link_body[child] != -1)
-          throw fail("joint '" + j.name + "'", "the links form a cycle");
-        if (j.type == JointType::kFixed) {
-          r->link_body[child] = item.body;
-          r->root_from_link[child] = r->root_from_link[item.link] * j.origin;
-        } else {
-          const int body = int(body_root_link.size());
-          body_root_link.push_back(child);
-          body_joint.push_back(ji);
-          r->body_parent.push_back(item.body);
-          r->link_body[child] = body;
-        }
-        stack.push_back({child, r->link_body[child]});
-      }
-    }
-  }
-  const int num_bodies = int(body_root_link.size());
-  for (int l = 0; l < num_links; ++l) {
-    if (r->link_body[l] == -1) {
-      throw fail("link '" + m.links[l].name + "'", "is not connected to the root link");
-    }
+  for (const RigidBody& body : tree.bodies) {
+    body_root_link.push_back(body.root_link);
+    body_joint.push_back(body.joint);
+    r->body_parent.push_back(body.parent_body);
   }
 
   // Mass properties of each body, in its root link frame, principal axes.
   std::vector<MassProperties> props(num_bodies);
   for (int b = 0; b < num_bodies; ++b) {
-    double mass = 0.0;
-    Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
-    for (int l = 0; l < num_links; ++l) {
-      if (r->link_body[l] != b || !m.links[l].inertial) continue;
-      const Inertial& in = *m.links[l].inertial;
-      if (!(in.mass > 0.0) || !std::isfinite(in.mass)) {
-        throw fail("link '" + m.links[l].name + "' <inertial>", "mass must be positive");
+    const RigidBody& body = tree.bodies[b];
+    for (int l : body.links) {
+      const auto& in = m.links[l].inertial;
+      if (in && (!(in->mass >= 0.0) || !std::isfinite(in->mass))) {
+        throw fail("link '" + m.links[l].name + "' <inertial>", "mass must be >= 0");
       }
-      mass += in.mass;
-      first_moment += in.mass * (r->root_from_link[l] * in.origin).translation();
     }
     MassProperties& p = props[b];
-    p.mass = mass;
+    p.mass = body.mass;
     const bool fixed_base_body = b == 0 && !r->floating;
-    if (mass <= 0.0) {
+    if (body.mass <= 0.0) {
       if (!fixed_base_body) {
         throw fail("link '" + m.links[body_root_link[b]].name + "'",
                    "moves (behind a non-fixed joint or as a floating base) but has no mass");
@@ -893,27 +859,12 @@ int PhysicsWorld::AddRobot(const RobotModel& model, const RobotOptions& options)
       p.principal_inertia = Eigen::Vector3d::Ones();
       continue;
     }
-    const Eigen::Vector3d com = first_moment / mass;
-    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
-    for (int l = 0; l < num_links; ++l) {
-      if (r->link_body[l] != b || !m.links[l].inertial) continue;
-      const Inertial& in = *m.links[l].inertial;
-      const Eigen::Isometry3d root_from_inertial = r->root_from_link[l] * in.origin;
-      const Eigen::Matrix3d rot = root_from_inertial.rotation();
-      const Eigen::Vector3d d = root_from_inertial.translation() - com;
-      inertia += rot * in.inertia * rot.transpose() +
-                 in.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia);
-    Eigen::Matrix3d axes = eig.eigenvectors();
-    if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
-    p.principal_inertia = eig.eigenvalues();
+    p.principal_inertia = body.principal_inertia;
     if (!(p.principal_inertia.minCoeff() > 0.0)) {
       throw fail("link '" + m.links[body_root_link[b]].name + "' <inertial>",
                  "inertia of the body is not positive definite");
     }
-    p.root_from_com.linear() = axes;
-    p.root_from_com.translation() = com;
+    p.root_from_com = body.root_from_com;
   }
   r->com_from_root.resize(num_bodies);
   for (int b = 0; b < num_bodies; ++b) r->com_from_root[b] = props[b].root_from_com.inverse();

@@ -23,17 +23,31 @@ ArmEnv::ArmEnv(WorldSpec spec, RobotModel robot, const EnvOptions& options)
   const Location where{spec_.source_file, spec_.robot.line, spec_.robot.column, "robot"};
   if (robot.floating_base) {
     throw Error(where, "robot '" + robot.name + "' (" + robot.source_file +
-                           ") has a floating base; an arm world needs a fixed base (root link "
-                           "named \"world\")");
+                           ") has a floating base; an arm world needs a fixed base (a root link "
+                           "named \"world\", or a root of mass 0 as in PyBullet)");
   }
-  for (const char* n : kTipNames) {
-    tip_link_ = robot.FindLink(n);
-    if (tip_link_ >= 0) break;
+  if (!spec_.robot.tip.empty()) {
+    // psi(s) named by the world: any link, also one merged into its parent by a fixed joint.
+    tip_link_ = robot.FindFrame(spec_.robot.tip);
+    if (tip_link_ < 0) {
+      std::string names;
+      for (const Link& l : robot.links) names += (names.empty() ? "" : ", ") + l.name;
+      throw Error(Location{spec_.source_file, spec_.robot.tip_line, spec_.robot.tip_column,
+                           "robot.tip"},
+                  "robot '" + robot.name + "' has no link or frame '" + spec_.robot.tip +
+                      "' (links: " + names + ")");
+    }
+  } else {
+    for (const char* n : kTipNames) {
+      tip_link_ = robot.FindLink(n);
+      if (tip_link_ >= 0) break;
+    }
   }
   if (tip_link_ < 0) {
     throw Error(where, "robot '" + robot.name + "' (" + robot.source_file +
                            ") has no tip link (a link named \"end_effector\", \"tip\", "
-                           "\"tips_arm\" or \"ee_link\"): psi(s) is its position");
+                           "\"tips_arm\" or \"ee_link\"; or name one with robot.tip): psi(s) is "
+                           "its position");
   }
   if (spec_.goal_dim != 3) {
     throw Error(

@@ -5,6 +5,7 @@
 #include "robots/loader/urdf_loader.h"
 #include "sim/tasks/arm_env.h"
 #include "sim/tasks/maze_env.h"
+#include "sim/tasks/task_world.h"
 #include "worlds/loader/world_loader.h"
 
 namespace brhpo {
@@ -16,6 +17,7 @@ std::unique_ptr<TaskEnv> MakeEnv(const WorldSpec& spec, const EnvOptions& option
   LoadOptions load;
   load.log_warnings = false;
   RobotModel robot = LoadRobot(spec.robot.urdf, load);
+  tasks::ApplyEffortOverrides(spec, &robot);
   if (spec.kind == WorldKind::kMaze) {
     return std::make_unique<tasks::MazeEnv>(spec, std::move(robot), options);
   }

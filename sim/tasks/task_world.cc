@@ -1,8 +1,11 @@
 #include "sim/tasks/task_world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "common/error.h"
+#include "common/text.h"
 #include "worlds/loader/world_geometry.h"
 
 namespace brhpo::tasks {
@@ -69,6 +72,40 @@ Eigen::Matrix3d RootFromJointRotation(const RobotModel& model, int joint) {
     j = model.links[static_cast<size_t>(jt.parent_link)].parent_joint;
   }
   return r;
+}
+
+void ApplyEffortOverrides(const WorldSpec& spec, RobotModel* model) {
+  for (const RobotSpec::EffortOverride& o : spec.robot.effort) {
+    const std::string field = o.joint.empty() ? "robot.effort" : "robot.effort." + o.joint;
+    const Location at{spec.source_file, o.line, o.column, field};
+    if (o.joint.empty()) {
+      for (Actuator& a : model->actuators) a.effort = o.effort;
+      continue;
+    }
+    const int j = model->FindJoint(o.joint);
+    if (j < 0) {
+      std::string known;
+      for (int m : model->MovableJoints()) {
+        known += (known.empty() ? "" : ", ") + model->joints[static_cast<size_t>(m)].name;
+      }
+      throw Error(at, "robot '" + model->name + "' has no joint '" + o.joint +
+                          "' (moving joints: " + known + ")");
+    }
+    const JointType type = model->joints[static_cast<size_t>(j)].type;
+    if (type == JointType::kFixed || type == JointType::kFloating) {
+      throw Error(at, "joint '" + o.joint + "' is " + JointTypeName(type) +
+                          " and cannot carry a motor");
+    }
+    auto it = std::find_if(model->actuators.begin(), model->actuators.end(),
+                           [&](const Actuator& a) { return a.joint == j; });
+    if (o.effort == 0.0) {
+      if (it != model->actuators.end()) model->actuators.erase(it);
+    } else if (it != model->actuators.end()) {
+      it->effort = o.effort;
+    } else {
+      model->actuators.push_back(Actuator{o.joint, j, o.effort});
+    }
+  }
 }
 
 BoxSpace ActuatorBox(const RobotModel& model) {

@@ -26,6 +26,12 @@ Eigen::Isometry3d RobotBasePose(const WorldSpec& spec, const RobotModel& model);
 // Rotation from a joint's frame to the model's root link frame (product of joint origins).
 Eigen::Matrix3d RootFromJointRotation(const RobotModel& model, int joint);
 
+// Applies the world's `robot.effort` overrides to the actuators inferred from the URDF: a number
+// sets every actuator's limit; a joint name sets that joint's (0 removes its actuator, a joint
+// without one gets one, appended to the action order). Throws brhpo::Error at the world file's
+// line for a joint that does not exist or cannot carry a motor.
+void ApplyEffortOverrides(const WorldSpec& spec, RobotModel* model);
+
 // The action box [-effort, effort] of the model's actuators, in action order.
 BoxSpace ActuatorBox(const RobotModel& model);
 

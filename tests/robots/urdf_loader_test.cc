@@ -131,20 +131,13 @@ TEST(UrdfLoaderErrorTest, CycleAndTwoRoots) {
             "a link has at most one parent");
 }
 
-TEST(UrdfLoaderErrorTest, NonPositiveMass) {
-  EXPECT_EQ(LoadError(R"(<robot name="r">
-  <link name="a">
-    <inertial>
-      <mass value="0"/>
-      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
-    </inertial>
-  </link>
-</robot>)"),
-            "t.urdf:4: error: link 'a' <inertial> <mass>: mass must be > 0, got 0");
+TEST(UrdfLoaderErrorTest, NegativeMass) {
+  // Mass 0 is a massless link (PyBullet's static base on a root): see MassZeroRootIsFixedBase.
   EXPECT_EQ(LoadError(R"(<robot name="r">
   <link name="a"><inertial><mass value="-2.5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
 </robot>)"),
-            "t.urdf:2: error: link 'a' <inertial> <mass>: mass must be > 0, got -2.5");
+            "t.urdf:2: error: link 'a' <inertial> <mass>: mass must be >= 0 (0 marks a massless "
+            "link), got -2.5");
   EXPECT_EQ(LoadError(R"(<robot name="r">
   <link name="a"><inertial><mass value="heavy"/></inertial></link>
 </robot>)"),
@@ -163,11 +156,15 @@ TEST(UrdfLoaderErrorTest, InertiaNotPositiveDefinite) {
 </robot>)"),
             "t.urdf:5: error: link 'a' <inertial> <inertia>: inertia is not positive definite "
             "(eigenvalues -1, 1, 3)");
+  // A zero inertia is repaired (InertiaRepair tests); strict mode refuses it.
+  LoadOptions strict;
+  strict.strict = true;
   EXPECT_EQ(LoadError(R"(<robot name="r">
   <link name="a"><inertial><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
-</robot>)"),
+</robot>)",
+                      strict),
             "t.urdf:2: error: link 'a' <inertial> <inertia>: inertia is not positive definite "
-            "(eigenvalues 0, 0, 0)");
+            "(eigenvalues 0, 0, 0) (strict mode: not repaired)");
   EXPECT_EQ(LoadError(R"(<robot name="r">
   <link name="a"><inertial><mass value="1"/><inertia ixx="1" ixy="0" iyy="1" iyz="0" izz="1"/></inertial></link>
 </robot>)"),
@@ -388,8 +385,12 @@ TEST(UrdfLoaderErrorTest, LinkMaterialAndGeometryDetails) {
             "t.urdf:2: error: link 'a' <visual>: more than one <geometry>");
   EXPECT_EQ(LoadError(visual("<geometry></geometry>")),
             "t.urdf:2: error: link 'a' <visual> <geometry>: no shape inside <geometry>");
-  EXPECT_EQ(LoadError(visual("<geometry><sphere radius=\"1\"/><box size=\"1 1 1\"/></geometry>")),
-            "t.urdf:2: error: link 'a' <visual> <geometry>: more than one shape; one expected");
+  LoadOptions strict;
+  strict.strict = true;
+  EXPECT_EQ(LoadError(visual("<geometry><sphere radius=\"1\"/><box size=\"1 1 1\"/></geometry>"),
+                      strict),
+            "t.urdf:2: error: link 'a' <visual> <geometry>: more than one shape; one expected "
+            "(strict mode)");
   EXPECT_EQ(LoadError(visual("<geometry><box size=\"1 0 1\"/></geometry>")),
             "t.urdf:2: error: link 'a' <visual> <box>: size components must be > 0");
   EXPECT_EQ(LoadError(visual("<geometry><capsule radius=\"1\" length=\"-1\"/></geometry>")),
@@ -409,13 +410,19 @@ TEST(UrdfLoaderErrorTest, LinkMaterialAndGeometryDetails) {
   EXPECT_EQ(LoadError(OneLine(
                 "<material name=\"m\"><color rgba=\"1 0 2 1\"/></material><link name=\"a\"/>")),
             "t.urdf:2: error: material 'm' <color>: rgba components must lie in [0, 1]");
-  EXPECT_EQ(LoadError(OneLine("<material name=\"m\"/><material name=\"m\"/><link name=\"a\"/>")),
-            "t.urdf:2: error: material 'm': material 'm' defined twice");
+  EXPECT_EQ(LoadError(OneLine("<material name=\"m\"/><material name=\"m\"/><link name=\"a\"/>"),
+                      strict),
+            "t.urdf:2: error: material 'm': material 'm' defined twice (strict mode)");
+  EXPECT_EQ(LoadError(OneLine("<material name=\"m\"><color rgba=\"1 0 0 1\"/></material>"
+                              "<material name=\"m\"><color rgba=\"0 1 0 1\"/></material>"
+                              "<link name=\"a\"/>")),
+            "t.urdf:2: error: material 'm': material 'm' defined twice, with different colours");
   EXPECT_EQ(LoadError(OneLine("<link name=\"a\"><inertial><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
                               "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>")),
             "t.urdf:2: error: link 'a' <inertial>: missing <mass>");
-  EXPECT_EQ(LoadError(OneLine("<link name=\"a\"><inertial><mass value=\"1\"/></inertial></link>")),
-            "t.urdf:2: error: link 'a' <inertial>: missing <inertia>");
+  EXPECT_EQ(LoadError(OneLine("<link name=\"a\"><inertial><mass value=\"1\"/></inertial></link>"),
+                      strict),
+            "t.urdf:2: error: link 'a' <inertial>: missing <inertia> (strict mode: not repaired)");
   EXPECT_EQ(LoadError(OneLine("<link name=\"a\">" + kI + kI + "</link>")),
             "t.urdf:2: error: link 'a' <inertial>: more than one <inertial>");
 }

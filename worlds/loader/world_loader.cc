@@ -666,7 +666,7 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
         urdf = r.Scalar();
         urdf_node.reset(r);
       } else {
-        MapReader m(ctx, r, "robot", {"urdf", "position", "yaw"});
+        MapReader m(ctx, r, "robot", {"urdf", "position", "yaw", "tip", "effort"});
         if (!m.Has("urdf")) ctx.Fail(r, "robot", "missing key 'urdf' (the robot's URDF path)");
         urdf = ParseString(ctx, m.Get("urdf"), "robot.urdf");
         urdf_node.reset(m.Get("urdf"));
@@ -674,6 +674,48 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
           position = ParseVector(ctx, m.Get("position"), "robot.position", 3);
         }
         if (m.Has("yaw")) spec.robot.base_yaw = ParseNumber(ctx, m.Get("yaw"), "robot.yaw");
+        if (m.Has("tip")) {
+          if (maze) ctx.Fail(m.Key("tip"), "robot.tip", "only for arm worlds (kind is maze)");
+          spec.robot.tip = ParseString(ctx, m.Get("tip"), "robot.tip");
+          if (spec.robot.tip.empty()) ctx.Fail(m.Get("tip"), "robot.tip", "the name is empty");
+          const Location at = ctx.At(m.Get("tip"), "robot.tip");
+          spec.robot.tip_line = at.line;
+          spec.robot.tip_column = at.column;
+        }
+        if (m.Has("effort")) {
+          // A number (every actuator's limit) or a map joint -> limit.
+          const YAML::Node& e = m.Get("effort");
+          auto one = [&](const YAML::Node& node, const std::string& joint,
+                         const std::string& field) {
+            RobotSpec::EffortOverride o;
+            o.joint = joint;
+            o.effort = ParseNumber(ctx, node, field);
+            if (!(o.effort >= 0.0)) {
+              ctx.Fail(node, field, "must be >= 0, got " + FormatNumber(o.effort));
+            }
+            if (joint.empty() && !(o.effort > 0.0)) {
+              ctx.Fail(node, field, "must be > 0 (the limit of every actuator), got 0");
+            }
+            const Location at = ctx.At(node, field);
+            o.line = at.line;
+            o.column = at.column;
+            spec.robot.effort.push_back(o);
+          };
+          if (e.IsMap()) {
+            for (auto it = e.begin(); it != e.end(); ++it) {
+              const YAML::Node key = it->first;
+              if (!key.IsScalar()) ctx.Fail(key, "robot.effort", "keys must be joint names");
+              for (const auto& prev : spec.robot.effort) {
+                if (prev.joint == key.Scalar()) {
+                  ctx.Fail(key, "robot.effort." + key.Scalar(), "duplicate key");
+                }
+              }
+              one(it->second, key.Scalar(), "robot.effort." + key.Scalar());
+            }
+          } else {
+            one(e, "", "robot.effort");
+          }
+        }
       }
       if (urdf.empty()) ctx.Fail(urdf_node, "robot.urdf", "the URDF path is empty");
     } else if (!maze) {

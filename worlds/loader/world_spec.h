@@ -99,6 +99,19 @@ struct RobotSpec {
   // stands on the start cell's floor at the origin, also in elevated worlds (AntFall: 4 + 0.75).
   Eigen::Vector3d base_offset = Eigen::Vector3d::Zero();  // m, world frame
   double base_yaw = 0.0;                                  // rad, about +z
+  // psi(s) of an arm world: the link (or a frame merged by a fixed joint) named `robot.tip`;
+  // empty: the first of end_effector, tip, tips_arm, ee_link. tip_line/tip_column locate it.
+  std::string tip;
+  int tip_line = 0;
+  int tip_column = 0;
+  // `robot.effort`: overrides of the actuators inferred from the URDF's <limit effort>.
+  struct EffortOverride {
+    std::string joint;  // empty: every actuator
+    double effort = 0;  // N m or N, >= 0 (0 on a named joint: not actuated)
+    int line = 0;
+    int column = 0;
+  };
+  std::vector<EffortOverride> effort;
 };
 
 struct GoalSamplingSpec {

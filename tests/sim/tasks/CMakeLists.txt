@@ -11,3 +11,6 @@ brhpo_add_test(tasks_scripted_test SOURCES scripted_test.cc blocks_test.cc
   LIBS brhpo_tasks_test_util LABEL smoke TIMEOUT 300)
 brhpo_add_test(tasks_alloc_test SOURCES alloc_test.cc LIBS brhpo_tasks LABEL unit)
 brhpo_count_allocations(tasks_alloc_test)
+# Bullet's public URDFs in worlds (KUKA reaching, minitaur maze); skipped without the data.
+brhpo_add_test(tasks_third_party_robots_test SOURCES third_party_robots_test.cc
+  LIBS brhpo_tasks_test_util LABEL unit)

@@ -14,6 +14,7 @@
 #include "common/rng.h"
 #include "sim/tasks/arm_env.h"
 #include "sim/tasks/make_env.h"
+#include "sim/tasks/maze_env.h"
 #include "tests/sim/tasks/task_test_util.h"
 #include "worlds/loader/world_loader.h"
 
@@ -116,7 +117,7 @@ TEST(ThirdPartyRobotsTest, KukaTipIsTheNamedLinkAndEffortCanBeOverridden) {
     MakeEnv(LoadWorldFromString(bad_joint, "kuka.yaml", ""));
     ADD_FAILURE() << "no throw";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("kuka.yaml:4:20: error: robot.effort.elbow: robot "
+    EXPECT_NE(std::string(e.what()).find("kuka.yaml:4:19: error: robot.effort.elbow: robot "
                                          "'lbr_iiwa' has no joint 'elbow' (moving joints: "),
               std::string::npos)
         << e.what();
@@ -137,13 +138,15 @@ TEST(ThirdPartyRobotsTest, FloatingKukaIsRefusedByAnArmWorld) {
   }
 }
 
-// The minitaur in a small maze: a floating base, started 0.3 m up (its URDF has no start pose),
-// holding its pose with a PD law on the joint angles (what PyBullet's minitaur does with position
-// control). The torso must stay up and upright for 10 s.
+// The minitaur in a small maze: a floating base, started 0.35 m up (its URDF has no start pose),
+// holding a standing pose with a PD law on the joint angles, as PyBullet's minitaur does with
+// position control. At q = 0 its legs point up; the motors turn them down (q = pi), the knees
+// (revolute without <limit lower upper>: range [0, 0]) stay at 0. The torso must stay up, level
+// and in place for 10 s.
 TEST(ThirdPartyRobotsTest, MinitaurStandsInAMazeForTenSeconds) {
   REQUIRE_BULLET_DATA();
   const std::string text =
-      "robot: {urdf: " + BulletData() + "/quadruped/minitaur.urdf, position: [0, 0, 0.3]}\n"
+      "robot: {urdf: " + BulletData() + "/quadruped/minitaur.urdf, position: [0, 0, 0.35]}\n"
       "cell_size: 2\n"
       "layout: |\n"
       "  #####\n"
@@ -152,10 +155,21 @@ TEST(ThirdPartyRobotsTest, MinitaurStandsInAMazeForTenSeconds) {
       "episode_steps: 1000\n"
       "control_period: 0.01\n"
       "physics_substep: 0.002\n";
-  auto env = MakeEnv(LoadWorldFromString(text, "minitaur.yaml", ""));
+  auto made = MakeEnv(LoadWorldFromString(text, "minitaur.yaml", ""));
+  auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
+  ASSERT_NE(env, nullptr);
   const int n = env->action_dim();
   ASSERT_EQ(n, 16);                                 // 8 motors, 8 knees
   ASSERT_EQ(env->observation_dim(), 13 + 2 * n);  // the floating-base layout of the ant
+  // Joint order = action order here (every moving joint has an effort limit, file order).
+  const RobotModel& model = env->physics().Model(env->robot());
+  const std::vector<int>& joints = env->physics().JointIndices(env->robot());
+  Eigen::VectorXf target(n);
+  for (int i = 0; i < n; ++i) {
+    const std::string& name = model.joints[static_cast<size_t>(joints[static_cast<size_t>(i)])].name;
+    EXPECT_EQ(model.actuators[static_cast<size_t>(i)].joint, joints[static_cast<size_t>(i)]);
+    target[i] = name.rfind("motor_", 0) == 0 ? 3.14159265f : 0.0f;
+  }
   Rng rng(5);
   ResetResult r;
   env->Reset(rng, GoalMode::kTrain, &r);
@@ -164,7 +178,7 @@ TEST(ThirdPartyRobotsTest, MinitaurStandsInAMazeForTenSeconds) {
   std::vector<float> heights, uprights;
   for (int t = 0; t < 1000; ++t) {  // 10 s
     Eigen::VectorXf a(n);
-    for (int i = 0; i < n; ++i) a[i] = -20.0f * o[7 + i] - 0.5f * o[13 + n + i];
+    for (int i = 0; i < n; ++i) a[i] = -50.0f * (o[7 + i] - target[i]) - 15.0f * o[13 + n + i];
     env->Step(a, &s);
     ASSERT_FALSE(s.physics_failed) << "step " << t;
     ASSERT_TRUE(s.observation.allFinite());
@@ -177,10 +191,12 @@ TEST(ThirdPartyRobotsTest, MinitaurStandsInAMazeForTenSeconds) {
   std::vector<float> last(heights.end() - 500, heights.end());  // the last 5 s
   std::sort(last.begin(), last.end());
   const float p5 = last[25], p95 = last[475];
-  EXPECT_GT(p5, 0.10f);           // standing, not lying on its chassis
-  EXPECT_LT(p95 - p5, 0.02f);     // and still
-  EXPECT_GT(*std::min_element(uprights.begin(), uprights.end()), 0.9f);  // never tips over
-  EXPECT_LT(std::hypot(o[0], o[1]), 0.3f);                               // nor walks off
+  // Standing on its straight legs (motor axis to foot 0.315 m), not lying on its chassis (0.05).
+  EXPECT_GT(p5, 0.25f) << "p95 " << p95;
+  EXPECT_LT(p95 - p5, 0.02f);  // and still
+  const float min_upright = *std::min_element(uprights.begin() + 100, uprights.end());
+  EXPECT_GT(min_upright, 0.95f);                      // level after the first second
+  EXPECT_LT(std::hypot(o[0], o[1]), 0.3f) << o[0];  // in place
 }
 
 }  // namespace

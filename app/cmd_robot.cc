@@ -33,7 +33,8 @@ void RegisterRobotCommands(CLI::App& app) {
   info->add_option("file", args->file, "URDF file, or a shipped robot name (ant, arm, ...)")
       ->required();
   info->add_flag("--json", args->json, "print one JSON object instead of text");
-  info->add_flag("--strict", args->strict, "unsupported URDF elements are errors, not warnings");
+  info->add_flag("--strict", args->strict,
+                 "every repair, leniency and unsupported element is an error, not a warning");
   info->add_option("--package-path", args->package_path,
                    "folder searched for package://NAME/ (a package folder or one holding "
                    "packages); repeatable, searched before ROS_PACKAGE_PATH");

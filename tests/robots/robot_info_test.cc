@@ -1,9 +1,11 @@
 // `brhpo robot info`: the command's wiring (app/cmd_robot.cc) run in-process, its text and JSON
 // reports, and the loader on third-party URDFs (the ROS URDF tutorial in shared/testdata).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -90,6 +92,58 @@ TEST(RobotInfoCommandTest, ErrorsAreOneMessage) {
                  "ant, arm, humanoid, point, pusher_arm)");
   }
   EXPECT_THROW(RunRobotCommand({"info", "ant", "--base", "sideways"}), CLI::ValidationError);
+}
+
+TEST(RobotInfoCommandTest, ListsTheRepairsTheMergedBodiesAndWhyTheBaseIsFixed) {
+  const fs::path dir = fs::temp_directory_path() / ("brhpo_robot_info_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string file = (dir / "zero.urdf").string();
+  std::ofstream(file) << R"(<robot>
+  <link name="base"><inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <link name="ball">
+    <inertial><mass value="0.1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>
+    <collision><geometry><sphere radius="0.03"/></geometry></collision>
+  </link>
+  <link name="tip"/>
+  <joint name="j" type="continuous"><parent link="base"/><child link="ball"/><limit effort="1" velocity="0"/></joint>
+  <joint name="weld" type="fixed"><origin xyz="0 0 0.03"/><parent link="ball"/><child link="tip"/></joint>
+</robot>
+)";
+  const std::string out = RunRobotCommand({"info", file});
+  fs::remove_all(dir);
+  EXPECT_NE(out.find("robot 'zero' ("), std::string::npos) << out;
+  EXPECT_NE(out.find("\n  (fixed: the root link 'base' has mass 0 (PyBullet's static-base "
+                     "convention))\n"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("  ball: mass 0.1 kg, com (0 0 0), inertia repaired; collision sphere r 0.03\n"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("bodies after merging fixed joints (2):\n  0: base (base), mass 0 kg\n  1: "
+                     "ball (joint 'j'), mass 0.1 kg, com (0 0 0), principal inertia (3.6e-05 "
+                     "3.6e-05 3.6e-05), merged: tip\n"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("repairs (2):\n  " + file + ":1: warning: <robot>: no 'name'; the robot is "
+                     "named after the file: 'zero'\n  " + file +
+                     ":4: warning: link 'ball' <inertial> <inertia>: all-zero inertia on a link of "
+                     "mass 0.1 kg; repaired with the inertia of its collision shapes (1 sphere) at "
+                     "the link's mass, spread by volume: ixx 3.6e-05, iyy 3.6e-05, izz 3.6e-05, "
+                     "ixy 0, ixz 0, iyz 0\n"),
+            std::string::npos)
+      << out;
+  const nlohmann::json j = nlohmann::json::parse(RunRobotCommand({"info", file, "--json"}));
+  EXPECT_EQ(j["repairs"].size(), 2u);
+  EXPECT_EQ(j["bodies"].size(), 2u);
+  EXPECT_EQ(j["links"][1]["inertia_repaired"], true);
+  EXPECT_EQ(j["floating_base"], false);
+  // --strict: the first leniency is the error.
+  try {
+    RunRobotCommand({"info", file, "--strict"});
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), file + ":1: error: <robot>: missing attribute 'name' (strict mode)");
+  }
 }
 
 // ---- the ROS URDF tutorial (third-party files with DAE meshes behind package://) -----------

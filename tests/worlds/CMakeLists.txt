@@ -13,3 +13,10 @@ add_test(NAME worlds.train_hand_written_maze
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_hand_maze_test.sh $<TARGET_FILE:brhpo>
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(worlds.train_hand_written_maze PROPERTIES LABELS smoke TIMEOUT 60)
+
+# Acceptance: Bullet's KUKA iiwa (../shared/testdata, read in place) trains from a world file.
+add_test(NAME worlds.train_third_party_arm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_third_party_arm_test.sh $<TARGET_FILE:brhpo>
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(worlds.train_third_party_arm PROPERTIES LABELS smoke TIMEOUT 120
+  SKIP_RETURN_CODE 77)

@@ -80,6 +80,35 @@ TEST(WorldLoader, ArmDefaults) {
   EXPECT_FALSE(w.table.present);
 }
 
+TEST(WorldLoader, ArmRobotTipAndEffortOverrides) {
+  const std::string arm =
+      "kind: arm\n"
+      "train_goals: {sample: normal, mean: [0, 0.25, 0], sigma: 0.1}\n"
+      "eval_goals: [[0, 0.25, 0]]\n";
+  const WorldSpec w = LoadWorldFromString(
+      arm + "robot:\n  urdf: kuka/model.urdf\n  tip: lbr_iiwa_link_7\n  effort: {j1: 50, j7: 0}\n",
+      "a.yaml");
+  EXPECT_EQ(w.robot.tip, "lbr_iiwa_link_7");
+  EXPECT_EQ(w.robot.tip_line, 6);
+  ASSERT_EQ(w.robot.effort.size(), 2u);
+  EXPECT_EQ(w.robot.effort[0].joint, "j1");
+  EXPECT_EQ(w.robot.effort[0].effort, 50.0);
+  EXPECT_EQ(w.robot.effort[1].joint, "j7");
+  EXPECT_EQ(w.robot.effort[1].effort, 0.0);
+  const WorldSpec all =
+      LoadWorldFromString(arm + "robot: {urdf: kuka/model.urdf, effort: 100}\n", "a.yaml");
+  ASSERT_EQ(all.robot.effort.size(), 1u);
+  EXPECT_EQ(all.robot.effort[0].joint, "");
+  EXPECT_EQ(ErrorOf(arm + "robot: {urdf: k.urdf, effort: 0}\n"),
+            "w.yaml:4:31: error: robot.effort: must be > 0 (the limit of every actuator), got 0");
+  EXPECT_EQ(ErrorOf(arm + "robot: {urdf: k.urdf, effort: {j1: -1}}\n"),
+            "w.yaml:4:36: error: robot.effort.j1: must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf(arm + "robot: {urdf: k.urdf, tip: \"\"}\n"),
+            "w.yaml:4:28: error: robot.tip: the name is empty");
+  EXPECT_EQ(ErrorOf(kGrid + "robot: {urdf: k.urdf, tip: foot}\n"),
+            "w.yaml:5:23: error: robot.tip: only for arm worlds (kind is maze)");
+}
+
 TEST(WorldLoader, ListLayoutAndExplicitKeys) {
   const WorldSpec w = LoadWorldFromString(
       "name: Custom\ncell_size: 2\nwall_height: 1.5\nrobot: {urdf: r.urdf, position: [1, 2, "

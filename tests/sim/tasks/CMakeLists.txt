@@ -14,3 +14,6 @@ brhpo_count_allocations(tasks_alloc_test)
 # Bullet's public URDFs in worlds (KUKA reaching, minitaur maze); skipped without the data.
 brhpo_add_test(tasks_third_party_robots_test SOURCES third_party_robots_test.cc
   LIBS brhpo_tasks_test_util LABEL unit)
+# The shipped robots' bodies, joint and actuator orders and the worlds' sizes are unchanged.
+brhpo_add_test(tasks_shipped_layout_test SOURCES shipped_layout_test.cc
+  LIBS brhpo_tasks brhpo_worlds LABEL unit)

@@ -37,8 +37,10 @@ BodyTree MergeFixedJoints(const RobotModel& m) {
     for (const int ji : m.links[item.link].child_joints) {
       const Joint& j = m.joints[ji];
       const int child = j.child_link;
-      if (child < 0 || child >= num_links) throw fail("joint '" + j.name + "'", "links out of range");
-      if (tree.link_body[child] != -1) throw fail("joint '" + j.name + "'", "the links form a cycle");
+      if (child < 0 || child >= num_links)
+        throw fail("joint '" + j.name + "'", "links out of range");
+      if (tree.link_body[child] != -1)
+        throw fail("joint '" + j.name + "'", "the links form a cycle");
       if (j.type == JointType::kFixed) {
         tree.link_body[child] = item.body;
         tree.root_from_link[child] = tree.root_from_link[item.link] * j.origin;

@@ -45,8 +45,9 @@ Solid SolidOf(const Collision& c) {
     case GeometryType::kCylinder:
       s.kind = "cylinder";
       s.volume = kPi * r * r * l;
-      s.unit_inertia = Eigen::Vector3d((3 * r * r + l * l) / 12, (3 * r * r + l * l) / 12, r * r / 2)
-                           .asDiagonal();
+      s.unit_inertia =
+          Eigen::Vector3d((3 * r * r + l * l) / 12, (3 * r * r + l * l) / 12, r * r / 2)
+              .asDiagonal();
       break;
     case GeometryType::kCapsule: {
       // A cylinder of length l and two hemispheres (each about the capsule's centre).
@@ -102,8 +103,8 @@ InertiaEstimate EstimateInertia(double mass, const Eigen::Isometry3d& link_from_
   }
   InertiaEstimate out;
   if (solids.empty()) {
-    out.inertia = Eigen::Matrix3d::Identity() * (mass * kFallbackGyrationRadius *
-                                                 kFallbackGyrationRadius);
+    out.inertia =
+        Eigen::Matrix3d::Identity() * (mass * kFallbackGyrationRadius * kFallbackGyrationRadius);
     out.method = "a diagonal m * (0.01 m)^2 (no collision shape to compute it from)";
     return out;
   }

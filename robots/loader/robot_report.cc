@@ -252,15 +252,14 @@ std::string RobotReportJson(const RobotModel& m) {
     nlohmann::json links = nlohmann::json::array();
     for (int l : body.links) links.push_back(m.links[l].name);
     const Eigen::Vector3d com = body.root_from_com.translation();
-    j["bodies"].push_back({{"root_link", m.links[body.root_link].name},
-                           {"joint", body.joint >= 0 ? nlohmann::json(m.joints[body.joint].name)
-                                                     : nlohmann::json()},
-                           {"mass", body.mass},
-                           {"com", {com.x(), com.y(), com.z()}},
-                           {"principal_inertia",
-                            {body.principal_inertia.x(), body.principal_inertia.y(),
-                             body.principal_inertia.z()}},
-                           {"links", links}});
+    j["bodies"].push_back(
+        {{"root_link", m.links[body.root_link].name},
+         {"joint", body.joint >= 0 ? nlohmann::json(m.joints[body.joint].name) : nlohmann::json()},
+         {"mass", body.mass},
+         {"com", {com.x(), com.y(), com.z()}},
+         {"principal_inertia",
+          {body.principal_inertia.x(), body.principal_inertia.y(), body.principal_inertia.z()}},
+         {"links", links}});
   }
   j["simulatable"] = check.ok;
   j["repairs"] = m.repairs;

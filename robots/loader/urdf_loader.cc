@@ -169,7 +169,7 @@ class UrdfReader {
   PackageResolver resolver_;
   std::map<std::string, std::optional<Eigen::Vector4d>> materials_;  // name -> colour
   std::vector<Ignored> ignored_;
-  std::vector<std::pair<int, std::string>> notes_;  // (line, warning) about suspicious values
+  std::vector<std::pair<int, std::string>> notes_;    // (line, warning) about suspicious values
   std::vector<std::pair<int, std::string>> repairs_;  // (line, warning), also in notes_
   // The inertia problem of the link being read, repaired once its collisions are known.
   struct PendingRepair {
@@ -420,8 +420,7 @@ void UrdfReader::RepairInertia(Link& link) {
   repairs_.emplace_back(p.line, std::move(text));
 }
 
-std::vector<Geometry> UrdfReader::ReadGeometry(const XMLElement* parent,
-                                               const std::string& field) {
+std::vector<Geometry> UrdfReader::ReadGeometry(const XMLElement* parent, const std::string& field) {
   const XMLElement* g = parent->FirstChildElement("geometry");
   if (g == nullptr) Fail(parent, field, "missing <geometry>");
   if (g->NextSiblingElement("geometry") != nullptr) {
@@ -431,8 +430,7 @@ std::vector<Geometry> UrdfReader::ReadGeometry(const XMLElement* parent,
   std::vector<const XMLElement*> shapes;
   for (const XMLElement* c = g->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
     const std::string tag = c->Name();
-    if (tag == "box" || tag == "sphere" || tag == "cylinder" || tag == "capsule" ||
-        tag == "mesh") {
+    if (tag == "box" || tag == "sphere" || tag == "cylinder" || tag == "capsule" || tag == "mesh") {
       shapes.push_back(c);
     } else if (tag == "material" || tag == "origin") {
       Unsupported(c, field + " <geometry> <" + tag + ">", "<geometry> <" + tag + ">");
@@ -874,8 +872,8 @@ RobotModel UrdfReader::Read(const std::string& xml) {
         model.base_reason = "fixed: the root link is named 'world' (the ROS convention)";
       } else if (massless_root) {
         model.floating_base = false;
-        model.base_reason = "fixed: the root link " + root_name +
-                            " has mass 0 (PyBullet's static-base convention)";
+        model.base_reason =
+            "fixed: the root link " + root_name + " has mass 0 (PyBullet's static-base convention)";
       } else {
         model.floating_base = true;
         model.base_reason = "floating: the root link " + root_name + " is not named 'world'" +

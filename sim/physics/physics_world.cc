@@ -1,7 +1,5 @@
 #include "sim/physics/physics_world.h"
 
-#include "robots/loader/body_tree.h"
-
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/BroadphaseCollision/btOverlappingPairCache.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>

@@ -32,10 +32,10 @@ ArmEnv::ArmEnv(WorldSpec spec, RobotModel robot, const EnvOptions& options)
     if (tip_link_ < 0) {
       std::string names;
       for (const Link& l : robot.links) names += (names.empty() ? "" : ", ") + l.name;
-      throw Error(Location{spec_.source_file, spec_.robot.tip_line, spec_.robot.tip_column,
-                           "robot.tip"},
-                  "robot '" + robot.name + "' has no link or frame '" + spec_.robot.tip +
-                      "' (links: " + names + ")");
+      throw Error(
+          Location{spec_.source_file, spec_.robot.tip_line, spec_.robot.tip_column, "robot.tip"},
+          "robot '" + robot.name + "' has no link or frame '" + spec_.robot.tip +
+              "' (links: " + names + ")");
     }
   } else {
     for (const char* n : kTipNames) {

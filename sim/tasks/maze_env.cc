@@ -1,10 +1,13 @@
 #include "sim/tasks/maze_env.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
 #include "common/error.h"
+#include "common/text.h"
 #include "sim/tasks/task_world.h"
 #include "worlds/loader/world_geometry.h"
 
@@ -14,6 +17,58 @@ namespace {
 
 // Robots with more joints than this (the humanoid) get gym's smaller reset noise.
 constexpr int kManyJoints = 12;
+
+// How far below the start cell's floor a robot's collision shapes may start, m (contact slop).
+constexpr double kStartPenetration = 0.02;
+
+// The lowest world z of a link's collision shapes at its pose (boxes, meshes by their corners
+// or vertices, round shapes exactly), and the link holding it; +inf without colliders.
+std::pair<double, int> LowestCollider(const PhysicsWorld& physics, int robot) {
+  const RobotModel& m = physics.Model(robot);
+  double lowest = std::numeric_limits<double>::infinity();
+  int at = -1;
+  for (size_t l = 0; l < m.links.size(); ++l) {
+    const Eigen::Isometry3d world_from_link = physics.LinkTransform(robot, static_cast<int>(l));
+    for (const Collision& c : m.links[l].collisions) {
+      const Eigen::Isometry3d t = world_from_link * c.origin;
+      const Geometry& g = c.geometry;
+      double z = std::numeric_limits<double>::infinity();
+      auto corners = [&](const Eigen::Vector3d& half) {
+        for (int k = 0; k < 8; ++k) {
+          const Eigen::Vector3d p((k & 1 ? 1 : -1) * half.x(), (k & 2 ? 1 : -1) * half.y(),
+                                  (k & 4 ? 1 : -1) * half.z());
+          z = std::min(z, (t * p).z());
+        }
+      };
+      switch (g.type) {
+        case GeometryType::kBox:
+          corners(g.size / 2);
+          break;
+        case GeometryType::kSphere:
+          z = t.translation().z() - g.radius;
+          break;
+        case GeometryType::kCylinder:
+          corners(Eigen::Vector3d(g.radius, g.radius, g.length / 2));
+          break;
+        case GeometryType::kCapsule: {
+          const Eigen::Vector3d axis = t.linear().col(2) * (g.length / 2);
+          z = std::min(t.translation().z() + axis.z(), t.translation().z() - axis.z()) - g.radius;
+          break;
+        }
+        case GeometryType::kMesh:
+          if (g.mesh) {
+            for (const Eigen::Vector3d& v : g.mesh->vertices) z = std::min(z, (t * v).z());
+          }
+          break;
+      }
+      if (z < lowest) {
+        lowest = z;
+        at = static_cast<int>(l);
+      }
+    }
+  }
+  return {lowest, at};
+}
 
 }  // namespace
 
@@ -35,6 +90,19 @@ MazeEnv::MazeEnv(WorldSpec spec, RobotModel robot, const EnvOptions& options)
   const RobotModel& model = physics_->Model(robot_);
   num_joints_ = physics_->num_joints(robot_);
   reset_range_ = num_joints_ > kManyJoints ? 0.01 : 0.1;
+
+  // A legged robot must start on the floor, not in it (a URDF has no start height of its own
+  // unless it says <brhpo:initial_base>).
+  if (floating_ && spec_.contacts) {
+    const auto [lowest, link] = LowestCollider(*physics_, robot_);
+    if (lowest < spec_.elevation - kStartPenetration) {
+      throw Error(Location{spec_.source_file, spec_.robot.line, spec_.robot.column, "robot"},
+                  "robot '" + model.name + "' starts with link '" + model.links[link].name + "' " +
+                      FormatNumber(spec_.elevation - lowest) +
+                      " m below the floor; raise it by at least that much with the world's "
+                      "robot.position (worlds/README.md, \"Third-party robots\")");
+    }
+  }
 
   int observation_dim = 0;
   if (floating_) {

@@ -93,8 +93,8 @@ void ApplyEffortOverrides(const WorldSpec& spec, RobotModel* model) {
     }
     const JointType type = model->joints[static_cast<size_t>(j)].type;
     if (type == JointType::kFixed || type == JointType::kFloating) {
-      throw Error(at, "joint '" + o.joint + "' is " + JointTypeName(type) +
-                          " and cannot carry a motor");
+      throw Error(
+          at, "joint '" + o.joint + "' is " + JointTypeName(type) + " and cannot carry a motor");
     }
     auto it = std::find_if(model->actuators.begin(), model->actuators.end(),
                            [&](const Actuator& a) { return a.joint == j; });

@@ -26,9 +26,9 @@ std::string BulletData() {
       .string();
 }
 
-#define REQUIRE_BULLET_DATA()                                                          \
-  if (!fs::is_directory(BulletData())) {                                               \
-    GTEST_SKIP() << "no " << BulletData()                                              \
+#define REQUIRE_BULLET_DATA()                                                        \
+  if (!fs::is_directory(BulletData())) {                                             \
+    GTEST_SKIP() << "no " << BulletData()                                            \
                  << " (Bullet's public URDFs are read in place, never copied here)"; \
   }
 
@@ -98,9 +98,9 @@ const std::vector<Expected>& Table() {
        "16: error: link 'chassis' <visual> <mesh>: attribute 'scale' = '1 1 1 1' needs 3 finite "
        "numbers"},
       // Its visual mesh is not in Bullet's folder (see NoMeshesZeroInertiaSphere for the rest).
-      {"sphere_small_zeroinertia.urdf",
-       "16: error: link 'base_link' <visual> <mesh>: mesh file '" + BulletData() +
-           "/textured_sphere_smooth.obj' does not exist"},
+      {"sphere_small_zeroinertia.urdf", "16: error: link 'base_link' <visual> <mesh>: mesh file '" +
+                                            BulletData() +
+                                            "/textured_sphere_smooth.obj' does not exist"},
   };
   return table;
 }
@@ -142,8 +142,9 @@ TEST(BulletDataTest, KukaHasAMassZeroRootAndSoAFixedBase) {
   REQUIRE_BULLET_DATA();
   const RobotModel m = LoadRobot(BulletData() + "/kuka_iiwa/model.urdf", Quiet());
   EXPECT_FALSE(m.floating_base);
-  EXPECT_EQ(m.base_reason, "fixed: the root link 'lbr_iiwa_link_0' has mass 0 (PyBullet's "
-                           "static-base convention)");
+  EXPECT_EQ(m.base_reason,
+            "fixed: the root link 'lbr_iiwa_link_0' has mass 0 (PyBullet's "
+            "static-base convention)");
   EXPECT_TRUE(m.warnings.empty());
   EXPECT_DOUBLE_EQ(m.TotalMass(), 17.5);  // 4 + 4 + 3 + 2.7 + 1.7 + 1.8 + 0.3 (+ 0 root)
   for (const Actuator& a : m.actuators) EXPECT_DOUBLE_EQ(a.effort, 300.0);  // <limit effort>
@@ -159,9 +160,10 @@ TEST(BulletDataTest, HumanoidMergesItsFixedFramesAndSaysWhichLinksMoveWithoutMas
   const std::string path = BulletData() + "/humanoid.urdf";
   const RobotModel m = LoadRobot(path, Quiet());
   EXPECT_EQ(m.name, "humanoid");
-  EXPECT_EQ(m.repairs, (std::vector<std::string>{
-                           path + ":2: warning: <robot>: an empty 'name'; the robot is named "
-                                  "after the file: 'humanoid'"}));
+  EXPECT_EQ(
+      m.repairs,
+      (std::vector<std::string>{path + ":2: warning: <robot>: an empty 'name'; the robot is named "
+                                       "after the file: 'humanoid'"}));
   const SimulationCheck check = CheckSimulation(m);
   ASSERT_EQ(check.reasons.size(), 9u);
   EXPECT_EQ(check.reasons[0],
@@ -191,10 +193,11 @@ TEST(BulletDataTest, NoMeshesZeroInertiaSphereIsRepairedFromItsCollisionSphere) 
   const RobotModel m = LoadRobot(path, o);
   ASSERT_EQ(m.repairs.size(), 1u);
   EXPECT_EQ(m.repairs[0],
-            path + ":11: warning: link 'base_link' <inertial> <inertia>: all-zero inertia on a "
-                   "link of mass 0.1 kg; repaired with the inertia of its collision shapes (1 "
-                   "sphere) at the link's mass, spread by volume: ixx 3.6e-05, iyy 3.6e-05, izz "
-                   "3.6e-05, ixy 0, ixz 0, iyz 0");
+            path +
+                ":11: warning: link 'base_link' <inertial> <inertia>: all-zero inertia on a "
+                "link of mass 0.1 kg; repaired with the inertia of its collision shapes (1 "
+                "sphere) at the link's mass, spread by volume: ixx 3.6e-05, iyy 3.6e-05, izz "
+                "3.6e-05, ixy 0, ixz 0, iyz 0");
   EXPECT_TRUE(CheckSimulation(m).ok);
   // Strict mode stops at its first leniency, the PyBullet-only <contact> element.
   o.strict = true;

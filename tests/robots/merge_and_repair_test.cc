@@ -88,8 +88,9 @@ TEST(MergeFixedJointsTest, MassZeroRootIsFixedBaseAndMassZeroMovingLinkIsNotSimu
 </robot>)";
   const RobotModel m = LoadRobotFromString(xml, "t.urdf", Quiet());
   EXPECT_FALSE(m.floating_base);
-  EXPECT_EQ(m.base_reason, "fixed: the root link 'base' has mass 0 (PyBullet's static-base "
-                           "convention)");
+  EXPECT_EQ(m.base_reason,
+            "fixed: the root link 'base' has mass 0 (PyBullet's static-base "
+            "convention)");
   EXPECT_TRUE(CheckSimulation(m).ok);
   EXPECT_TRUE(m.repairs.empty());
   // --base floating makes that root a moving body without mass.
@@ -108,8 +109,9 @@ TEST(MergeFixedJointsTest, MassZeroRootIsFixedBaseAndMassZeroMovingLinkIsNotSimu
 </robot>)";
   const SimulationCheck c2 = CheckSimulation(LoadRobotFromString(moving, "t.urdf", Quiet()));
   ASSERT_FALSE(c2.ok);
-  EXPECT_EQ(c2.reasons[0], "link 'arm' moves behind joint 'j' but it and the links welded to it "
-                           "('arm') have no mass (every <mass> is 0)");
+  EXPECT_EQ(c2.reasons[0],
+            "link 'arm' moves behind joint 'j' but it and the links welded to it "
+            "('arm') have no mass (every <mass> is 0)");
 }
 
 std::string OneLink(const std::string& inertial, const std::string& collisions) {
@@ -138,8 +140,9 @@ TEST(InertiaRepairTest, ZeroInertiaTakesTheCollisionSphereAndSaysSo) {
 TEST(InertiaRepairTest, BoxesAreSpreadByVolumeAndMovedToTheCentreOfMass) {
   // Two unit cubes at x = -1 and x = +1 around the COM, mass 2: each 1 kg.
   const RobotModel m = LoadRobotFromString(
-      OneLink(R"(<inertial><mass value="2"/></inertial>)",
-              R"(<collision><origin xyz="-1 0 0"/><geometry><box size="1 1 1"/></geometry></collision>
+      OneLink(
+          R"(<inertial><mass value="2"/></inertial>)",
+          R"(<collision><origin xyz="-1 0 0"/><geometry><box size="1 1 1"/></geometry></collision>
 <collision><origin xyz="1 0 0"/><geometry><box size="1 1 1"/></geometry></collision>)"),
       "t.urdf", Quiet());
   const Eigen::Matrix3d& i = m.links[0].inertial->inertia;
@@ -156,22 +159,27 @@ TEST(InertiaRepairTest, BoxesAreSpreadByVolumeAndMovedToTheCentreOfMass) {
 
 TEST(InertiaRepairTest, NearSingularWithoutCollisionsGetsTheSmallDiagonal) {
   const RobotModel m = LoadRobotFromString(
-      OneLink(R"(<inertial><mass value="5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1e-12"/></inertial>)",
-              ""),
+      OneLink(
+          R"(<inertial><mass value="5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1e-12"/></inertial>)",
+          ""),
       "t.urdf", Quiet());
-  EXPECT_LT((m.links[0].inertial->inertia - 5e-4 * Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),
-            1e-15);
+  EXPECT_LT(
+      (m.links[0].inertial->inertia - 5e-4 * Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),
+      1e-15);
   ASSERT_EQ(m.repairs.size(), 1u);
   EXPECT_EQ(m.repairs[0],
             "t.urdf:2: warning: link 'a' <inertial> <inertia>: near-singular inertia (eigenvalues "
             "1e-12, 1, 1) on a link of mass 5 kg; repaired with the inertia of a diagonal m * "
             "(0.01 m)^2 (no collision shape to compute it from): ixx 0.0005, iyy 0.0005, izz "
             "0.0005, ixy 0, ixz 0, iyz 0");
-  EXPECT_EQ(LoadError(OneLink(R"(<inertial><mass value="5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1e-12"/></inertial>)",
-                              ""),
-                      Strict()),
-            "t.urdf:2: error: link 'a' <inertial> <inertia>: inertia is near-singular (eigenvalues "
-            "1e-12, 1, 1) (strict mode: not repaired)");
+  EXPECT_EQ(
+      LoadError(
+          OneLink(
+              R"(<inertial><mass value="5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1e-12"/></inertial>)",
+              ""),
+          Strict()),
+      "t.urdf:2: error: link 'a' <inertial> <inertia>: inertia is near-singular (eigenvalues "
+      "1e-12, 1, 1) (strict mode: not repaired)");
   // A thin rod (ratio 6e-6) and a well-formed tensor are kept as written.
   EXPECT_EQ(ClassifyInertia(Eigen::Vector3d(0.083, 0.083, 5e-7).asDiagonal()),
             InertiaProblem::kNone);
@@ -198,12 +206,13 @@ TEST(InertiaRepairTest, CapsuleAndCylinderFormulas) {
 }
 
 TEST(LeniencyTest, RobotWithoutNameTakesTheFileStem) {
-  const RobotModel m = LoadRobotFromString(
-      "<robot>\n  <link name=\"a\"/>\n</robot>\n", "/x/my_robot.urdf", Quiet());
+  const RobotModel m =
+      LoadRobotFromString("<robot>\n  <link name=\"a\"/>\n</robot>\n", "/x/my_robot.urdf", Quiet());
   EXPECT_EQ(m.name, "my_robot");
   ASSERT_EQ(m.repairs.size(), 1u);
-  EXPECT_EQ(m.repairs[0], "/x/my_robot.urdf:1: warning: <robot>: no 'name'; the robot is named "
-                          "after the file: 'my_robot'");
+  EXPECT_EQ(m.repairs[0],
+            "/x/my_robot.urdf:1: warning: <robot>: no 'name'; the robot is named "
+            "after the file: 'my_robot'");
   EXPECT_EQ(LoadError("<robot name=\"\">\n  <link name=\"a\"/>\n</robot>\n", Strict()),
             "t.urdf:1: error: <robot>: missing attribute 'name' (strict mode)");
 }
@@ -220,9 +229,10 @@ TEST(LeniencyTest, SeveralShapesInOneVisualAreAllKept) {
   EXPECT_DOUBLE_EQ(m.links[0].visuals[1].origin.translation().z(), 1.0);
   EXPECT_DOUBLE_EQ(m.links[0].visuals[1].rgba[1], 0.0);
   ASSERT_EQ(m.repairs.size(), 1u);
-  EXPECT_EQ(m.repairs[0], "t.urdf:2: warning: link 'a' <visual> <geometry>: 2 shapes in one "
-                          "<geometry> (URDF allows one); each is kept as its own element with "
-                          "the same origin");
+  EXPECT_EQ(m.repairs[0],
+            "t.urdf:2: warning: link 'a' <visual> <geometry>: 2 shapes in one "
+            "<geometry> (URDF allows one); each is kept as its own element with "
+            "the same origin");
   // A <material> misplaced inside <geometry> (racecar.urdf) is ignored with a warning.
   const RobotModel r = LoadRobotFromString(
       R"(<robot name="r">

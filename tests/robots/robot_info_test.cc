@@ -95,7 +95,8 @@ TEST(RobotInfoCommandTest, ErrorsAreOneMessage) {
 }
 
 TEST(RobotInfoCommandTest, ListsTheRepairsTheMergedBodiesAndWhyTheBaseIsFixed) {
-  const fs::path dir = fs::temp_directory_path() / ("brhpo_robot_info_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("brhpo_robot_info_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string file = (dir / "zero.urdf").string();
   std::ofstream(file) << R"(<robot>
@@ -116,16 +117,19 @@ TEST(RobotInfoCommandTest, ListsTheRepairsTheMergedBodiesAndWhyTheBaseIsFixed) {
                      "convention))\n"),
             std::string::npos)
       << out;
-  EXPECT_NE(out.find("  ball: mass 0.1 kg, com (0 0 0), inertia repaired; collision sphere r 0.03\n"),
-            std::string::npos)
+  EXPECT_NE(
+      out.find("  ball: mass 0.1 kg, com (0 0 0), inertia repaired; collision sphere r 0.03\n"),
+      std::string::npos)
       << out;
   EXPECT_NE(out.find("bodies after merging fixed joints (2):\n  0: base (base), mass 0 kg\n  1: "
                      "ball (joint 'j'), mass 0.1 kg, com (0 0 0), principal inertia (3.6e-05 "
                      "3.6e-05 3.6e-05), merged: tip\n"),
             std::string::npos)
       << out;
-  EXPECT_NE(out.find("repairs (2):\n  " + file + ":1: warning: <robot>: no 'name'; the robot is "
-                     "named after the file: 'zero'\n  " + file +
+  EXPECT_NE(out.find("repairs (2):\n  " + file +
+                     ":1: warning: <robot>: no 'name'; the robot is "
+                     "named after the file: 'zero'\n  " +
+                     file +
                      ":4: warning: link 'ball' <inertial> <inertia>: all-zero inertia on a link of "
                      "mass 0.1 kg; repaired with the inertia of its collision shapes (1 sphere) at "
                      "the link's mass, spread by volume: ixx 3.6e-05, iyy 3.6e-05, izz 3.6e-05, "
@@ -142,7 +146,8 @@ TEST(RobotInfoCommandTest, ListsTheRepairsTheMergedBodiesAndWhyTheBaseIsFixed) {
     RunRobotCommand({"info", file, "--strict"});
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), file + ":1: error: <robot>: missing attribute 'name' (strict mode)");
+    EXPECT_EQ(std::string(e.what()),
+              file + ":1: error: <robot>: missing attribute 'name' (strict mode)");
   }
 }
 

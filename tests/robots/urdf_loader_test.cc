@@ -387,10 +387,10 @@ TEST(UrdfLoaderErrorTest, LinkMaterialAndGeometryDetails) {
             "t.urdf:2: error: link 'a' <visual> <geometry>: no shape inside <geometry>");
   LoadOptions strict;
   strict.strict = true;
-  EXPECT_EQ(LoadError(visual("<geometry><sphere radius=\"1\"/><box size=\"1 1 1\"/></geometry>"),
-                      strict),
-            "t.urdf:2: error: link 'a' <visual> <geometry>: more than one shape; one expected "
-            "(strict mode)");
+  EXPECT_EQ(
+      LoadError(visual("<geometry><sphere radius=\"1\"/><box size=\"1 1 1\"/></geometry>"), strict),
+      "t.urdf:2: error: link 'a' <visual> <geometry>: more than one shape; one expected "
+      "(strict mode)");
   EXPECT_EQ(LoadError(visual("<geometry><box size=\"1 0 1\"/></geometry>")),
             "t.urdf:2: error: link 'a' <visual> <box>: size components must be > 0");
   EXPECT_EQ(LoadError(visual("<geometry><capsule radius=\"1\" length=\"-1\"/></geometry>")),
@@ -410,9 +410,9 @@ TEST(UrdfLoaderErrorTest, LinkMaterialAndGeometryDetails) {
   EXPECT_EQ(LoadError(OneLine(
                 "<material name=\"m\"><color rgba=\"1 0 2 1\"/></material><link name=\"a\"/>")),
             "t.urdf:2: error: material 'm' <color>: rgba components must lie in [0, 1]");
-  EXPECT_EQ(LoadError(OneLine("<material name=\"m\"/><material name=\"m\"/><link name=\"a\"/>"),
-                      strict),
-            "t.urdf:2: error: material 'm': material 'm' defined twice (strict mode)");
+  EXPECT_EQ(
+      LoadError(OneLine("<material name=\"m\"/><material name=\"m\"/><link name=\"a\"/>"), strict),
+      "t.urdf:2: error: material 'm': material 'm' defined twice (strict mode)");
   EXPECT_EQ(LoadError(OneLine("<material name=\"m\"><color rgba=\"1 0 0 1\"/></material>"
                               "<material name=\"m\"><color rgba=\"0 1 0 1\"/></material>"
                               "<link name=\"a\"/>")),

@@ -24,9 +24,9 @@ struct Layout {
 
 TEST(ShippedLayoutTest, ObservationAndActionSizesOfEveryShippedWorld) {
   const std::vector<Layout> expected = {
-      {"AntBigMaze", 29, 8}, {"AntFall", 29, 8},      {"AntMaze", 29, 8},   {"AntMazeSmall", 29, 8},
-      {"AntPush", 29, 8},    {"HumanoidMaze", 47, 17}, {"PointMaze", 4, 2}, {"Pusher", 20, 7},
-      {"Reacher3D", 17, 7},
+      {"AntBigMaze", 29, 8},   {"AntFall", 29, 8}, {"AntMaze", 29, 8},
+      {"AntMazeSmall", 29, 8}, {"AntPush", 29, 8}, {"HumanoidMaze", 47, 17},
+      {"PointMaze", 4, 2},     {"Pusher", 20, 7},  {"Reacher3D", 17, 7},
   };
   for (const Layout& x : expected) {
     SCOPED_TRACE(x.world);
@@ -83,7 +83,8 @@ TEST(ShippedLayoutTest, BodiesJointsAndActuatorsOfEveryShippedRobot) {
     for (int j : world.JointIndices(r)) joints.push_back(m.joints[static_cast<size_t>(j)].name);
     EXPECT_EQ(joints, x.joints);
     std::vector<std::string> actuators;
-    for (const Actuator& a : m.actuators) actuators.push_back(m.joints[static_cast<size_t>(a.joint)].name);
+    for (const Actuator& a : m.actuators)
+      actuators.push_back(m.joints[static_cast<size_t>(a.joint)].name);
     EXPECT_EQ(actuators, x.actuators.empty() ? x.joints : x.actuators);
   }
 }

@@ -24,11 +24,13 @@ namespace {
 namespace fs = std::filesystem;
 using tasks_test::RandomAction;
 
-std::string BulletData() { return std::string(BRHPO_SOURCE_DIR) + "/../shared/testdata/bullet_data"; }
+std::string BulletData() {
+  return std::string(BRHPO_SOURCE_DIR) + "/../shared/testdata/bullet_data";
+}
 
-#define REQUIRE_BULLET_DATA()                                                          \
-  if (!fs::is_directory(BulletData())) {                                               \
-    GTEST_SKIP() << "no " << BulletData()                                              \
+#define REQUIRE_BULLET_DATA()                                                        \
+  if (!fs::is_directory(BulletData())) {                                             \
+    GTEST_SKIP() << "no " << BulletData()                                            \
                  << " (Bullet's public URDFs are read in place, never copied here)"; \
   }
 
@@ -36,7 +38,9 @@ std::string BulletData() { return std::string(BRHPO_SOURCE_DIR) + "/../shared/te
 std::string KukaWorld() {
   return "kind: arm\n"
          "robot:\n"
-         "  urdf: " + BulletData() + "/kuka_iiwa/model.urdf\n"
+         "  urdf: " +
+         BulletData() +
+         "/kuka_iiwa/model.urdf\n"
          "  tip: lbr_iiwa_link_7\n"
          "goal_dim: 3\n"
          "contacts: false\n"
@@ -96,7 +100,8 @@ TEST(ThirdPartyRobotsTest, KukaTipIsTheNamedLinkAndEffortCanBeOverridden) {
   const Eigen::Vector3d p = env->physics().LinkTransform(env->robot(), tip).translation();
   EXPECT_NEAR(r.achieved_goal[0], p.x(), 1e-6);
   EXPECT_NEAR(r.achieved_goal[2], p.z(), 1e-6);
-  // Straight up at q = 0: the file's joint origins sum to 0.1575+0.2025+0.2045+0.2155+0.1845+0.2155+0.081.
+  // Straight up at q = 0: the file's joint origins sum to
+  // 0.1575+0.2025+0.2045+0.2155+0.1845+0.2155+0.081.
   EXPECT_NEAR(p.z(), 1.261, 1e-3);
 
   // Errors name the world file's line and field.
@@ -145,28 +150,29 @@ TEST(ThirdPartyRobotsTest, FloatingKukaIsRefusedByAnArmWorld) {
 // and in place for 10 s.
 TEST(ThirdPartyRobotsTest, MinitaurStandsInAMazeForTenSeconds) {
   REQUIRE_BULLET_DATA();
-  const std::string text =
-      "robot: {urdf: " + BulletData() + "/quadruped/minitaur.urdf, position: [0, 0, 0.35]}\n"
-      "cell_size: 2\n"
-      "layout: |\n"
-      "  #####\n"
-      "  #S.G#\n"
-      "  #####\n"
-      "episode_steps: 1000\n"
-      "control_period: 0.01\n"
-      "physics_substep: 0.002\n";
+  const std::string text = "robot: {urdf: " + BulletData() +
+                           "/quadruped/minitaur.urdf, position: [0, 0, 0.35]}\n"
+                           "cell_size: 2\n"
+                           "layout: |\n"
+                           "  #####\n"
+                           "  #S.G#\n"
+                           "  #####\n"
+                           "episode_steps: 1000\n"
+                           "control_period: 0.01\n"
+                           "physics_substep: 0.002\n";
   auto made = MakeEnv(LoadWorldFromString(text, "minitaur.yaml", ""));
   auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
   ASSERT_NE(env, nullptr);
   const int n = env->action_dim();
-  ASSERT_EQ(n, 16);                                 // 8 motors, 8 knees
+  ASSERT_EQ(n, 16);                               // 8 motors, 8 knees
   ASSERT_EQ(env->observation_dim(), 13 + 2 * n);  // the floating-base layout of the ant
   // Joint order = action order here (every moving joint has an effort limit, file order).
   const RobotModel& model = env->physics().Model(env->robot());
   const std::vector<int>& joints = env->physics().JointIndices(env->robot());
   Eigen::VectorXf target(n);
   for (int i = 0; i < n; ++i) {
-    const std::string& name = model.joints[static_cast<size_t>(joints[static_cast<size_t>(i)])].name;
+    const std::string& name =
+        model.joints[static_cast<size_t>(joints[static_cast<size_t>(i)])].name;
     EXPECT_EQ(model.actuators[static_cast<size_t>(i)].joint, joints[static_cast<size_t>(i)]);
     target[i] = name.rfind("motor_", 0) == 0 ? 3.14159265f : 0.0f;
   }
@@ -195,8 +201,28 @@ TEST(ThirdPartyRobotsTest, MinitaurStandsInAMazeForTenSeconds) {
   EXPECT_GT(p5, 0.25f) << "p95 " << p95;
   EXPECT_LT(p95 - p5, 0.02f);  // and still
   const float min_upright = *std::min_element(uprights.begin() + 100, uprights.end());
-  EXPECT_GT(min_upright, 0.95f);                      // level after the first second
+  EXPECT_GT(min_upright, 0.95f);                    // level after the first second
   EXPECT_LT(std::hypot(o[0], o[1]), 0.3f) << o[0];  // in place
+}
+
+// Without a start height the minitaur would start inside the floor: refused with what to do.
+TEST(ThirdPartyRobotsTest, LeggedRobotStartingInTheFloorIsRefused) {
+  REQUIRE_BULLET_DATA();
+  const std::string text = "robot: " + BulletData() +
+                           "/quadruped/minitaur.urdf\n"
+                           "cell_size: 2\nlayout: |\n  #####\n  #S.G#\n  #####\n";
+  try {
+    MakeEnv(LoadWorldFromString(text, "m.yaml", ""));
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("m.yaml:1:8: error: robot: robot 'quadruped' starts with link '", 0), 0u)
+        << what;
+    EXPECT_NE(what.find(" m below the floor; raise it by at least that much with the world's "
+                        "robot.position (worlds/README.md, \"Third-party robots\")"),
+              std::string::npos)
+        << what;
+  }
 }
 
 }  // namespace

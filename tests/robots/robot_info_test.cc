@@ -111,7 +111,6 @@ TEST(RobotInfoCommandTest, ListsTheRepairsTheMergedBodiesAndWhyTheBaseIsFixed) {
 </robot>
 )";
   const std::string out = RunRobotCommand({"info", file});
-  fs::remove_all(dir);
   EXPECT_NE(out.find("robot 'zero' ("), std::string::npos) << out;
   EXPECT_NE(out.find("\n  (fixed: the root link 'base' has mass 0 (PyBullet's static-base "
                      "convention))\n"),
@@ -149,6 +148,7 @@ TEST(RobotInfoCommandTest, ListsTheRepairsTheMergedBodiesAndWhyTheBaseIsFixed) {
     EXPECT_EQ(std::string(e.what()),
               file + ":1: error: <robot>: missing attribute 'name' (strict mode)");
   }
+  fs::remove_all(dir);
 }
 
 // ---- the ROS URDF tutorial (third-party files with DAE meshes behind package://) -----------

@@ -571,12 +571,13 @@ TEST(WorldLoader, ReadmeExamplesLoad) {
       ++blocks;
       SCOPED_TRACE(block);
       const WorldSpec w = LoadWorldFromString(block, "README.md");
-      EXPECT_EQ(w.kind, WorldKind::kMaze);
+      const bool arm = block.find("\nkind: arm\n") != std::string::npos;
+      EXPECT_EQ(w.kind, arm ? WorldKind::kArm : WorldKind::kMaze);
     } else if (inside) {
       block += line + "\n";
     }
   }
-  EXPECT_EQ(blocks, 2);
+  EXPECT_EQ(blocks, 3);
 }
 
 }  // namespace

@@ -774,7 +774,8 @@ RobotModel UrdfReader::Read(const std::string& xml) {
   if (robot_name == nullptr || std::string(robot_name).empty()) {
     model.name = std::filesystem::path(file_).stem().string();
     if (model.name.empty()) model.name = "robot";
-    Lenient(robot, "<robot>", std::string("missing attribute 'name'"),
+    Lenient(robot, "<robot>",
+            std::string(robot_name == nullptr ? "missing" : "empty") + " attribute 'name'",
             std::string(robot_name == nullptr ? "no" : "an empty") +
                 " 'name'; the robot is named after the file: '" + model.name + "'");
   } else {

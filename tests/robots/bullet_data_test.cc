@@ -181,7 +181,7 @@ TEST(BulletDataTest, HumanoidMergesItsFixedFramesAndSaysWhichLinksMoveWithoutMas
     ADD_FAILURE() << "no throw";
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              path + ":2: error: <robot>: missing attribute 'name' (strict mode)");
+              path + ":2: error: <robot>: empty attribute 'name' (strict mode)");
   }
 }
 

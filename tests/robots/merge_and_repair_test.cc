@@ -214,7 +214,7 @@ TEST(LeniencyTest, RobotWithoutNameTakesTheFileStem) {
             "/x/my_robot.urdf:1: warning: <robot>: no 'name'; the robot is named "
             "after the file: 'my_robot'");
   EXPECT_EQ(LoadError("<robot name=\"\">\n  <link name=\"a\"/>\n</robot>\n", Strict()),
-            "t.urdf:1: error: <robot>: missing attribute 'name' (strict mode)");
+            "t.urdf:1: error: <robot>: empty attribute 'name' (strict mode)");
 }
 
 TEST(LeniencyTest, SeveralShapesInOneVisualAreAllKept) {

@@ -461,275 +461,269 @@ std::string ResolveRobotPath(const std::string& written, const std::string& base
 
 // ---- The parser -----------------------------------------------------------------------------
 
-WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& default_name) {
-  if (!root.IsDefined() || root.IsNull()) {
-    ctx.FailAt(1, 1, "", "the world file is empty (a maze needs at least 'layout')");
-  }
-  MapReader top(ctx, root, "", kTopKeys);
-  WorldSpec spec;
-  spec.source_file = ctx.file;
-  spec.name = top.Has("name") ? ParseString(ctx, top.Get("name"), "name") : default_name;
-  if (spec.name.empty()) spec.name = "world";
-  if (top.Has("description")) {
-    spec.description = ParseString(ctx, top.Get("description"), "description");
-  }
+// ---- The sections of a world file, in the order Parse reads them ----------------------------
 
-  // Kind, and keys that belong to the other kind.
-  if (top.Has("kind")) {
-    spec.kind = ParseChoice(ctx, top.Get("kind"), "kind", {"maze", "arm"}) == "arm"
-                    ? WorldKind::kArm
-                    : WorldKind::kMaze;
-  }
-  const bool maze = spec.kind == WorldKind::kMaze;
-  for (const std::string& k : maze ? kArmOnlyKeys : kMazeOnlyKeys) {
-    if (top.Has(k)) {
-      ctx.Fail(top.Key(k), k,
-               std::string("only for ") + (maze ? "arm" : "maze") + " worlds (kind is " +
-                   (maze ? "maze" : "arm") + ")");
-    }
-  }
-
-  // ---- Grid -------------------------------------------------------------------------------
-  std::vector<std::pair<int, int>> cell_pos;  // (line, column) of each grid cell
-  std::map<char, BlockTemplate> templates;
-  if (maze) {
-    if (!top.Has("layout")) {
-      ctx.Fail(root, "layout", "missing key 'layout' (the maze grid; or set kind: arm)");
-    }
-    spec.cell_size = OptPositive(ctx, top, "cell_size", 8.0);
-    // Bullet's float solver is made for bodies of centimetres to metres; a 1 km cell is no maze.
-    if (spec.cell_size > 1000.0) {
-      ctx.Fail(top.Get("cell_size"), top.Field("cell_size"),
-               "cell_size " + FormatNumber(spec.cell_size) + " m is beyond 1000 m");
-    }
-    spec.wall_height = OptPositive(ctx, top, "wall_height", 0.5 * spec.cell_size);
-    if (top.Has("blocks")) templates = ParseBlockTemplates(ctx, top.Get("blocks"));
-
-    const YAML::Node& layout = top.Get("layout");
-    const std::vector<LayoutRow> rows = ReadLayoutRows(ctx, layout);
-    auto row_line = [&](const LayoutRow& r) { return r.line ? r.line : ctx.At(layout, "").line; };
-    if (rows.empty()) ctx.Fail(layout, "layout", "the grid is empty");
-    MazeGrid& grid = spec.grid;
-    grid.rows = static_cast<int>(rows.size());
-    grid.cols = static_cast<int>(rows[0].text.size());
-    bool have_start = false;
-    for (int i = 0; i < grid.rows; ++i) {
-      const LayoutRow& r = rows[static_cast<size_t>(i)];
-      // Characters first (a multi-byte character is reported as such, not as a ragged row).
-      for (int j = 0; j < static_cast<int>(r.text.size()); ++j) {
-        const char c = r.text[static_cast<size_t>(j)];
-        const int line = row_line(r), column = r.column + j;
-        cell_pos.emplace_back(line, column);
-        CellKind kind;
-        if (c == kWallChar) {
-          kind = CellKind::kWall;
-        } else if (c == kFreeChar) {
-          kind = CellKind::kFree;
-        } else if (c == kChasmChar) {
-          kind = CellKind::kChasm;
-        } else if (c == kStartChar) {
-          if (have_start) {
-            ctx.FailAt(line, column, "layout",
-                       "a second start cell 'S' (the first is at " + CellText(grid.start) +
-                           "); a world has exactly one");
-          }
-          have_start = true;
-          grid.start = {i, j};
-          kind = CellKind::kStart;
-        } else if (templates.count(c)) {
-          kind = CellKind::kBlock;
-          templates[c].used = true;
-        } else if (c >= 'A' && c <= 'Z') {
-          kind = CellKind::kGoal;
-          for (const MazeGrid::NamedCell& g : grid.goal_cells) {
-            if (g.name == c) {
-              ctx.FailAt(line, column, "layout",
-                         std::string("goal cell '") + c + "' appears twice (first at " +
-                             CellText(g.cell) + ")");
-            }
-          }
-          grid.goal_cells.push_back({c, {i, j}});
-        } else {
-          const std::string shown = CharText(c);
+// The grid's cells from `layout` (one start, goal letters once each, block letters declared),
+// with the (line, column) of each cell in *cell_pos.
+void ParseLayout(const Ctx& ctx, const MapReader& top, std::map<char, BlockTemplate>& templates,
+                 WorldSpec& spec, std::vector<std::pair<int, int>>* cell_pos_out) {
+  std::vector<std::pair<int, int>>& cell_pos = *cell_pos_out;
+  const YAML::Node& layout = top.Get("layout");
+  const std::vector<LayoutRow> rows = ReadLayoutRows(ctx, layout);
+  auto row_line = [&](const LayoutRow& r) { return r.line ? r.line : ctx.At(layout, "").line; };
+  if (rows.empty()) ctx.Fail(layout, "layout", "the grid is empty");
+  MazeGrid& grid = spec.grid;
+  grid.rows = static_cast<int>(rows.size());
+  grid.cols = static_cast<int>(rows[0].text.size());
+  bool have_start = false;
+  for (int i = 0; i < grid.rows; ++i) {
+    const LayoutRow& r = rows[static_cast<size_t>(i)];
+    // Characters first (a multi-byte character is reported as such, not as a ragged row).
+    for (int j = 0; j < static_cast<int>(r.text.size()); ++j) {
+      const char c = r.text[static_cast<size_t>(j)];
+      const int line = row_line(r), column = r.column + j;
+      cell_pos.emplace_back(line, column);
+      CellKind kind;
+      if (c == kWallChar) {
+        kind = CellKind::kWall;
+      } else if (c == kFreeChar) {
+        kind = CellKind::kFree;
+      } else if (c == kChasmChar) {
+        kind = CellKind::kChasm;
+      } else if (c == kStartChar) {
+        if (have_start) {
           ctx.FailAt(line, column, "layout",
-                     "unknown cell character " + shown +
-                         " (expected '#' wall, '.' free, 'S' start, '~' chasm, a block letter "
-                         "declared under 'blocks', or a goal letter 'A'-'Z')");
+                     "a second start cell 'S' (the first is at " + CellText(grid.start) +
+                         "); a world has exactly one");
         }
-        grid.kinds.push_back(kind);
-        grid.symbols.push_back(c);
-      }
-      if (static_cast<int>(r.text.size()) != grid.cols) {
-        ctx.FailAt(row_line(r), r.column + static_cast<int>(r.text.size()), "layout",
-                   "ragged rows: row " + std::to_string(i) + " has " +
-                       std::to_string(r.text.size()) + " cells, row 0 has " +
-                       std::to_string(grid.cols));
-      }
-    }
-    if (!have_start) ctx.Fail(layout, "layout", "no start cell 'S'");
-    for (const auto& [symbol, t] : templates) {
-      if (!t.used) {
-        ctx.FailAt(t.line, t.column, std::string("blocks.") + symbol,
-                   std::string("block '") + symbol + "' does not appear in the layout");
-      }
-    }
-
-    // Elevation: default S/2 when there is a chasm.
-    const bool has_chasm =
-        std::find(grid.kinds.begin(), grid.kinds.end(), CellKind::kChasm) != grid.kinds.end();
-    spec.elevation = OptNonNegative(ctx, top, "elevation", has_chasm ? 0.5 * spec.cell_size : 0.0);
-    if (has_chasm && spec.elevation == 0.0) {
-      ctx.Fail(top.Get("elevation"), "elevation",
-               "must be > 0 when the layout has a chasm '~', got 0");
-    }
-
-    // Blocks: one per block cell, in reading order.
-    for (int i = 0; i < grid.rows; ++i) {
-      for (int j = 0; j < grid.cols; ++j) {
-        if (grid.At(i, j) != CellKind::kBlock) continue;
-        const BlockTemplate& t = templates.at(grid.SymbolAt(i, j));
-        const std::string field = std::string("blocks.") + t.symbol;
-        BlockSpec b;
-        b.symbol = t.symbol;
-        b.cell = {i, j};
-        b.moves_x = t.x;
-        b.moves_y = t.y;
-        b.moves_z = t.z;
-        b.mass = t.mass;
-        b.friction = t.friction;
-        const double shrink = t.shrink > 0 ? t.shrink : (t.z ? 0.99 : 1.0);
-        b.half_size = {0.5 * spec.cell_size * shrink, 0.5 * spec.cell_size * shrink,
-                       0.5 * spec.wall_height};
-        const Eigen::Vector2d c = CellCenter(spec, b.cell);
-        b.initial_center = {c.x(), c.y(), spec.elevation + 0.5 * spec.wall_height};
-        if (t.z && spec.elevation == 0.0) {
-          ctx.FailAt(t.line, t.column, field,
-                     "the block moves in z but the world has no chasm to fall into "
-                     "(elevation is 0)");
-        }
-        const bool moves[3] = {t.x, t.y, t.z};
-        for (int a = 0; a < 3; ++a) {
-          if (!moves[a]) continue;
-          double lo, hi;
-          if (t.travel_given[a]) {
-            lo = t.travel[a] ? t.travel[a]->first : -kInf;
-            hi = t.travel[a] ? t.travel[a]->second : kInf;
-          } else if (a == 2) {
-            lo = -spec.elevation, hi = 0.0;
-          } else if (t.z) {
-            lo = -spec.cell_size, hi = spec.cell_size;
-          } else {
-            lo = -kInf, hi = kInf;
-          }
-          b.travel_low[a] = lo;
-          b.travel_high[a] = hi;
-        }
-        // A block must be able to slide somewhere: along an x or y axis it moves on, a
-        // neighbouring cell in a direction with travel must not be a wall or the grid's edge.
-        bool can_move = false;
-        for (int a = 0; a < 2 && !can_move; ++a) {
-          if (!moves[a]) continue;
-          for (int dir = -1; dir <= 1; dir += 2) {
-            if ((dir < 0 ? -b.travel_low[a] : b.travel_high[a]) <= 0) continue;
-            const CellIndex n = a == 0 ? CellIndex{i, j + dir} : CellIndex{i + dir, j};
-            if (grid.InBounds(n.row, n.col) && grid.At(n.row, n.col) != CellKind::kWall) {
-              can_move = true;
-            }
+        have_start = true;
+        grid.start = {i, j};
+        kind = CellKind::kStart;
+      } else if (templates.count(c)) {
+        kind = CellKind::kBlock;
+        templates[c].used = true;
+      } else if (c >= 'A' && c <= 'Z') {
+        kind = CellKind::kGoal;
+        for (const MazeGrid::NamedCell& g : grid.goal_cells) {
+          if (g.name == c) {
+            ctx.FailAt(line, column, "layout",
+                       std::string("goal cell '") + c + "' appears twice (first at " +
+                           CellText(g.cell) + ")");
           }
         }
-        if (!can_move) {
-          const auto& pos = cell_pos[static_cast<size_t>(i * grid.cols + j)];
-          ctx.FailAt(pos.first, pos.second, field,
-                     std::string("block '") + t.symbol + "' at " + CellText(b.cell) +
-                         " cannot move: " +
-                         (!t.x && !t.y ? "it slides only in z and stands on floor"
-                                       : "walls or the grid's edge on both sides along every "
-                                         "axis it slides on (axes: " +
-                                             std::string(t.x ? "x" : "") + (t.y ? "y" : "") +
-                                             (t.z ? "z" : "") + ")"));
-        }
-        spec.blocks.push_back(b);
-      }
-    }
-  }
-
-  // ---- Robot --------------------------------------------------------------------------------
-  {
-    std::string urdf = maze ? "robots/models/ant/ant.urdf" : "";
-    // Rebound with reset(): YAML::Node's operator= on a bound node overwrites the node it
-    // refers to (here the whole document) instead of rebinding the handle.
-    YAML::Node urdf_node = root;
-    Eigen::Vector3d position = Eigen::Vector3d::Zero();
-    if (top.Has("robot")) {
-      const YAML::Node& r = top.Get("robot");
-      if (r.IsScalar()) {
-        urdf = r.Scalar();
-        urdf_node.reset(r);
+        grid.goal_cells.push_back({c, {i, j}});
       } else {
-        MapReader m(ctx, r, "robot", {"urdf", "position", "yaw", "tip", "effort"});
-        if (!m.Has("urdf")) ctx.Fail(r, "robot", "missing key 'urdf' (the robot's URDF path)");
-        urdf = ParseString(ctx, m.Get("urdf"), "robot.urdf");
-        urdf_node.reset(m.Get("urdf"));
-        if (m.Has("position")) {
-          position = ParseVector(ctx, m.Get("position"), "robot.position", 3);
+        const std::string shown = CharText(c);
+        ctx.FailAt(line, column, "layout",
+                   "unknown cell character " + shown +
+                       " (expected '#' wall, '.' free, 'S' start, '~' chasm, a block letter "
+                       "declared under 'blocks', or a goal letter 'A'-'Z')");
+      }
+      grid.kinds.push_back(kind);
+      grid.symbols.push_back(c);
+    }
+    if (static_cast<int>(r.text.size()) != grid.cols) {
+      ctx.FailAt(row_line(r), r.column + static_cast<int>(r.text.size()), "layout",
+                 "ragged rows: row " + std::to_string(i) + " has " + std::to_string(r.text.size()) +
+                     " cells, row 0 has " + std::to_string(grid.cols));
+    }
+  }
+  if (!have_start) ctx.Fail(layout, "layout", "no start cell 'S'");
+  for (const auto& [symbol, t] : templates) {
+    if (!t.used) {
+      ctx.FailAt(t.line, t.column, std::string("blocks.") + symbol,
+                 std::string("block '") + symbol + "' does not appear in the layout");
+    }
+  }
+}
+
+// The elevation (a chasm lifts the floor) and one BlockSpec per block cell, in reading order,
+// each checked to be able to move.
+void ParseBlocks(const Ctx& ctx, const MapReader& top,
+                 const std::map<char, BlockTemplate>& templates,
+                 const std::vector<std::pair<int, int>>& cell_pos, WorldSpec& spec) {
+  const MazeGrid& grid = spec.grid;
+  // Elevation: default S/2 when there is a chasm.
+  const bool has_chasm =
+      std::find(grid.kinds.begin(), grid.kinds.end(), CellKind::kChasm) != grid.kinds.end();
+  spec.elevation = OptNonNegative(ctx, top, "elevation", has_chasm ? 0.5 * spec.cell_size : 0.0);
+  if (has_chasm && spec.elevation == 0.0) {
+    ctx.Fail(top.Get("elevation"), "elevation",
+             "must be > 0 when the layout has a chasm '~', got 0");
+  }
+
+  // Blocks: one per block cell, in reading order.
+  for (int i = 0; i < grid.rows; ++i) {
+    for (int j = 0; j < grid.cols; ++j) {
+      if (grid.At(i, j) != CellKind::kBlock) continue;
+      const BlockTemplate& t = templates.at(grid.SymbolAt(i, j));
+      const std::string field = std::string("blocks.") + t.symbol;
+      BlockSpec b;
+      b.symbol = t.symbol;
+      b.cell = {i, j};
+      b.moves_x = t.x;
+      b.moves_y = t.y;
+      b.moves_z = t.z;
+      b.mass = t.mass;
+      b.friction = t.friction;
+      const double shrink = t.shrink > 0 ? t.shrink : (t.z ? 0.99 : 1.0);
+      b.half_size = {0.5 * spec.cell_size * shrink, 0.5 * spec.cell_size * shrink,
+                     0.5 * spec.wall_height};
+      const Eigen::Vector2d c = CellCenter(spec, b.cell);
+      b.initial_center = {c.x(), c.y(), spec.elevation + 0.5 * spec.wall_height};
+      if (t.z && spec.elevation == 0.0) {
+        ctx.FailAt(t.line, t.column, field,
+                   "the block moves in z but the world has no chasm to fall into "
+                   "(elevation is 0)");
+      }
+      const bool moves[3] = {t.x, t.y, t.z};
+      for (int a = 0; a < 3; ++a) {
+        if (!moves[a]) continue;
+        double lo, hi;
+        if (t.travel_given[a]) {
+          lo = t.travel[a] ? t.travel[a]->first : -kInf;
+          hi = t.travel[a] ? t.travel[a]->second : kInf;
+        } else if (a == 2) {
+          lo = -spec.elevation, hi = 0.0;
+        } else if (t.z) {
+          lo = -spec.cell_size, hi = spec.cell_size;
+        } else {
+          lo = -kInf, hi = kInf;
         }
-        if (m.Has("yaw")) spec.robot.base_yaw = ParseNumber(ctx, m.Get("yaw"), "robot.yaw");
-        if (m.Has("tip")) {
-          if (maze) ctx.Fail(m.Key("tip"), "robot.tip", "only for arm worlds (kind is maze)");
-          spec.robot.tip = ParseString(ctx, m.Get("tip"), "robot.tip");
-          if (spec.robot.tip.empty()) ctx.Fail(m.Get("tip"), "robot.tip", "the name is empty");
-          const Location at = ctx.At(m.Get("tip"), "robot.tip");
-          spec.robot.tip_line = at.line;
-          spec.robot.tip_column = at.column;
-        }
-        if (m.Has("effort")) {
-          // A number (every actuator's limit) or a map joint -> limit.
-          const YAML::Node& e = m.Get("effort");
-          auto one = [&](const YAML::Node& node, const std::string& joint,
-                         const std::string& field) {
-            RobotSpec::EffortOverride o;
-            o.joint = joint;
-            o.effort = ParseNumber(ctx, node, field);
-            if (!(o.effort >= 0.0)) {
-              ctx.Fail(node, field, "must be >= 0, got " + FormatNumber(o.effort));
-            }
-            if (joint.empty() && !(o.effort > 0.0)) {
-              ctx.Fail(node, field, "must be > 0 (the limit of every actuator), got 0");
-            }
-            const Location at = ctx.At(node, field);
-            o.line = at.line;
-            o.column = at.column;
-            spec.robot.effort.push_back(o);
-          };
-          if (e.IsMap()) {
-            for (auto it = e.begin(); it != e.end(); ++it) {
-              const YAML::Node key = it->first;
-              if (!key.IsScalar()) ctx.Fail(key, "robot.effort", "keys must be joint names");
-              for (const auto& prev : spec.robot.effort) {
-                if (prev.joint == key.Scalar()) {
-                  ctx.Fail(key, "robot.effort." + key.Scalar(), "duplicate key");
-                }
-              }
-              one(it->second, key.Scalar(), "robot.effort." + key.Scalar());
-            }
-          } else {
-            one(e, "", "robot.effort");
+        b.travel_low[a] = lo;
+        b.travel_high[a] = hi;
+      }
+      // A block must be able to slide somewhere: along an x or y axis it moves on, a
+      // neighbouring cell in a direction with travel must not be a wall or the grid's edge.
+      bool can_move = false;
+      for (int a = 0; a < 2 && !can_move; ++a) {
+        if (!moves[a]) continue;
+        for (int dir = -1; dir <= 1; dir += 2) {
+          if ((dir < 0 ? -b.travel_low[a] : b.travel_high[a]) <= 0) continue;
+          const CellIndex n = a == 0 ? CellIndex{i, j + dir} : CellIndex{i + dir, j};
+          if (grid.InBounds(n.row, n.col) && grid.At(n.row, n.col) != CellKind::kWall) {
+            can_move = true;
           }
         }
       }
-      if (urdf.empty()) ctx.Fail(urdf_node, "robot.urdf", "the URDF path is empty");
-    } else if (!maze) {
-      ctx.Fail(root, "robot", "missing key 'robot' (an arm world names its URDF)");
+      if (!can_move) {
+        const auto& pos = cell_pos[static_cast<size_t>(i * grid.cols + j)];
+        ctx.FailAt(pos.first, pos.second, field,
+                   std::string("block '") + t.symbol + "' at " + CellText(b.cell) +
+                       " cannot move: " +
+                       (!t.x && !t.y ? "it slides only in z and stands on floor"
+                                     : "walls or the grid's edge on both sides along every "
+                                       "axis it slides on (axes: " +
+                                           std::string(t.x ? "x" : "") + (t.y ? "y" : "") +
+                                           (t.z ? "z" : "") + ")"));
+      }
+      spec.blocks.push_back(b);
     }
-    spec.robot.urdf_as_written = urdf;
-    spec.robot.urdf = ResolveRobotPath(urdf, ctx.base_dir);
-    const Location where = ctx.At(urdf_node, "robot.urdf");
-    spec.robot.line = where.line;
-    spec.robot.column = where.column;
-    spec.robot.base_offset = position + Eigen::Vector3d(0, 0, spec.elevation);
   }
+}
 
-  // ---- Task numbers -------------------------------------------------------------------------
+// A maze's grid: cell size, wall height, block kinds, the layout and its blocks. Returns the
+// (line, column) of each grid cell, for messages about cells.
+std::vector<std::pair<int, int>> ParseGrid(const Ctx& ctx, const YAML::Node& root,
+                                           const MapReader& top, WorldSpec& spec) {
+  std::vector<std::pair<int, int>> cell_pos;
+  std::map<char, BlockTemplate> templates;
+  if (!top.Has("layout")) {
+    ctx.Fail(root, "layout", "missing key 'layout' (the maze grid; or set kind: arm)");
+  }
+  spec.cell_size = OptPositive(ctx, top, "cell_size", 8.0);
+  // Bullet's float solver is made for bodies of centimetres to metres; a 1 km cell is no maze.
+  if (spec.cell_size > 1000.0) {
+    ctx.Fail(top.Get("cell_size"), top.Field("cell_size"),
+             "cell_size " + FormatNumber(spec.cell_size) + " m is beyond 1000 m");
+  }
+  spec.wall_height = OptPositive(ctx, top, "wall_height", 0.5 * spec.cell_size);
+  if (top.Has("blocks")) templates = ParseBlockTemplates(ctx, top.Get("blocks"));
+  ParseLayout(ctx, top, templates, spec, &cell_pos);
+  ParseBlocks(ctx, top, templates, cell_pos, spec);
+  return cell_pos;
+}
+
+// `robot`: the URDF (the ant by default in a maze), its position, yaw, tip frame and efforts.
+void ParseRobot(const Ctx& ctx, const YAML::Node& root, const MapReader& top, bool maze,
+                WorldSpec& spec) {
+  std::string urdf = maze ? "robots/models/ant/ant.urdf" : "";
+  // Rebound with reset(): YAML::Node's operator= on a bound node overwrites the node it
+  // refers to (here the whole document) instead of rebinding the handle.
+  YAML::Node urdf_node = root;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  if (top.Has("robot")) {
+    const YAML::Node& r = top.Get("robot");
+    if (r.IsScalar()) {
+      urdf = r.Scalar();
+      urdf_node.reset(r);
+    } else {
+      MapReader m(ctx, r, "robot", {"urdf", "position", "yaw", "tip", "effort"});
+      if (!m.Has("urdf")) ctx.Fail(r, "robot", "missing key 'urdf' (the robot's URDF path)");
+      urdf = ParseString(ctx, m.Get("urdf"), "robot.urdf");
+      urdf_node.reset(m.Get("urdf"));
+      if (m.Has("position")) {
+        position = ParseVector(ctx, m.Get("position"), "robot.position", 3);
+      }
+      if (m.Has("yaw")) spec.robot.base_yaw = ParseNumber(ctx, m.Get("yaw"), "robot.yaw");
+      if (m.Has("tip")) {
+        if (maze) ctx.Fail(m.Key("tip"), "robot.tip", "only for arm worlds (kind is maze)");
+        spec.robot.tip = ParseString(ctx, m.Get("tip"), "robot.tip");
+        if (spec.robot.tip.empty()) ctx.Fail(m.Get("tip"), "robot.tip", "the name is empty");
+        const Location at = ctx.At(m.Get("tip"), "robot.tip");
+        spec.robot.tip_line = at.line;
+        spec.robot.tip_column = at.column;
+      }
+      if (m.Has("effort")) {
+        // A number (every actuator's limit) or a map joint -> limit.
+        const YAML::Node& e = m.Get("effort");
+        auto one = [&](const YAML::Node& node, const std::string& joint, const std::string& field) {
+          RobotSpec::EffortOverride o;
+          o.joint = joint;
+          o.effort = ParseNumber(ctx, node, field);
+          if (!(o.effort >= 0.0)) {
+            ctx.Fail(node, field, "must be >= 0, got " + FormatNumber(o.effort));
+          }
+          if (joint.empty() && !(o.effort > 0.0)) {
+            ctx.Fail(node, field, "must be > 0 (the limit of every actuator), got 0");
+          }
+          const Location at = ctx.At(node, field);
+          o.line = at.line;
+          o.column = at.column;
+          spec.robot.effort.push_back(o);
+        };
+        if (e.IsMap()) {
+          for (auto it = e.begin(); it != e.end(); ++it) {
+            const YAML::Node key = it->first;
+            if (!key.IsScalar()) ctx.Fail(key, "robot.effort", "keys must be joint names");
+            for (const auto& prev : spec.robot.effort) {
+              if (prev.joint == key.Scalar()) {
+                ctx.Fail(key, "robot.effort." + key.Scalar(), "duplicate key");
+              }
+            }
+            one(it->second, key.Scalar(), "robot.effort." + key.Scalar());
+          }
+        } else {
+          one(e, "", "robot.effort");
+        }
+      }
+    }
+    if (urdf.empty()) ctx.Fail(urdf_node, "robot.urdf", "the URDF path is empty");
+  } else if (!maze) {
+    ctx.Fail(root, "robot", "missing key 'robot' (an arm world names its URDF)");
+  }
+  spec.robot.urdf_as_written = urdf;
+  spec.robot.urdf = ResolveRobotPath(urdf, ctx.base_dir);
+  const Location where = ctx.At(urdf_node, "robot.urdf");
+  spec.robot.line = where.line;
+  spec.robot.column = where.column;
+  spec.robot.base_offset = position + Eigen::Vector3d(0, 0, spec.elevation);
+}
+
+// goal_dim, success radius, reward, subgoal box, episode length, timing, gravity, contacts,
+// noise.
+void ParseTaskNumbers(const Ctx& ctx, const YAML::Node& root, const MapReader& top, bool maze,
+                      WorldSpec& spec) {
   spec.goal_dim = maze ? 2 : 3;
   if (top.Has("goal_dim")) {
     spec.goal_dim = ParseInt(ctx, top.Get("goal_dim"), "goal_dim");
@@ -799,8 +793,10 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
   if (top.Has("gravity")) spec.gravity = ParseVector(ctx, top.Get("gravity"), "gravity", 3);
   if (top.Has("contacts")) spec.contacts = ParseBool(ctx, top.Get("contacts"), "contacts");
   spec.noise_sigma = OptNonNegative(ctx, top, "noise_sigma", 0.0);
+}
 
-  // ---- Arm: table and puck --------------------------------------------------------------
+// An arm world's table and puck.
+void ParseTableAndPuck(const Ctx& ctx, const MapReader& top, bool maze, WorldSpec& spec) {
   if (!maze && top.Has("table")) {
     MapReader m(ctx, top.Get("table"), "table", {"top_z", "center", "half_size", "friction"});
     spec.table.present = true;
@@ -839,8 +835,12 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
     }
     p.start_z = spec.table.top_z + p.half_height;
   }
+}
 
-  // ---- Training goals -------------------------------------------------------------------
+// `train_goals`: free cells, a box, a list or a normal distribution.
+void ParseTrainGoals(const Ctx& ctx, const YAML::Node& root, const MapReader& top, bool maze,
+                     WorldSpec& spec) {
+  const int d = spec.goal_dim;
   std::vector<YAML::Node> train_nodes;
   {
     GoalSamplingSpec& t = spec.train_goals;
@@ -945,8 +945,12 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
                     ctx.At(train_nodes[i], "train_goals.points[" + std::to_string(i) + "]"));
     }
   }
+}
 
-  // ---- Evaluation goals -------------------------------------------------------------------
+// `eval_goals` (or the layout's goal letters): each in free space and reachable from the start.
+void ParseEvalGoals(const Ctx& ctx, const YAML::Node& root, const MapReader& top, bool maze,
+                    const std::vector<std::pair<int, int>>& cell_pos, WorldSpec& spec) {
+  const int d = spec.goal_dim;
   std::vector<YAML::Node> eval_nodes;
   std::vector<Location> eval_locs;  // where each eval goal was written, with its field
   {
@@ -1014,8 +1018,10 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
       }
     }
   }
+}
 
-  // ---- Agent defaults ---------------------------------------------------------------------
+// `agent`: the world's defaults for the trainer (AgentDefaults).
+void ParseAgentDefaults(const Ctx& ctx, const MapReader& top, WorldSpec& spec) {
   if (top.Has("agent")) {
     MapReader m(ctx, top.Get("agent"), "agent",
                 {"k", "lambda1", "lambda2", "high_auto_entropy", "start_steps", "eval_every"});
@@ -1044,6 +1050,44 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
       }
     }
   }
+}
+
+WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& default_name) {
+  if (!root.IsDefined() || root.IsNull()) {
+    ctx.FailAt(1, 1, "", "the world file is empty (a maze needs at least 'layout')");
+  }
+  MapReader top(ctx, root, "", kTopKeys);
+  WorldSpec spec;
+  spec.source_file = ctx.file;
+  spec.name = top.Has("name") ? ParseString(ctx, top.Get("name"), "name") : default_name;
+  if (spec.name.empty()) spec.name = "world";
+  if (top.Has("description")) {
+    spec.description = ParseString(ctx, top.Get("description"), "description");
+  }
+
+  // Kind, and keys that belong to the other kind.
+  if (top.Has("kind")) {
+    spec.kind = ParseChoice(ctx, top.Get("kind"), "kind", {"maze", "arm"}) == "arm"
+                    ? WorldKind::kArm
+                    : WorldKind::kMaze;
+  }
+  const bool maze = spec.kind == WorldKind::kMaze;
+  for (const std::string& k : maze ? kArmOnlyKeys : kMazeOnlyKeys) {
+    if (top.Has(k)) {
+      ctx.Fail(top.Key(k), k,
+               std::string("only for ") + (maze ? "arm" : "maze") + " worlds (kind is " +
+                   (maze ? "maze" : "arm") + ")");
+    }
+  }
+
+  std::vector<std::pair<int, int>> cell_pos;  // (line, column) of each grid cell, mazes only
+  if (maze) cell_pos = ParseGrid(ctx, root, top, spec);
+  ParseRobot(ctx, root, top, maze, spec);
+  ParseTaskNumbers(ctx, root, top, maze, spec);
+  ParseTableAndPuck(ctx, top, maze, spec);
+  ParseTrainGoals(ctx, root, top, maze, spec);
+  ParseEvalGoals(ctx, root, top, maze, cell_pos, spec);
+  ParseAgentDefaults(ctx, top, spec);
   return spec;
 }
 

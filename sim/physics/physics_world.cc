@@ -626,6 +626,13 @@ struct PhysicsWorld::Impl {
   double time = 0.0;
   int state_size = 1;
   Eigen::VectorXd last_good = Eigen::VectorXd::Zero(1);  // state before the current step
+
+  // AddRobot's steps (below it in this file).
+  void BuildMultiBody(Robot& r, const std::vector<int>& body_joint,
+                      const std::vector<MassProperties>& props);
+  void MapJointsAndActuators(Robot& r, const std::vector<int>& body_joint);
+  void AddRobotColliders(Robot& r, int robot_index, double friction);
+  void AddRobotVisuals(Robot& r);
 };
 
 // ---- PhysicsWorld ------------------------------------------------------------------------------
@@ -787,71 +794,59 @@ int PhysicsWorld::AddMovableBlock(const MovableBlockSpec& spec) {
   return int(w.blocks.size()) - 1;
 }
 
-int PhysicsWorld::AddRobot(const RobotModel& model, const RobotOptions& options) {
-  Impl& w = *impl_;
-  const std::string where = model.source_file.empty() ? model.name : model.source_file;
-  auto fail = [&](const std::string& field, const std::string& message) {
-    return Error(Location{where, 0, 0, field}, message);
-  };
+// ---- AddRobot, in steps -----------------------------------------------------------------------
+
+namespace {
+
+// A refusal of the model at hand, naming its file (or name) and the field.
+Error RobotError(const RobotModel& m, const std::string& field, const std::string& message) {
+  return Error(Location{m.source_file.empty() ? m.name : m.source_file, 0, 0, field}, message);
+}
+
+// What no robot may have: no links, indices out of range, a floating joint below the root.
+void CheckRobotInput(const RobotModel& model, const RobotOptions& options) {
   const int num_links = int(model.links.size());
-  if (num_links == 0) throw fail("robot", "the model has no links");
+  if (num_links == 0) throw RobotError(model, "robot", "the model has no links");
   if (model.root_link < 0 || model.root_link >= num_links) {
-    throw fail("robot", "root link index out of range");
+    throw RobotError(model, "robot", "root link index out of range");
   }
   for (const auto& j : model.joints) {
     if (j.parent_link < 0 || j.parent_link >= num_links || j.child_link < 0 ||
         j.child_link >= num_links) {
-      throw fail("joint '" + j.name + "'", "links out of range");
+      throw RobotError(model, "joint '" + j.name + "'", "links out of range");
     }
     if (j.type == JointType::kFloating) {
-      throw fail("joint '" + j.name + "'",
-                 "floating joints are only supported as the root (RobotModel::floating_base)");
+      throw RobotError(
+          model, "joint '" + j.name + "'",
+          "floating joints are only supported as the root (RobotModel::floating_base)");
     }
   }
   if (!(options.friction >= 0.0) || !std::isfinite(options.friction)) {
     throw ArgError("robot friction", "must be a finite number >= 0");
   }
+}
 
-  auto r = std::make_unique<Impl::Robot>();
-  r->model = model;
-  const RobotModel& m = r->model;
-  r->name = options.name.empty() ? m.name : options.name;
-  r->floating = options.base_mode == BaseMode::kFromModel
-                    ? m.floating_base
-                    : options.base_mode == BaseMode::kFloating;
-  r->contacts = options.contacts;
-  const int robot_index = int(w.robots.size());
-
-  // Bodies: links welded by fixed joints merged into one (robots/loader/body_tree.h).
-  const BodyTree tree = MergeFixedJoints(m);
-  r->link_body = tree.link_body;
-  r->root_from_link = tree.root_from_link;
+// Mass properties of each body, in its root link frame, principal axes. A massless body is
+// refused unless it is a fixed base (welded to the world, its mass never used).
+std::vector<MassProperties> BodyMassProperties(const RobotModel& m, const BodyTree& tree,
+                                               bool floating) {
   const int num_bodies = int(tree.bodies.size());
-  std::vector<int> body_root_link;  // model link at each body's root
-  std::vector<int> body_joint;      // moving joint into each body (-1 for the base)
-  for (const RigidBody& body : tree.bodies) {
-    body_root_link.push_back(body.root_link);
-    body_joint.push_back(body.joint);
-    r->body_parent.push_back(body.parent_body);
-  }
-
-  // Mass properties of each body, in its root link frame, principal axes.
   std::vector<MassProperties> props(num_bodies);
   for (int b = 0; b < num_bodies; ++b) {
     const RigidBody& body = tree.bodies[b];
     for (int l : body.links) {
       const auto& in = m.links[l].inertial;
       if (in && (!(in->mass >= 0.0) || !std::isfinite(in->mass))) {
-        throw fail("link '" + m.links[l].name + "' <inertial>", "mass must be >= 0");
+        throw RobotError(m, "link '" + m.links[l].name + "' <inertial>", "mass must be >= 0");
       }
     }
     MassProperties& p = props[b];
     p.mass = body.mass;
-    const bool fixed_base_body = b == 0 && !r->floating;
+    const bool fixed_base_body = b == 0 && !floating;
     if (body.mass <= 0.0) {
       if (!fixed_base_body) {
-        throw fail("link '" + m.links[body_root_link[b]].name + "'",
-                   "moves (behind a non-fixed joint or as a floating base) but has no mass");
+        throw RobotError(m, "link '" + m.links[body.root_link].name + "'",
+                         "moves (behind a non-fixed joint or as a floating base) but has no mass");
       }
       p.mass = 1.0;  // never used: the base is welded to the world
       p.principal_inertia = Eigen::Vector3d::Ones();
@@ -859,28 +854,35 @@ int PhysicsWorld::AddRobot(const RobotModel& model, const RobotOptions& options)
     }
     p.principal_inertia = body.principal_inertia;
     if (!(p.principal_inertia.minCoeff() > 0.0)) {
-      throw fail("link '" + m.links[body_root_link[b]].name + "' <inertial>",
-                 "inertia of the body is not positive definite");
+      throw RobotError(m, "link '" + m.links[body.root_link].name + "' <inertial>",
+                       "inertia of the body is not positive definite");
     }
     p.root_from_com = body.root_from_com;
   }
-  r->com_from_root.resize(num_bodies);
-  for (int b = 0; b < num_bodies; ++b) r->com_from_root[b] = props[b].root_from_com.inverse();
+  return props;
+}
 
-  // The multibody: base = body 0, Bullet link k = body k + 1.
+}  // namespace
+
+// The multibody: base = body 0, Bullet link k = body k + 1, each joint's frame placed between
+// its parent's and its child's COM frames; limits, damping, friction and armature as rows.
+void PhysicsWorld::Impl::BuildMultiBody(Robot& r, const std::vector<int>& body_joint,
+                                        const std::vector<MassProperties>& props) {
+  const RobotModel& m = r.model;
+  const int num_bodies = int(props.size());
   const int n = num_bodies - 1;
-  r->mb = std::make_unique<btMultiBody>(n, btScalar(props[0].mass),
-                                        ToBt(props[0].principal_inertia), !r->floating, false);
-  btMultiBody* mb = r->mb.get();
+  r.mb = std::make_unique<btMultiBody>(n, btScalar(props[0].mass), ToBt(props[0].principal_inertia),
+                                       !r.floating, false);
+  btMultiBody* mb = r.mb.get();
   std::vector<DofRowSpec> rows;
   for (int b = 1; b < num_bodies; ++b) {
     const Joint& j = m.joints[body_joint[b]];
-    const int parent = r->body_parent[b];
+    const int parent = r.body_parent[b];
     // Joint frame (= child link frame at q = 0) in the parent's COM frame, and the child's
     // COM frame from its root link frame.
     const Eigen::Isometry3d parent_com_from_joint =
-        r->com_from_root[parent] * r->root_from_link[j.parent_link] * j.origin;
-    const Eigen::Isometry3d child_com_from_joint = r->com_from_root[b];
+        r.com_from_root[parent] * r.root_from_link[j.parent_link] * j.origin;
+    const Eigen::Isometry3d child_com_from_joint = r.com_from_root[b];
     const Eigen::Quaterniond rot_parent_to_this(child_com_from_joint.rotation() *
                                                 parent_com_from_joint.rotation().transpose());
     const Eigen::Vector3d axis = child_com_from_joint.rotation() * j.axis.normalized();
@@ -898,11 +900,11 @@ int PhysicsWorld::AddRobot(const RobotModel& model, const RobotOptions& options)
     }
     const bool limited = j.limited && j.type != JointType::kContinuous;
     if (limited && !(j.lower <= j.upper)) {
-      throw fail("joint '" + j.name + "' <limit>", "lower limit above upper limit");
+      throw RobotError(m, "joint '" + j.name + "' <limit>", "lower limit above upper limit");
     }
     if (!(j.damping >= 0.0) || !(j.armature >= 0.0) || !(j.friction >= 0.0)) {
-      throw fail("joint '" + j.name + "' <dynamics>",
-                 "damping, friction and armature must be >= 0");
+      throw RobotError(m, "joint '" + j.name + "' <dynamics>",
+                       "damping, friction and armature must be >= 0");
     }
     if (limited || j.damping > 0.0 || j.armature > 0.0 || j.friction > 0.0) {
       rows.push_back(
@@ -913,62 +915,70 @@ int PhysicsWorld::AddRobot(const RobotModel& model, const RobotOptions& options)
   mb->setLinearDamping(0);
   mb->setAngularDamping(0);
   mb->setMaxCoordinateVelocity(btScalar(1e4));
-  mb->setHasSelfCollision(r->contacts == RobotContacts::kAll);
+  mb->setHasSelfCollision(r.contacts == RobotContacts::kAll);
   mb->setUseGyroTerm(true);
-  w.world->addMultiBody(mb);
+  world->addMultiBody(mb);
   if (!rows.empty()) {
-    r->rows = std::make_unique<JointRowsConstraint>(mb, std::move(rows), w.config.substep);
-    w.AddRowsConstraint(r->rows.get());
+    r.rows = std::make_unique<JointRowsConstraint>(mb, std::move(rows), config.substep);
+    AddRowsConstraint(r.rows.get());
   }
+}
 
-  // Joints in model order, and actuators.
+// Joints in model order (the moving ones, each with its Bullet link), and actuators.
+void PhysicsWorld::Impl::MapJointsAndActuators(Robot& r, const std::vector<int>& body_joint) {
+  const RobotModel& m = r.model;
   std::vector<int> joint_bt_link_of(m.joints.size(), -1);
-  for (int b = 1; b < num_bodies; ++b) joint_bt_link_of[body_joint[b]] = b - 1;
+  for (int b = 1; b < int(body_joint.size()); ++b) joint_bt_link_of[body_joint[b]] = b - 1;
   for (int j = 0; j < int(m.joints.size()); ++j) {
     if (joint_bt_link_of[j] < 0) continue;
-    r->joint_indices.push_back(j);
-    r->joint_bt_link.push_back(joint_bt_link_of[j]);
+    r.joint_indices.push_back(j);
+    r.joint_bt_link.push_back(joint_bt_link_of[j]);
   }
   for (const auto& a : m.actuators) {
     if (a.joint < 0 || a.joint >= int(m.joints.size()) || joint_bt_link_of[a.joint] < 0) {
-      throw fail("actuator '" + a.name + "'",
-                 "does not drive a revolute, continuous or prismatic joint");
+      throw RobotError(m, "actuator '" + a.name + "'",
+                       "does not drive a revolute, continuous or prismatic joint");
     }
-    r->actuator_bt_link.push_back(joint_bt_link_of[a.joint]);
-    r->actuator_effort.push_back(a.effort);
+    r.actuator_bt_link.push_back(joint_bt_link_of[a.joint]);
+    r.actuator_effort.push_back(a.effort);
   }
-  r->commands = Eigen::VectorXd::Zero(int(m.actuators.size()));
+  r.commands = Eigen::VectorXd::Zero(int(m.actuators.size()));
+}
 
-  // Colliders: one per URDF collision element, on its body. The filter needs the robot's
-  // contact rules as soon as the first collider enters the broadphase.
-  w.robot_contacts.push_back(r->contacts);
-  w.robot_parents.push_back(r->body_parent);
-  if (r->contacts != RobotContacts::kNone) {
-    for (int l = 0; l < num_links; ++l) {
-      const int b = r->link_body[l];
-      for (size_t c = 0; c < m.links[l].collisions.size(); ++c) {
-        const Collision& col = m.links[l].collisions[c];
-        auto shape = MakeShape(col.geometry, "link '" + m.links[l].name + "' <collision>");
-        Impl::Collider collider;
-        collider.body = b;
-        collider.com_from_shape = ToBt(r->com_from_root[b] * r->root_from_link[l] * col.origin);
-        collider.object = std::make_unique<btMultiBodyLinkCollider>(mb, b - 1);
-        collider.object->setCollisionShape(shape.get());
-        collider.object->setFriction(btScalar(options.friction));
-        collider.object->setRestitution(0);
-        const bool fixed = b == 0 && !r->floating;
-        collider.object->setUserIndex(w.AddTag(Owner::kRobot, robot_index, b, fixed));
-        w.shapes.push_back(std::move(shape));
-        w.AddObject(collider.object.get(), fixed);
-        r->colliders.push_back(std::move(collider));
-      }
+// Colliders: one per URDF collision element, on its body. The filter needs the robot's
+// contact rules as soon as the first collider enters the broadphase.
+void PhysicsWorld::Impl::AddRobotColliders(Robot& r, int robot_index, double friction) {
+  const RobotModel& m = r.model;
+  robot_contacts.push_back(r.contacts);
+  robot_parents.push_back(r.body_parent);
+  if (r.contacts == RobotContacts::kNone) return;
+  for (int l = 0; l < int(m.links.size()); ++l) {
+    const int b = r.link_body[l];
+    for (size_t c = 0; c < m.links[l].collisions.size(); ++c) {
+      const Collision& col = m.links[l].collisions[c];
+      auto shape = MakeShape(col.geometry, "link '" + m.links[l].name + "' <collision>");
+      Collider collider;
+      collider.body = b;
+      collider.com_from_shape = ToBt(r.com_from_root[b] * r.root_from_link[l] * col.origin);
+      collider.object = std::make_unique<btMultiBodyLinkCollider>(r.mb.get(), b - 1);
+      collider.object->setCollisionShape(shape.get());
+      collider.object->setFriction(btScalar(friction));
+      collider.object->setRestitution(0);
+      const bool fixed = b == 0 && !r.floating;
+      collider.object->setUserIndex(AddTag(Owner::kRobot, robot_index, b, fixed));
+      shapes.push_back(std::move(shape));
+      AddObject(collider.object.get(), fixed);
+      r.colliders.push_back(std::move(collider));
     }
   }
+}
 
-  // Visuals, with meshes converted once.
-  for (int l = 0; l < num_links; ++l) {
+// Visuals, with meshes converted to the scene's float meshes once.
+void PhysicsWorld::Impl::AddRobotVisuals(Robot& r) {
+  const RobotModel& m = r.model;
+  for (int l = 0; l < int(m.links.size()); ++l) {
     for (const Visual& v : m.links[l].visuals) {
-      Impl::VisualRef ref;
+      VisualRef ref;
       ref.link = l;
       ref.visual = &v;
       if (v.geometry.type == GeometryType::kMesh && v.geometry.mesh) {
@@ -978,34 +988,63 @@ int PhysicsWorld::AddRobot(const RobotModel& model, const RobotOptions& options)
         mesh->indices = v.geometry.mesh->indices;
         ref.mesh = std::move(mesh);
       }
-      r->visuals.push_back(std::move(ref));
+      r.visuals.push_back(std::move(ref));
     }
   }
+}
 
+int PhysicsWorld::AddRobot(const RobotModel& model, const RobotOptions& options) {
+  Impl& w = *impl_;
+  CheckRobotInput(model, options);
+  auto r = std::make_unique<Impl::Robot>();
+  r->model = model;
+  const RobotModel& m = r->model;
+  r->name = options.name.empty() ? m.name : options.name;
+  r->floating = options.base_mode == BaseMode::kFromModel
+                    ? m.floating_base
+                    : options.base_mode == BaseMode::kFloating;
+  r->contacts = options.contacts;
+  const int robot_index = int(w.robots.size());
+
+  // Bodies: links welded by fixed joints merged into one (robots/loader/body_tree.h).
+  const BodyTree tree = MergeFixedJoints(m);
+  r->link_body = tree.link_body;
+  r->root_from_link = tree.root_from_link;
+  const int num_bodies = int(tree.bodies.size());
+  std::vector<int> body_joint;  // moving joint into each body (-1 for the base)
+  for (const RigidBody& body : tree.bodies) {
+    body_joint.push_back(body.joint);
+    r->body_parent.push_back(body.parent_body);
+  }
+  const std::vector<MassProperties> props = BodyMassProperties(m, tree, r->floating);
+  r->com_from_root.resize(num_bodies);
+  for (int b = 0; b < num_bodies; ++b) r->com_from_root[b] = props[b].root_from_com.inverse();
+
+  w.BuildMultiBody(*r, body_joint, props);
+  w.MapJointsAndActuators(*r, body_joint);
+  w.AddRobotColliders(*r, robot_index, options.friction);
+  w.AddRobotVisuals(*r);
   r->world_to_local.resize(num_bodies);
   r->com_origin.resize(num_bodies);
   w.robots.push_back(std::move(r));
   w.RecomputeStateSize();
 
   // Start pose: the base where asked, joints at their initial positions, at rest.
-  const int handle = int(w.robots.size()) - 1;
   Impl::Robot& rr = *w.robots.back();
   const Eigen::Isometry3d base =
       options.use_model_base_pose ? m.initial_base_pose : options.base_pose;
-  {
-    const Eigen::Isometry3d world_from_com = base * props[0].root_from_com;
-    rr.mb->setBasePos(ToBt(Eigen::Vector3d(world_from_com.translation())));
-    rr.mb->setWorldToBaseRot(ToBt(Eigen::Quaterniond(world_from_com.rotation()).inverse()));
-    rr.mb->setBaseVel(btVector3(0, 0, 0));
-    rr.mb->setBaseOmega(btVector3(0, 0, 0));
-  }
+  const Eigen::Isometry3d world_from_com = base * props[0].root_from_com;
+  rr.mb->setBasePos(ToBt(Eigen::Vector3d(world_from_com.translation())));
+  rr.mb->setWorldToBaseRot(ToBt(Eigen::Quaterniond(world_from_com.rotation()).inverse()));
+  rr.mb->setBaseVel(btVector3(0, 0, 0));
+  rr.mb->setBaseOmega(btVector3(0, 0, 0));
   for (size_t k = 0; k < rr.joint_indices.size(); ++k) {
     rr.mb->setJointPos(rr.joint_bt_link[k],
                        btScalar(rr.model.joints[rr.joint_indices[k]].initial_position));
     rr.mb->setJointVel(rr.joint_bt_link[k], 0);
   }
   w.AfterStateChange();
-  return handle;
+  return int(w.robots.size()) - 1;
 }
 
 void PhysicsWorld::SetCommands(int robot, const Eigen::Ref<const Eigen::VectorXd>& commands) {

@@ -19,6 +19,8 @@ void RegisterWorldCommands(CLI::App& app);   // world check, list     (cmd_world
 void RegisterTrainCommands(CLI::App& app);   // train, eval           (cmd_train.cc)
 void RegisterRenderCommands(CLI::App& app);  // render, plot, world preview (cmd_render.cc)
 void RegisterBenchCommand(CLI::App& app);    // bench NAME            (cmd_bench.cc)
+void RegisterSweepCommands(CLI::App& app);   // sweep plan|run|slurm|status (cmd_sweep.cc)
+void RegisterReportCommand(CLI::App& app);   // report RUNS...        (cmd_report.cc)
 
 // The `world` group (cmd_world.cc): found when a module registered it already, else created.
 // Both cmd_world.cc and cmd_render.cc add their subcommands to it, in either order.

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   brhpo::app::RegisterRenderCommands(app);  // adds `world preview` to the group above
   brhpo::app::RegisterRobotCommands(app);
   brhpo::app::RegisterBenchCommand(app);
+  brhpo::app::RegisterSweepCommands(app);
+  brhpo::app::RegisterReportCommand(app);
 
   try {
     app.parse(argc, argv);

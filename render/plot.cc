@@ -274,4 +274,211 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
   return image;
 }
 
+Image PlotBandCurves(const std::vector<CurvePanel>& panels, const BandPlotOptions& options) {
+  if (panels.empty()) throw Error("plot: no panels of curves");
+  if (options.panel_width < 200 || options.panel_height < 150 || options.columns < 1) {
+    throw Error(Location{"", 0, 0, "plot size"}, "panels must be at least 200x150");
+  }
+  for (const CurvePanel& p : panels) {
+    bool any = false;
+    for (const BandCurve& c : p.curves) {
+      if (c.center.size() != c.step.size() || c.lo.size() != c.step.size() ||
+          c.hi.size() != c.step.size()) {
+        throw Error("plot: curve '" + c.label + "' has vectors of different lengths");
+      }
+      any = any || !c.step.empty();
+    }
+    if (!any) throw Error("plot: panel '" + p.title + "' has no curve with points");
+  }
+  const int cols = std::min<int>(options.columns, static_cast<int>(panels.size()));
+  const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+  const int title_h = options.title.empty() ? 0 : 30;
+  Image image(cols * options.panel_width, title_h + rows * options.panel_height);
+  std::fill(image.rgb.begin(), image.rgb.end(), 255);
+  cv::Mat mat(image.height, image.width, CV_8UC3, image.rgb.data());
+  const cv::Scalar ink(40, 40, 40), grid(225, 225, 225);
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  if (!options.title.empty()) {
+    cv::putText(mat, options.title, cv::Point(12, 22), font, 0.6, ink, 1, cv::LINE_AA);
+  }
+  for (size_t p = 0; p < panels.size(); ++p) {
+    const CurvePanel& panel = panels[p];
+    const int ox = static_cast<int>(p % static_cast<size_t>(cols)) * options.panel_width;
+    const int oy = title_h + static_cast<int>(p / static_cast<size_t>(cols)) * options.panel_height;
+    const int legend_h = 18 * static_cast<int>(panel.curves.size());
+    PlotPanel box;
+    box.left = ox + 56;
+    box.right = ox + options.panel_width - 16;
+    box.top = oy + 28 + legend_h;
+    box.bottom = oy + options.panel_height - 44;
+    if (box.bottom - box.top < 40) box.top = box.bottom - 40;
+    double x_max = 0;
+    for (const BandCurve& c : panel.curves) {
+      for (double x : c.step) x_max = std::max(x_max, x);
+    }
+    if (x_max <= 0) x_max = 1;
+    const double xs = NiceStep(x_max, 4);
+    box.x_min = 0;
+    box.x_max = std::ceil(x_max / xs) * xs;
+    box.y_min = 0;
+    box.y_max = 1;
+    // Axes, grid and ticks.
+    for (double x = 0; x <= box.x_max + 1e-9 * box.x_max; x += xs) {
+      const int px = static_cast<int>(std::lround(box.ToPixel(x, 0).x()));
+      cv::line(mat, {px, box.top}, {px, box.bottom}, grid, 1);
+      const std::string label = FormatSteps(x);
+      int base = 0;
+      const cv::Size sz = cv::getTextSize(label, font, 0.4, 1, &base);
+      cv::putText(mat, label, {px - sz.width / 2, box.bottom + 16}, font, 0.4, ink, 1, cv::LINE_AA);
+    }
+    for (double y = 0; y <= 1.0 + 1e-9; y += 0.25) {
+      const int py = static_cast<int>(std::lround(box.ToPixel(0, y).y()));
+      cv::line(mat, {box.left, py}, {box.right, py}, grid, 1);
+      const std::string label = FormatNumber(y);
+      int base = 0;
+      const cv::Size sz = cv::getTextSize(label, font, 0.4, 1, &base);
+      cv::putText(mat, label, {box.left - sz.width - 5, py + sz.height / 2}, font, 0.4, ink, 1,
+                  cv::LINE_AA);
+    }
+    cv::rectangle(mat, {box.left, box.top}, {box.right, box.bottom}, ink, 1);
+    cv::putText(mat, panel.title + ": " + options.y_label, {ox + 10, oy + 18}, font, 0.5, ink, 1,
+                cv::LINE_AA);
+    cv::putText(mat, "env steps", {(box.left + box.right) / 2 - 32, box.bottom + 36}, font, 0.45,
+                ink, 1, cv::LINE_AA);
+    // Bands, then lines, clipped to the box.
+    cv::Mat roi =
+        mat(cv::Rect(box.left, box.top, box.right - box.left + 1, box.bottom - box.top + 1));
+    const cv::Point offset(box.left, box.top);
+    auto at = [&](double x, double y) {
+      const Eigen::Vector2f q = box.ToPixel(x, y);
+      return cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y()))) -
+             offset;
+    };
+    for (size_t k = 0; k < panel.curves.size(); ++k) {
+      const BandCurve& c = panel.curves[k];
+      const cv::Scalar color = Rgb(kPalette[static_cast<size_t>(std::abs(c.color)) % 10]);
+      if (c.step.size() >= 2) {
+        std::vector<cv::Point> poly;
+        for (size_t i = 0; i < c.step.size(); ++i) poly.push_back(at(c.step[i], c.hi[i]));
+        for (size_t i = c.step.size(); i-- > 0;) poly.push_back(at(c.step[i], c.lo[i]));
+        cv::Mat layer = roi.clone();
+        cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{poly}, color, cv::LINE_AA);
+        cv::addWeighted(layer, 0.22, roi, 0.78, 0.0, roi);
+      }
+      std::vector<cv::Point> line;
+      for (size_t i = 0; i < c.step.size(); ++i) line.push_back(at(c.step[i], c.center[i]));
+      if (line.size() == 1) {
+        cv::circle(roi, line[0], 3, color, cv::FILLED, cv::LINE_AA);
+      } else if (!line.empty()) {
+        cv::polylines(roi, line, false, color, 2, cv::LINE_AA);
+      }
+      const int ly = oy + 28 + 18 * static_cast<int>(k) + 4;
+      cv::line(mat, {ox + 14, ly}, {ox + 36, ly}, color, 3, cv::LINE_AA);
+      cv::putText(mat, c.label, {ox + 42, ly + 5}, font, 0.42, ink, 1, cv::LINE_AA);
+    }
+  }
+  return image;
+}
+
+Image PlotIntervals(const std::vector<IntervalRow>& rows, const IntervalPlotOptions& options) {
+  if (rows.empty()) throw Error("plot: no rows of interval estimates");
+  if (options.metrics.empty()) throw Error("plot: no metrics for the interval estimates");
+  if (!(options.x_max > options.x_min)) throw Error("plot: the interval axis is empty");
+  for (const IntervalRow& r : rows) {
+    if (r.values.size() != options.metrics.size()) {
+      throw Error("plot: row '" + r.label + "' has " + std::to_string(r.values.size()) +
+                  " values for " + std::to_string(options.metrics.size()) + " metrics");
+    }
+  }
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  int label_w = options.label_width;
+  if (label_w <= 0) {
+    for (const IntervalRow& r : rows) {
+      int base = 0;
+      label_w = std::max(label_w, cv::getTextSize(r.label, font, 0.45, 1, &base).width + 20);
+    }
+  }
+  const int title_h = options.title.empty() ? 0 : 30;
+  const int head = title_h + 26, foot = 36;
+  const int n_rows = static_cast<int>(rows.size());
+  const int n_metrics = static_cast<int>(options.metrics.size());
+  Image image(label_w + n_metrics * options.metric_width + 10,
+              head + n_rows * options.row_height + foot);
+  std::fill(image.rgb.begin(), image.rgb.end(), 255);
+  cv::Mat mat(image.height, image.width, CV_8UC3, image.rgb.data());
+  const cv::Scalar ink(40, 40, 40), grid(225, 225, 225);
+  if (!options.title.empty()) {
+    cv::putText(mat, options.title, cv::Point(12, 22), font, 0.6, ink, 1, cv::LINE_AA);
+  }
+  for (int r = 0; r < n_rows; ++r) {
+    const int cy = head + r * options.row_height + options.row_height / 2;
+    cv::putText(mat, rows[static_cast<size_t>(r)].label, {10, cy + 5}, font, 0.45, ink, 1,
+                cv::LINE_AA);
+  }
+  for (int m = 0; m < n_metrics; ++m) {
+    PlotPanel box;
+    box.left = label_w + m * options.metric_width + 10;
+    box.right = label_w + (m + 1) * options.metric_width - 10;
+    box.top = head;
+    box.bottom = head + n_rows * options.row_height;
+    box.x_min = options.x_min;
+    box.x_max = options.x_max;
+    box.y_min = 0;
+    box.y_max = 1;
+    const double xs = NiceStep(box.x_max - box.x_min, 4);
+    for (double x = box.x_min; x <= box.x_max + 1e-9; x += xs) {
+      const int px = static_cast<int>(std::lround(box.ToPixel(x, 0).x()));
+      cv::line(mat, {px, box.top}, {px, box.bottom}, grid, 1);
+      const std::string label = FormatNumber(x);
+      int base = 0;
+      const cv::Size sz = cv::getTextSize(label, font, 0.4, 1, &base);
+      cv::putText(mat, label, {px - sz.width / 2, box.bottom + 16}, font, 0.4, ink, 1, cv::LINE_AA);
+    }
+    cv::rectangle(mat, {box.left, box.top}, {box.right, box.bottom}, ink, 1);
+    int base = 0;
+    const std::string& name = options.metrics[static_cast<size_t>(m)];
+    const cv::Size sz = cv::getTextSize(name, font, 0.5, 1, &base);
+    cv::putText(mat, name, {(box.left + box.right - sz.width) / 2, head - 8}, font, 0.5, ink, 1,
+                cv::LINE_AA);
+    for (int r = 0; r < n_rows; ++r) {
+      const IntervalRow& row = rows[static_cast<size_t>(r)];
+      const IntervalValue& v = row.values[static_cast<size_t>(m)];
+      const cv::Scalar color = Rgb(kPalette[static_cast<size_t>(std::abs(row.color)) % 10]);
+      const int cy = head + r * options.row_height + options.row_height / 2;
+      auto px = [&](double x) {
+        x = std::clamp(x, box.x_min, box.x_max);
+        return static_cast<int>(std::lround(box.ToPixel(x, 0).x()));
+      };
+      if (!std::isfinite(v.point)) continue;
+      const int h = std::max(3, options.row_height / 4);
+      cv::Mat layer = mat.clone();
+      cv::rectangle(layer, {px(v.lo), cy - h}, {std::max(px(v.hi), px(v.lo) + 1), cy + h}, color,
+                    cv::FILLED);
+      cv::addWeighted(layer, 0.55, mat, 0.45, 0.0, mat);
+      cv::line(mat, {px(v.point), cy - h - 2}, {px(v.point), cy + h + 2}, ink, 2);
+    }
+  }
+  return image;
+}
+
+Image StackVertically(const std::vector<Image>& images) {
+  int w = 0, h = 0;
+  for (const Image& im : images) {
+    w = std::max(w, im.width);
+    h += im.height;
+  }
+  if (w == 0 || h == 0) throw Error("plot: nothing to stack");
+  Image out(w, h);
+  std::fill(out.rgb.begin(), out.rgb.end(), 255);
+  int y0 = 0;
+  for (const Image& im : images) {
+    for (int y = 0; y < im.height; ++y) {
+      std::copy_n(im.rgb.begin() + static_cast<std::ptrdiff_t>(y) * im.width * 3, im.width * 3,
+                  out.rgb.begin() + (static_cast<std::ptrdiff_t>(y0 + y) * w) * 3);
+    }
+    y0 += im.height;
+  }
+  return out;
+}
+
 }  // namespace brhpo::render

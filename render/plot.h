@@ -75,4 +75,55 @@ struct PlotLayout {
 Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& options,
                  PlotLayout* layout = nullptr);
 
+// ---- Plots of aggregates computed elsewhere (`brhpo report`): plain numbers in, a picture out.
+
+// One line with its band: a centre (e.g. the IQM over seeds) and an interval at each step.
+struct BandCurve {
+  std::string label;
+  int color = 0;             // index into the palette, so a variant has one colour everywhere
+  std::vector<double> step;  // env steps (points)
+  std::vector<double> center, lo, hi;  // (points), in [0, 1]
+};
+// One panel of curves (for example one world's variants) with its title.
+struct CurvePanel {
+  std::string title;
+  std::vector<BandCurve> curves;
+};
+struct BandPlotOptions {
+  int panel_width = 420;   // px, per panel
+  int panel_height = 300;  // px, per panel
+  int columns = 3;         // panels per row
+  std::string y_label = "success_final";
+  std::string title;  // optional, above the panels
+};
+// Panels in rows of options.columns: each a 0..1 axis against env steps, each curve's band
+// drawn translucent under its line, and a legend of the panel's curves. Throws brhpo::Error when
+// there is no panel, a panel has no curve with points, or a curve's vectors differ in length.
+Image PlotBandCurves(const std::vector<CurvePanel>& panels, const BandPlotOptions& options);
+
+// Interval estimates: for each row (a group) and each metric (a column of panels), a point
+// and its interval on a common 0..1 axis, the way rliable draws aggregate metrics.
+struct IntervalValue {
+  double point = 0, lo = 0, hi = 0;
+};
+struct IntervalRow {
+  std::string label;
+  int color = 0;                      // index into the palette
+  std::vector<IntervalValue> values;  // one per metric
+};
+struct IntervalPlotOptions {
+  std::vector<std::string> metrics;  // the column titles ("Median", "IQM", "Mean")
+  int metric_width = 260;            // px per metric column
+  int row_height = 34;               // px per row
+  int label_width = 0;               // px for the row labels; 0: sized to the longest label
+  std::string title;
+  double x_min = 0, x_max = 1;  // the common axis
+};
+// Throws brhpo::Error when there is no row or no metric, or a row has another number of values
+// than there are metrics.
+Image PlotIntervals(const std::vector<IntervalRow>& rows, const IntervalPlotOptions& options);
+
+// Images one above the other on a white canvas as wide as the widest, left-aligned.
+Image StackVertically(const std::vector<Image>& images);
+
 }  // namespace brhpo::render

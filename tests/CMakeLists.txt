@@ -41,5 +41,6 @@ add_subdirectory(robots)
 add_subdirectory(worlds)
 add_subdirectory(sim)
 add_subdirectory(agent)
+add_subdirectory(experiments)
 add_subdirectory(render)  # without rendering it reports its tests as skipped
 add_subdirectory(app)

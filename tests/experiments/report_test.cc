@@ -1,0 +1,184 @@
+// `brhpo report`'s reading, grouping and figures on run directories written here by hand.
+#include "experiments/report.h"
+
+#include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.h"
+#include "experiments/run_state.h"
+#include "tests/support/temp_path.h"
+
+namespace brhpo::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+class ReportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = testing::UniqueTempPath("report");
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  // A run directory: config.txt with these keys (and k = 10 unless given), eval.csv with
+  // (step, success_final, success) rows.
+  std::string Run(const std::string& name, const std::string& world, const std::string& algo,
+                  int seed, const std::vector<std::array<double, 3>>& rows, int64_t steps = 300,
+                  const std::string& extra = "k = 10\n") {
+    const fs::path dir = fs::path(root_) / name;
+    fs::create_directories(dir);
+    std::ofstream(dir / "config.txt")
+        << "# brhpo resolved configuration\nworld = " << world << "\nalgo = " << algo
+        << "\nseed = " << seed << "\nsteps = " << steps << "\nthreads = 1\n"
+        << extra;
+    std::ofstream eval(dir / "eval.csv");
+    eval << "step,episodes,success_final,success,final_distance,return,reachability,wall_s\n";
+    for (const auto& r : rows) {
+      eval << r[0] << ",10," << r[1] << "," << r[2] << ",1.5,-3," << (algo == "sac" ? "nan" : "0.9")
+           << ",1\n";
+    }
+    return dir.string();
+  }
+
+  std::string root_;
+};
+
+TEST_F(ReportTest, ScoreIsTheMeanOfTheLastThreeEvaluations) {
+  const RunResult r = ReadRunResult(
+      Run("a", "PointMaze", "brhpo", 1, {{100, 0, 1}, {200, 1, 1}, {300, 0.5, 1}, {400, 0.3, 0}}));
+  const RunScore s = ScoreRun(r);
+  EXPECT_DOUBLE_EQ(s.final_success, (1 + 0.5 + 0.3) / 3);
+  EXPECT_DOUBLE_EQ(s.any_success, 2.0 / 3);
+  EXPECT_DOUBLE_EQ(s.first_solved, 200);
+  EXPECT_DOUBLE_EQ(s.reachability, 0.9);
+  EXPECT_TRUE(r.finished());  // 400 >= steps 300
+  EXPECT_EQ(r.world, "PointMaze");
+  // Fewer than three evaluations: those there are.
+  const RunResult short_run = ReadRunResult(Run("b", "PointMaze", "brhpo", 2, {{100, 1, 1}}));
+  EXPECT_DOUBLE_EQ(ScoreRun(short_run).final_success, 1.0);
+  EXPECT_FALSE(short_run.finished());
+}
+
+TEST_F(ReportTest, GroupsByConfigMinusSeedAndComputesTheFigures) {
+  // PointMaze brhpo: three seeds scoring 1, 0 and 0.5 (one evaluation each at the budget).
+  Run("pm-b-1", "PointMaze", "brhpo", 1, {{300, 1, 1}});
+  Run("pm-b-2", "PointMaze", "brhpo", 2, {{300, 0, 1}});
+  Run("pm-b-3", "PointMaze", "brhpo", 3, {{300, 0.5, 0}});
+  // The same world with k = 20: a group of its own, labelled by the setting.
+  Run("pm-b20-1", "PointMaze", "brhpo", 1, {{300, 0.2, 0.2}}, 300, "k = 20\n");
+  // flat SAC on PointMaze, two seeds, both 0; and one world where only brhpo ran.
+  Run("pm-s-1", "worlds/PointMaze.yaml", "sac", 1, {{300, 0, 0}});
+  Run("pm-s-2", "PointMaze", "sac", 2, {{300, 0, 0}});
+  Run("r3-b-1", "Reacher3D", "brhpo", 1, {{150, 0.4, 0.4}});
+  std::vector<RunResult> runs;
+  for (const std::string& d : FindRunDirs({root_})) runs.push_back(ReadRunResult(d));
+  ASSERT_EQ(runs.size(), 7u);
+  const Report report = BuildReport(runs);
+  ASSERT_EQ(report.groups.size(), 4u);
+  // FindRunDirs sorts by name: pm-b-1, pm-b-2, pm-b-3, pm-b20-1, pm-s-1, pm-s-2, r3-b-1.
+  const GroupSummary& g = report.groups[0];
+  EXPECT_EQ(g.label, "PointMaze brhpo k=10");
+  EXPECT_EQ(g.runs.size(), 3u);
+  EXPECT_EQ(g.finished, 3);
+  EXPECT_DOUBLE_EQ(g.mean, 0.5);
+  EXPECT_DOUBLE_EQ(g.se, 0.5 / std::sqrt(3.0));  // std 0.5, n 3
+  EXPECT_DOUBLE_EQ(g.median, 0.5);
+  EXPECT_DOUBLE_EQ(g.iqm.point, 0.5);  // n = 3: nothing trimmed
+  EXPECT_LE(g.iqm.lo, 0.5);
+  EXPECT_GE(g.iqm.hi, 0.5);
+  EXPECT_DOUBLE_EQ(g.any_mean, 2.0 / 3);
+  EXPECT_EQ(report.groups[1].label, "PointMaze brhpo k=20");
+  EXPECT_EQ(report.groups[2].label, "PointMaze sac");  // the world file's stem
+  EXPECT_EQ(report.groups[2].runs.size(), 2u);
+  EXPECT_TRUE(std::isnan(report.groups[2].reach_mean));
+  EXPECT_EQ(report.groups[3].label, "Reacher3D brhpo k=10");
+  EXPECT_EQ(report.groups[3].finished, 0);
+  EXPECT_EQ(report.groups[3].min_step, 150);
+  // P(brhpo k=10 > sac) on PointMaze: x {1, 0, 0.5} against y {0, 0}: (2 + 1 + 2) / 6.
+  const auto c =
+      std::find_if(report.comparisons.begin(), report.comparisons.end(),
+                   [](const Comparison& c) { return c.x == "brhpo k=10" && c.y == "sac"; });
+  ASSERT_NE(c, report.comparisons.end());
+  EXPECT_EQ(c->worlds, std::vector<std::string>{"PointMaze"});
+  EXPECT_DOUBLE_EQ(c->probability.point, 5.0 / 6.0);
+  // brhpo k=10 ran on two worlds: an aggregate over them (IQM of 4 scores {0, 0.4, 0.5, 1}).
+  ASSERT_EQ(report.aggregates.size(), 1u);
+  EXPECT_EQ(report.aggregates[0].variant, "brhpo k=10");
+  EXPECT_DOUBLE_EQ(report.aggregates[0].iqm.point, (0.4 + 0.5) / 2);
+  // The curve: one point per shared evaluation step.
+  EXPECT_EQ(g.curve.step, std::vector<double>{300});
+
+  const std::string md = FormatMarkdown(report);
+  EXPECT_THAT(md,
+              HasSubstr("| PointMaze | brhpo k=10 | 3 | 3 | 300 | 0.50 +- 0.29 | 0.50 | 0.50 ["));
+  EXPECT_THAT(md, HasSubstr("| brhpo k=10 | sac | PointMaze | 0.83 ["));
+  EXPECT_THAT(md,
+              HasSubstr("| r3-b-1 | Reacher3D | brhpo k=10 | 1 | 150 of 300 | 0.40 | 0.40 | - |"));
+  // Reproducible: the same seed gives the same text.
+  EXPECT_EQ(md, FormatMarkdown(BuildReport(runs)));
+  ReportOptions other;
+  other.seed = 99;
+  EXPECT_NE(md, FormatMarkdown(BuildReport(runs, other)));
+}
+
+TEST_F(ReportTest, BadRunDirectoriesAreNamed) {
+  const std::string dir = Run("x", "PointMaze", "brhpo", 1, {{100, 1, 1}});
+  std::ofstream(dir + "/config.txt") << "world = PointMaze\nalgo brhpo\n";
+  try {
+    ReadRunResult(dir);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              dir + "/config.txt:2:1: error: expected 'key = value', got 'algo brhpo'");
+  }
+  std::ofstream(dir + "/config.txt") << "world = PointMaze\nalgo = brhpo\nsteps = 10\n";
+  EXPECT_THROW(ReadRunResult(dir), Error);  // no seed
+  EXPECT_THROW(FindRunDirs({root_ + "/nothing"}), Error);
+  fs::create_directories(root_ + "/empty");
+  EXPECT_THROW(FindRunDirs({root_ + "/empty"}), Error);
+  const std::string no_eval = Run("y", "PointMaze", "brhpo", 1, {});
+  EXPECT_THROW(BuildReport({ReadRunResult(no_eval)}), Error);  // no evaluation yet
+}
+
+TEST_F(ReportTest, RunStateFromTheDirectory) {
+  const std::string dir = Run("st", "PointMaze", "brhpo", 1, {{100, 0, 0}, {200, 0, 0}});
+  EXPECT_EQ(ProbeRun(root_ + "/none", 300).state, RunState::kPending);
+  EXPECT_EQ(ProbeRun(dir, 300).state, RunState::kBroken);  // no checkpoint
+  EXPECT_EQ(ProbeRun(dir, 300).eval_step, 200);
+  fs::create_directories(dir + "/checkpoints");
+  std::ofstream(dir + "/checkpoints/latest.ckpt") << "x";
+  EXPECT_EQ(ProbeRun(dir, 300).state, RunState::kInterrupted);
+  EXPECT_EQ(ProbeRun(dir, 200).state, RunState::kDone);
+  std::ofstream(root_ + "/st.exit") << "134\n";
+  EXPECT_EQ(ProbeRun(dir, 300, root_ + "/st.exit").state, RunState::kFailed);
+  EXPECT_EQ(ProbeRun(dir, 300, root_ + "/st.exit").exit_code, 134);
+  // Held lock: running; the probe does not keep it (the holder's lock is still exclusive).
+  const int fd = ::open((dir + "/.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  EXPECT_FALSE(IsLocked(dir));
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  EXPECT_TRUE(IsLocked(dir));
+  EXPECT_EQ(ProbeRun(dir, 200).state, RunState::kRunning);
+  ::close(fd);
+  EXPECT_FALSE(IsLocked(dir));
+  const int again = ::open((dir + "/.lock").c_str(), O_RDWR);
+  EXPECT_EQ(::flock(again, LOCK_EX | LOCK_NB), 0);  // nothing left held by the probes
+  ::close(again);
+  // A half-written last line is not read.
+  std::ofstream(dir + "/train.csv") << "step,x\n500,1\n1000,";
+  EXPECT_EQ(LastStepOf(dir + "/train.csv"), 500);
+  std::ofstream(dir + "/train.csv") << "step,x\n";
+  EXPECT_EQ(LastStepOf(dir + "/train.csv"), 0);
+}
+
+}  // namespace
+}  // namespace brhpo::experiments

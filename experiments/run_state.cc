@@ -90,7 +90,10 @@ RunStatus ProbeRun(const std::string& dir, int64_t budget, const std::string& ex
     int code = -1;
     if (in >> code) s.exit_code = code;
   }
-  if (!IsDir(dir)) return s;
+  if (!IsDir(dir)) {
+    s.state = s.exit_code > 0 ? RunState::kFailed : RunState::kPending;
+    return s;
+  }
   s.eval_step = LastStepOf(dir + "/eval.csv");
   s.step = std::max(LastStepOf(dir + "/train.csv"), s.eval_step);
   if (IsLocked(dir)) {

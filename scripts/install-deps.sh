@@ -3,7 +3,8 @@
 # build, test and run. Idempotent and non-interactive; uses sudo when not root.
 # Optional benchmark comparators (never needed to build or test) with --comparators; clang and
 # its sanitizer and libFuzzer runtimes (the sanitizer/fuzz build of .ci/run and scripts/fuzz.sh)
-# with --sanitizers.
+# with --sanitizers. Slurm and munge (the single-node cluster of the experiments.slurm_cluster
+# test, and sbatch/squeue for `brhpo sweep slurm`) with --cluster.
 set -euo pipefail
 
 packages=(
@@ -20,7 +21,8 @@ for flag in "$@"; do
   case "$flag" in
     --comparators) packages+=(libmujoco-dev libqhull-dev libtorch-dev libopenblas0-openmp) ;;
     --sanitizers) packages+=(clang-14 libclang-rt-14-dev llvm-14) ;;
-    *) echo "install-deps: unknown flag '$flag' (--comparators, --sanitizers)" >&2; exit 2 ;;
+    --cluster) packages+=(slurm-wlm munge) ;;
+    *) echo "install-deps: unknown flag '$flag' (--comparators, --sanitizers, --cluster)" >&2; exit 2 ;;
   esac
 done
 

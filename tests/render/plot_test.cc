@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -178,6 +179,124 @@ TEST(PlotCurves, RefusesNothingToPlot) {
   EXPECT_THROW(PlotCurves({}, PlotOptions{}), Error);
   CurveGroup empty{"empty", {EvalCurve{}}};
   EXPECT_THROW(PlotCurves({empty}, PlotOptions{}), Error);
+}
+
+
+// ---- Plots of precomputed aggregates (brhpo report).
+
+// Mean row of the pixels of exactly this colour in the image's x range [x0, x1); -1 if none.
+double MeanRowOf(const Image& im, std::array<uint8_t, 3> color, int x0, int x1) {
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < im.height; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      if (im.Pixel(x, y) == color) {
+        sum += y;
+        ++n;
+      }
+    }
+  }
+  return n > 0 ? sum / n : -1;
+}
+
+BandCurve Flat(double center, double half_width, int color) {
+  BandCurve c;
+  c.label = "flat";
+  c.color = color;
+  for (int i = 0; i <= 10; ++i) {
+    c.step.push_back(10000.0 * i);
+    c.center.push_back(center);
+    c.lo.push_back(center - half_width);
+    c.hi.push_back(center + half_width);
+  }
+  return c;
+}
+
+TEST(PlotBandCurves, PanelsInRowsWithLinesWhereTheDataSays) {
+  BandPlotOptions o;
+  o.columns = 2;
+  // Panel 0: a line at 0.9 (palette 0, blue); panel 1: a line at 0.1 (palette 1, orange);
+  // panel 2 wraps to a second row.
+  const Image im = PlotBandCurves(
+      {{"high", {Flat(0.9, 0.05, 0)}}, {"low", {Flat(0.1, 0.05, 1)}}, {"third", {Flat(0.5, 0, 2)}}},
+      o);
+  EXPECT_EQ(im.width, 2 * o.panel_width);
+  EXPECT_EQ(im.height, 2 * o.panel_height);
+  // Away from the legend (the right part of each panel), the lines' rows.
+  const double high = MeanRowOf(im, {31, 119, 180}, 200, o.panel_width - 20);
+  const double low = MeanRowOf(im, {255, 127, 14}, o.panel_width + 200, 2 * o.panel_width - 20);
+  ASSERT_GT(high, 0);
+  ASSERT_GT(low, 0);
+  EXPECT_LT(high, low - 0.5 * o.panel_height * 0.6);  // 0.9 is far above 0.1
+  EXPECT_GT(MeanRowOf(im, {44, 160, 44}, 200, o.panel_width - 20), o.panel_height);  // row 2
+}
+
+TEST(PlotBandCurves, ShadesTheBand) {
+  BandPlotOptions o;
+  const Image im = PlotBandCurves({{"w", {Flat(0.5, 0.25, 0)}}}, o);
+  // The band is the palette colour at 22 % over white: (31, 119, 180) -> about (205, 225, 239).
+  int band = 0;
+  for (int y = 0; y < im.height; ++y) {
+    for (int x = 200; x < o.panel_width - 20; ++x) {
+      const auto p = im.Pixel(x, y);
+      band += std::abs(p[0] - 205) <= 3 && std::abs(p[1] - 225) <= 3 && std::abs(p[2] - 239) <= 3;
+    }
+  }
+  EXPECT_GT(band, 1000);
+  const Image none = PlotBandCurves({{"w", {Flat(0.5, 0.0, 0)}}}, o);
+  int band0 = 0;
+  for (int y = 0; y < none.height; ++y) {
+    for (int x = 200; x < o.panel_width - 20; ++x) {
+      const auto p = none.Pixel(x, y);
+      band0 += std::abs(p[0] - 205) <= 3 && std::abs(p[1] - 225) <= 3 && std::abs(p[2] - 239) <= 3;
+    }
+  }
+  EXPECT_LT(band0, 50);
+}
+
+TEST(PlotIntervals, DrawsEachIntervalWhereItLies) {
+  IntervalPlotOptions o;
+  o.metrics = {"IQM"};
+  o.label_width = 100;
+  // Row 0: [0.0, 0.2] (blue); row 1: [0.8, 1.0] (orange).
+  const Image im =
+      PlotIntervals({{"a", 0, {{0.1, 0.0, 0.2}}}, {"b", 1, {{0.9, 0.8, 1.0}}}}, o);
+  EXPECT_EQ(im.width, 100 + o.metric_width + 10);
+  // The bars are the colour at 55 % over white; find their columns.
+  auto mean_col = [&](std::array<int, 3> c) {
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < im.height; ++y) {
+      for (int x = 0; x < im.width; ++x) {
+        const auto p = im.Pixel(x, y);
+        if (std::abs(p[0] - c[0]) <= 3 && std::abs(p[1] - c[1]) <= 3 && std::abs(p[2] - c[2]) <= 3) {
+          sum += x;
+          ++n;
+        }
+      }
+    }
+    return n > 0 ? sum / n : -1.0;
+  };
+  const double a = mean_col({132, 180, 214});  // 0.55 * (31, 119, 180) + 0.45 * 255
+  const double b = mean_col({255, 184, 122});  // 0.55 * (255, 127, 14) + 0.45 * 255
+  ASSERT_GT(a, 0);
+  ASSERT_GT(b, 0);
+  const double axis = o.metric_width - 20;  // px from 0 to 1
+  EXPECT_NEAR(b - a, 0.8 * axis, 0.06 * axis);
+  EXPECT_THROW(PlotIntervals({}, o), Error);
+  EXPECT_THROW(PlotIntervals({{"a", 0, {{0.1, 0, 0.2}, {0.1, 0, 0.2}}}}, o), Error);
+}
+
+TEST(StackVertically, KeepsEachImage) {
+  Image a(4, 2), b(6, 3);
+  a.SetPixel(1, 1, {1, 2, 3});
+  b.SetPixel(5, 0, {9, 8, 7});
+  const Image s = StackVertically({a, b});
+  EXPECT_EQ(s.width, 6);
+  EXPECT_EQ(s.height, 5);
+  EXPECT_EQ(s.Pixel(1, 1), (std::array<uint8_t, 3>{1, 2, 3}));
+  EXPECT_EQ(s.Pixel(5, 2), (std::array<uint8_t, 3>{9, 8, 7}));
+  EXPECT_EQ(s.Pixel(5, 0), (std::array<uint8_t, 3>{255, 255, 255}));  // beside a: white
 }
 
 }  // namespace

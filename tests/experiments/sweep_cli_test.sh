@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# `brhpo sweep` and `brhpo report` end to end on the real executable: plan, a bad sweep file,
+# a local run in two processes stopped by SIGTERM (the children checkpoint), the status, the
+# same command continuing and finishing, a third that skips everything, the Slurm script
+# (written, not submitted) and the report of the two seeds.
+# Usage: sweep_cli_test.sh BRHPO ROOT
+set -u
+brhpo=${1:?usage: sweep_cli_test.sh BRHPO ROOT}
+root=${2:?usage: sweep_cli_test.sh BRHPO ROOT}
+tmp=$(mktemp -d)
+runner=""
+cleanup() {
+  [ -n "$runner" ] && kill -9 "$runner" 2> /dev/null
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*"
+  for f in "$tmp"/out/logs/*.log; do [ -f "$f" ] && { echo "---- $f"; tail -n 15 "$f"; }; done
+  exit 1
+}
+cd "$tmp" || exit 1
+
+cat > sweep.yaml << 'YAML'
+name: cli
+out: out
+steps: 2000
+seeds: [1, 2]
+set: {start_steps: 300, eval_every: 500, eval_episodes: 2, hidden_width: 32, batch_size: 32,
+      low_replay: 20000, high_replay: 5000, threads: 1, checkpoint_every: 500}
+worlds: [PointMaze]
+YAML
+
+# ---- plan
+plan=$("$brhpo" sweep plan sweep.yaml 2>&1) || fail "plan exited $?: $plan"
+grep -q "PointMaze-brhpo-s2 .*brhpo train --world PointMaze --algo brhpo --seed 2 --steps 2000" \
+  <<< "$plan" || fail "plan: $plan"
+grep -q "^2 runs, 4000 env steps in all, into out/" <<< "$plan" || fail "plan total: $plan"
+
+# ---- bad files: located errors, exit 1
+printf 'steps: 10\nworlds: [PointMase]\n' > bad.yaml
+out=$("$brhpo" sweep plan bad.yaml 2>&1)
+[ $? = 1 ] || fail "bad world: exit code"
+grep -q "^bad.yaml:2:10: error: worlds\[0\].world: world 'PointMase' does not load" <<< "$out" ||
+  fail "bad world message: $out"
+printf 'steps: 10\nset: {batch_sise: 3}\nworlds: [PointMaze]\n' > bad2.yaml
+out=$("$brhpo" sweep plan bad2.yaml 2>&1)
+[ $? = 1 ] || fail "bad key: exit code"
+grep -q "^bad2.yaml:2:20: error: batch_sise: unknown .*batch_size" <<< "$out" ||
+  fail "bad key message: $out"
+
+# ---- a run whose process fails is reported failed, with its log, and the command exits 1
+printf 'out: fout\nsteps: 10\nworlds: [PointMaze]\n' > fail.yaml
+out=$("$brhpo" sweep run fail.yaml --binary /bin/false 2>&1)
+[ $? = 1 ] || fail "failing run: exit code: $out"
+grep -q "failed: see fout/logs/PointMaze-brhpo-s1.log" <<< "$out" || fail "failing run: $out"
+grep -q "sweep fail: 0 of 1 runs done, 1 failed" <<< "$out" || fail "failing run: $out"
+status=$("$brhpo" sweep status fail.yaml --no-squeue 2>&1)
+grep -q "PointMaze-brhpo-s1 *failed (exit 1)" <<< "$status" || fail "failed status: $status"
+
+# ---- run, stopped by SIGTERM once both runs have a checkpoint
+"$brhpo" sweep run sweep.yaml --jobs 2 > run1.log 2>&1 &
+runner=$!
+for _ in $(seq 1 600); do
+  n=0
+  for s in 1 2; do [ -f "out/PointMaze-brhpo-s$s/checkpoints/latest.ckpt" ] && n=$((n + 1)); done
+  [ $n = 2 ] && break
+  kill -0 "$runner" 2> /dev/null || break
+  sleep 0.2
+done
+[ $n = 2 ] || fail "both runs never checkpointed: $(cat run1.log)"
+kill -TERM "$runner"
+wait "$runner"
+code=$?
+runner=""
+[ $code = 143 ] || fail "the stopped runner exited $code, not 143: $(cat run1.log)"
+grep -q "stopped by Terminated: 2 run(s) checkpointed, 0 not started" run1.log ||
+  fail "stop summary: $(cat run1.log)"
+grep -q "\[sweep\] 0/2 done, 2 running, 0 failed, 0 queued" run1.log || fail "progress: $(cat run1.log)"
+for s in 1 2; do
+  grep -q "interrupted at step" "out/logs/PointMaze-brhpo-s$s.log" ||
+    fail "run $s did not checkpoint on the forwarded SIGTERM"
+done
+status=$("$brhpo" sweep status sweep.yaml --no-squeue 2>&1) || fail "status: $status"
+grep -q "2 runs: 0 done, 0 running, 0 failed, 2 interrupted" <<< "$status" || fail "status: $status"
+
+# ---- the same command continues both and finishes
+"$brhpo" sweep run sweep.yaml --jobs 2 > run2.log 2>&1 || fail "second run: $(cat run2.log)"
+grep -q "sweep cli: 2 of 2 runs done, 0 failed" run2.log || fail "second run: $(cat run2.log)"
+grep -q "ETA" run2.log || fail "no ETA: $(cat run2.log)"
+for s in 1 2; do
+  grep -q "resuming .* at step" "out/logs/PointMaze-brhpo-s$s.log" || fail "run $s did not resume"
+  [ "$(tail -n 1 "out/PointMaze-brhpo-s$s/eval.csv" | cut -d, -f1)" = 2000 ] ||
+    fail "run $s did not reach its budget"
+done
+# ---- and a third starts nothing
+before=$(cat out/logs/*.log | wc -l)
+"$brhpo" sweep run sweep.yaml --jobs 2 > run3.log 2>&1 || fail "third run: $(cat run3.log)"
+[ "$(cat out/logs/*.log | wc -l)" = "$before" ] || fail "the third run started a process"
+status=$("$brhpo" sweep status sweep.yaml --no-squeue 2>&1)
+grep -q "2 runs: 2 done" <<< "$status" || fail "final status: $status"
+
+# ---- the Slurm script, written and checked by bash
+out=$("$brhpo" sweep slurm sweep.yaml 2>&1) || fail "sweep slurm: $out"
+bash -n out/cli.sbatch || fail "the sbatch script is not valid bash"
+grep -q "^#SBATCH --array=0-1$" out/cli.sbatch || fail "array line: $(cat out/cli.sbatch)"
+
+# ---- the report of the two seeds
+out=$("$brhpo" report out -o rep 2>&1) || fail "report: $out"
+grep -q "| PointMaze | brhpo | 2 | 2 | 2000 |" <<< "$out" || fail "report table: $out"
+[ -s rep.md ] || fail "no rep.md"
+# The picture, unless this brhpo was built without rendering (then the report says so).
+if ! grep -q "no picture: built with BRHPO_WITH_RENDER=OFF" <<< "$out"; then
+  [ -s rep.png ] || fail "no rep.png: $out"
+fi
+echo "sweep_cli_test: ok"

@@ -24,11 +24,13 @@
 # compatibility form, default 1), EXTRA (more `--set k=v` words for every new run, e.g. a
 # trial setting), and STEPS_<task> to change a budget.
 #
-# Tables (written to $OUT/table.md):
+# Tables (`brhpo report $OUT`, written to $OUT/table.md with a picture, $OUT/table.png):
 #   per run: final = mean success_final of the last three evaluations (any-step success
 #     beside it), first = first evaluation step with success_final >= 0.5, mean R and final
 #     distance of the last three evaluations, wall time and env steps/s;
-#   per task and algorithm: mean +- standard error over the seeds of the per-run figures.
+#   per task and algorithm: over the seeds, mean +- standard error, median and the IQM with a
+#     95 % stratified-bootstrap interval; the probability of improvement between algorithms.
+# The same suite as a sweep file: bench/sweeps/paper.yaml (`brhpo sweep run|slurm`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -91,86 +93,10 @@ run_one() {
   echo "== $task $algo s$seed: $(grep '^eval' "$dir.log" | tail -n 1)"
 }
 
-# Per-run figures, one line each: task algo seed steps final any first R dist wall rate
-run_figures() {
-  local dir=$1 task=$2 algo=$3 seed=$4
-  awk -F, -v task="$task" -v algo="$algo" -v seed="$seed" -v train="$dir/train.csv" '
-    NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
-    {
-      n++; step[n] = $col["step"]; fin[n] = $col["success_final"]; any[n] = $col["success"]
-      r[n] = $col["reachability"]; d[n] = $col["final_distance"]
-      if (first == "" && fin[n] >= 0.5) first = step[n]
-    }
-    END {
-      if (n == 0) exit
-      m = n < 3 ? n : 3; sf = sa = sr = sd = 0; rn = 0
-      for (i = n - m + 1; i <= n; ++i) {
-        sf += fin[i]; sa += any[i]; sd += d[i]
-        if (r[i] != "nan" && r[i] != "") { sr += r[i]; rn++ }
-      }
-      while ((getline line < train) > 0) {
-        k = split(line, f, ",")
-        if (!header) { for (i = 1; i <= k; ++i) tcol[f[i]] = i; header = 1; continue }
-        wall = f[tcol["wall_s"]]; tstep = f[tcol["step"]]
-      }
-      printf "%s %s %s %d %.3f %.3f %s %s %.3f %.0f %.0f\n", task, algo, seed, step[n], sf / m,
-        sa / m, (first == "" ? "-" : first), (rn > 0 ? sprintf("%.3f", sr / rn) : "-"), sd / m,
-        wall, (wall > 0 ? tstep / wall : 0)
-    }' "$dir/eval.csv"
-}
-
+# The tables: `brhpo report` over the run directories (experiments/README.md).
 tables() {
-  local figures="$OUT/figures.txt" table="$OUT/table.md"
-  : > "$figures"
-  local dir base task algo seed
-  for dir in "$OUT"/*-s*/; do
-    [ -f "$dir/eval.csv" ] || continue
-    base=$(basename "$dir")
-    seed=${base##*-s}
-    base=${base%-s*}
-    algo=${base##*-}
-    task=${base%-*}
-    run_figures "$dir" "$task" "$algo" "$seed" >> "$figures"
-  done
-  {
-    echo "Per run (final = mean success_final of the last three evaluations; any = the same for"
-    echo "success at any step; first = first evaluation with success_final >= 0.5):"
-    echo
-    echo "| task | algo | seed | steps | final | any | first | mean R | final distance | wall | env steps/s |"
-    echo "|---|---|---|---|---|---|---|---|---|---|---|"
-    sort -k1,1 -k2,2 -k3,3n "$figures" | awk '{
-      printf "| %s | %s | %s | %d | %.2f | %.2f | %s | %s | %.2f | %dh%02dm | %d |\n", $1, $2, $3,
-        $4, $5, $6, $7, $8, $9, int($10 / 3600), int($10 / 60) % 60, $11 }'
-    echo
-    echo "Per task and algorithm: mean +- standard error over seeds (n = seeds; R over the"
-    echo "hierarchical runs only):"
-    echo
-    echo "| task | algo | n | steps | success_final | any-step success | mean R | final distance | min final over seeds |"
-    echo "|---|---|---|---|---|---|---|---|---|"
-    sort -k1,1 -k2,2 "$figures" | awk '
-      function flush() {
-        if (n == 0) return
-        printf "| %s | %s | %d | %d | %s | %s | %s | %s | %.2f |\n", key_t, key_a, n, minstep,
-          ms(sf, sf2, n), ms(sa, sa2, n), (rn > 0 ? ms(sr, sr2, rn) : "-"), ms(sd, sd2, n), minf
-      }
-      function ms(s, s2, k,   m, v) {
-        m = s / k; v = k > 1 ? (s2 - k * m * m) / (k - 1) : 0; if (v < 0) v = 0
-        return sprintf("%.2f +- %.2f", m, sqrt(v / k))
-      }
-      {
-        if ($1 != key_t || $2 != key_a) {
-          flush(); key_t = $1; key_a = $2; n = sf = sf2 = sa = sa2 = sr = sr2 = rn = sd = sd2 = 0
-          minf = 2; minstep = $4
-        }
-        n++; sf += $5; sf2 += $5 * $5; sa += $6; sa2 += $6 * $6; sd += $9; sd2 += $9 * $9
-        if ($8 != "-") { sr += $8; sr2 += $8 * $8; rn++ }
-        if ($5 < minf) minf = $5
-        if ($4 < minstep) minstep = $4
-      }
-      END { flush() }'
-  } > "$table"
-  cat "$table"
-  echo "(tables written to $table; load now: $(cut -d' ' -f1-3 /proc/loadavg))"
+  "$BRHPO" report "$OUT" -o "$OUT/table"
+  echo "(tables written to $OUT/table.md and $OUT/table.png; load now: $(cut -d' ' -f1-3 /proc/loadavg))"
 }
 
 mode=${1:-suite}

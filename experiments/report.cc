@@ -12,6 +12,7 @@
 #include "common/error.h"
 #include "common/file_util.h"
 #include "common/text.h"
+#include "experiments/run_state.h"
 
 namespace brhpo::experiments {
 namespace {
@@ -48,6 +49,15 @@ std::string PlusMinus(double mean, double se) { return Fixed(mean) + " +- " + Fi
 
 std::string IntervalText(const Interval& i) {
   return Fixed(i.point) + " [" + Fixed(i.lo) + ", " + Fixed(i.hi) + "]";
+}
+
+// "2h26m" (hours and minutes of wall time), "-" when unknown.
+std::string WallText(double s) {
+  if (!std::isfinite(s) || s < 0) return "-";
+  const long t = static_cast<long>(s + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  return buf;
 }
 
 double MeanOrNaN(const std::vector<double>& x) {
@@ -99,6 +109,11 @@ RunResult ReadRunResult(const std::string& dir) {
   } catch (const std::exception&) {
     throw Error(Location{config_path, 0, 0, "steps"}, "not a whole number: " + run.Get("steps"));
   }
+  // ---- train.csv's last complete row (a run being written may have a partial one).
+  const CsvTail train = LastRowOf((fs::path(dir) / "train.csv").string());
+  run.wall_s = train.Get("wall_s");
+  const double train_step = train.Get("step");
+  run.train_step = std::isfinite(train_step) ? static_cast<int64_t>(train_step) : 0;
   // ---- eval.csv
   const CsvColumns csv =
       ReadCsvColumns((fs::path(dir) / "eval.csv").string(),
@@ -379,7 +394,7 @@ std::string FormatMarkdown(const Report& report) {
         "with success_final >= 0.5):\n\n";
   md +=
       "| run | world | variant | seed | steps | final | any | first | mean R | final distance "
-      "|\n|---|---|---|---|---|---|---|---|---|---|\n";
+      "| wall | env steps/s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const GroupSummary& g : report.groups) {
     for (size_t i : g.runs) {
       const RunResult& r = report.runs[i];
@@ -390,7 +405,9 @@ std::string FormatMarkdown(const Report& report) {
             Fixed(s.final_success) + " | " + Fixed(s.any_success) + " | " +
             (std::isfinite(s.first_solved) ? std::to_string(static_cast<int64_t>(s.first_solved))
                                            : "-") +
-            " | " + Fixed(s.reachability, 3) + " | " + Fixed(s.final_distance) + " |\n";
+            " | " + Fixed(s.reachability, 3) + " | " + Fixed(s.final_distance) + " | " +
+            WallText(r.wall_s) + " | " +
+            (r.wall_s > 0 ? Fixed(static_cast<double>(r.train_step) / r.wall_s, 0) : "-") + " |\n";
     }
   }
   return md;

@@ -26,6 +26,10 @@ struct RunResult {
   std::string algo;
   std::string seed;
   int64_t budget = 0;  // the config's steps
+  // train.csv's last row: the wall-clock seconds of training so far (evaluations included)
+  // and its env step; NaN and 0 without a train.csv.
+  double wall_s = 0;
+  int64_t train_step = 0;
   // eval.csv, one entry per evaluation.
   std::vector<double> step, success_final, success, final_distance, reachability;
 

@@ -4,10 +4,12 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "common/csv.h"
 #include "common/file_util.h"
 
 namespace brhpo::experiments {
@@ -72,6 +74,43 @@ int64_t LastStepOf(const std::string& csv_path) {
   } catch (const std::exception&) {
     return 0;
   }
+}
+
+double CsvTail::Get(const std::string& name) const {
+  for (size_t i = 0; i < header.size() && i < row.size(); ++i) {
+    if (header[i] != name) continue;
+    try {
+      size_t used = 0;
+      const double v = std::stod(row[i], &used);
+      return used == row[i].size() ? v : std::nan("");
+    } catch (const std::exception&) {
+      return std::nan("");
+    }
+  }
+  return std::nan("");
+}
+
+CsvTail LastRowOf(const std::string& csv_path) {
+  CsvTail t;
+  std::ifstream in(csv_path, std::ios::binary);
+  if (!in) return t;
+  std::string first;
+  if (!std::getline(in, first)) return t;
+  t.header = SplitCsvLine(first);
+  in.clear();
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff start = size > 8192 ? size - 8192 : 0;
+  in.seekg(start);
+  std::string tail(static_cast<size_t>(size - start), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  const size_t end = tail.rfind('\n');
+  if (end == std::string::npos || end == 0) return t;
+  const size_t nl = tail.rfind('\n', end - 1);
+  const size_t line_start = nl == std::string::npos ? 0 : nl + 1;
+  if (start == 0 && line_start == 0) return t;  // only the header
+  t.row = SplitCsvLine(tail.substr(line_start, end - line_start));
+  return t;
 }
 
 bool HasCheckpoint(const std::string& dir) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace brhpo::experiments {
 
@@ -32,6 +33,16 @@ bool IsLocked(const std::string& dir);
 // The first field of the last complete data row of a CSV file as a whole number; 0 when the
 // file is missing or has no data row. Reads only the file's tail.
 int64_t LastStepOf(const std::string& csv_path);
+
+// The header and the last complete data row of a CSV file, split at commas; both empty when
+// the file is missing, and the row empty when it has no complete data row. Reads the first line
+// and the file's tail only.
+struct CsvTail {
+  std::vector<std::string> header, row;
+  // The row's value of column name as a number; NaN when absent or not a number.
+  double Get(const std::string& name) const;
+};
+CsvTail LastRowOf(const std::string& csv_path);
 
 // True when <dir>/checkpoints holds a .ckpt file (what --resume starts from).
 bool HasCheckpoint(const std::string& dir);

@@ -231,7 +231,6 @@ std::string Stem(const std::string& path) { return fs::path(path).stem().string(
 // What one world entry of the file asks for, with the file's top-level values as defaults.
 struct Block {
   int64_t steps = 0;
-  YAML::Node steps_node;
   std::vector<std::string> algos;
   std::vector<YAML::Node> algo_nodes;
   std::vector<uint64_t> seeds;
@@ -243,7 +242,6 @@ void ReadBlock(const Ctx& ctx, const YAML::Node& map, const std::string& where,
                const SweepChecks& checks, Block* b) {
   if (map["steps"]) {
     b->steps = ReadInt(ctx, map["steps"], where + "steps", 1, int64_t{1} << 50, true);
-    b->steps_node = map["steps"];
   }
   if (map["algos"]) {
     b->algos = ReadNames(ctx, map["algos"], where + "algos");
@@ -303,15 +301,16 @@ Sweep Parse(const Ctx& ctx, const YAML::Node& root, const std::string& out_overr
     const YAML::Node& entry = worlds[w];
     Block b = top;
     std::string world;
-    YAML::Node world_node = entry;
+    // (yaml-cpp nodes are references: assigning one to another would overwrite the file's
+    // node, so each is bound once.)
+    const YAML::Node world_node = entry.IsMap() ? entry["world"] : entry;
     const std::string where = "worlds[" + std::to_string(w) + "].";
     if (entry.IsScalar()) {
       world = ReadString(ctx, entry, "worlds");
     } else if (entry.IsMap()) {
       CheckKeys(ctx, entry, "worlds[" + std::to_string(w) + "]",
                 {"world", "steps", "algos", "seeds", "set", "grid"});
-      if (!entry["world"]) ctx.Fail(entry, where + "world", "missing: the world's name or file");
-      world_node = entry["world"];
+      if (!world_node) ctx.Fail(entry, where + "world", "missing: the world's name or file");
       world = ReadString(ctx, world_node, where + "world");
       ReadBlock(ctx, entry, where, checks, &b);
     } else {

@@ -79,12 +79,13 @@ TEST_F(ReportTest, GroupsByConfigMinusSeedAndComputesTheFigures) {
   Run("pm-s-1", "worlds/PointMaze.yaml", "sac", 1, {{300, 0, 0}});
   Run("pm-s-2", "PointMaze", "sac", 2, {{300, 0, 0}});
   Run("r3-b-1", "Reacher3D", "brhpo", 1, {{150, 0.4, 0.4}});
+  Run("r3-s-1", "Reacher3D", "sac", 1, {{300, 0.2, 0.2}});
   std::vector<RunResult> runs;
   for (const std::string& d : FindRunDirs({root_})) runs.push_back(ReadRunResult(d));
-  ASSERT_EQ(runs.size(), 7u);
+  ASSERT_EQ(runs.size(), 8u);
   const Report report = BuildReport(runs);
-  ASSERT_EQ(report.groups.size(), 4u);
-  // FindRunDirs sorts by name: pm-b-1, pm-b-2, pm-b-3, pm-b20-1, pm-s-1, pm-s-2, r3-b-1.
+  ASSERT_EQ(report.groups.size(), 5u);
+  // FindRunDirs sorts by name: pm-b-1, pm-b-2, pm-b-3, pm-b20-1, pm-s-1, pm-s-2, r3-b-1, r3-s-1.
   const GroupSummary& g = report.groups[0];
   EXPECT_EQ(g.label, "PointMaze brhpo k=10");
   EXPECT_EQ(g.runs.size(), 3u);
@@ -100,7 +101,9 @@ TEST_F(ReportTest, GroupsByConfigMinusSeedAndComputesTheFigures) {
   EXPECT_EQ(report.groups[2].label, "PointMaze sac");  // the world file's stem
   EXPECT_EQ(report.groups[2].runs.size(), 2u);
   EXPECT_TRUE(std::isnan(report.groups[2].reach_mean));
-  EXPECT_EQ(report.groups[3].label, "Reacher3D brhpo k=10");
+  // A variant names only the settings that tell it from its world's other groups of the same
+  // algorithm: on Reacher3D there is one brhpo group.
+  EXPECT_EQ(report.groups[3].label, "Reacher3D brhpo");
   EXPECT_EQ(report.groups[3].finished, 0);
   EXPECT_EQ(report.groups[3].min_step, 150);
   // P(brhpo k=10 > sac) on PointMaze: x {1, 0, 0.5} against y {0, 0}: (2 + 1 + 2) / 6.
@@ -110,10 +113,17 @@ TEST_F(ReportTest, GroupsByConfigMinusSeedAndComputesTheFigures) {
   ASSERT_NE(c, report.comparisons.end());
   EXPECT_EQ(c->worlds, std::vector<std::string>{"PointMaze"});
   EXPECT_DOUBLE_EQ(c->probability.point, 5.0 / 6.0);
-  // brhpo k=10 ran on two worlds: an aggregate over them (IQM of 4 scores {0, 0.4, 0.5, 1}).
+  // brhpo against sac on Reacher3D alone: 0.4 > 0.2.
+  const auto r3 = std::find_if(report.comparisons.begin(), report.comparisons.end(),
+                               [](const Comparison& c) { return c.x == "sac" && c.y == "brhpo"; });
+  ASSERT_NE(r3, report.comparisons.end());
+  EXPECT_EQ(r3->worlds, std::vector<std::string>{"Reacher3D"});
+  EXPECT_DOUBLE_EQ(r3->probability.point, 0.0);
+  // sac ran on two worlds: an aggregate over them, the IQM of {0, 0, 0.2} (n = 3: the mean).
   ASSERT_EQ(report.aggregates.size(), 1u);
-  EXPECT_EQ(report.aggregates[0].variant, "brhpo k=10");
-  EXPECT_DOUBLE_EQ(report.aggregates[0].iqm.point, (0.4 + 0.5) / 2);
+  EXPECT_EQ(report.aggregates[0].variant, "sac");
+  EXPECT_EQ(report.aggregates[0].runs, 3);
+  EXPECT_DOUBLE_EQ(report.aggregates[0].iqm.point, 0.2 / 3);
   // The curve: one point per shared evaluation step.
   EXPECT_EQ(g.curve.step, std::vector<double>{300});
 
@@ -121,8 +131,7 @@ TEST_F(ReportTest, GroupsByConfigMinusSeedAndComputesTheFigures) {
   EXPECT_THAT(md,
               HasSubstr("| PointMaze | brhpo k=10 | 3 | 3 | 300 | 0.50 +- 0.29 | 0.50 | 0.50 ["));
   EXPECT_THAT(md, HasSubstr("| brhpo k=10 | sac | PointMaze | 0.83 ["));
-  EXPECT_THAT(md,
-              HasSubstr("| r3-b-1 | Reacher3D | brhpo k=10 | 1 | 150 of 300 | 0.40 | 0.40 | - |"));
+  EXPECT_THAT(md, HasSubstr("| r3-b-1 | Reacher3D | brhpo | 1 | 150 of 300 | 0.40 | 0.40 | - |"));
   // Reproducible: the same seed gives the same text.
   EXPECT_EQ(md, FormatMarkdown(BuildReport(runs)));
   ReportOptions other;

@@ -74,7 +74,7 @@ TEST(Stats, StratifiedBootstrapResamplesWithinTasks) {
 }
 
 TEST(Stats, BootstrapIntervalBracketsAndIsReproducible) {
-  const TaskScores tasks{{0.0, 0.1, 0.5, 0.9, 1.0}, {0.2, 0.3, 0.4}};
+  const TaskScores tasks{{0.0, 0.13, 0.27, 0.5, 0.61, 0.9, 1.0}, {0.2, 0.33, 0.41, 0.47}};
   Rng a(11), b(11), c(12);
   const Interval x = StratifiedBootstrapCi(tasks, PooledIqm, 2000, a);
   const Interval y = StratifiedBootstrapCi(tasks, PooledIqm, 2000, b);

@@ -90,7 +90,7 @@ TEST(Sweep, LocatedErrors) {
   EXPECT_EQ(ErrorOf("steps: 10\nworlds: []\n"),
             "s.yaml:2:9: error: worlds: expected a non-empty list of worlds, got a list");
   EXPECT_EQ(ErrorOf("worlds: [PointMaze]\n"),
-            "s.yaml:1:9: error: worlds[0].steps: no budget: give steps: here or at the top of "
+            "s.yaml:1:10: error: worlds[0].steps: no budget: give steps: here or at the top of "
             "the file");
   EXPECT_EQ(ErrorOf("steps: 10\nworlds:\n  - world: PointMaze\n    stepz: 5\n"),
             "s.yaml:4:5: error: worlds[0].stepz: unknown key (did you mean 'steps'?) (expected "

@@ -181,7 +181,6 @@ TEST(PlotCurves, RefusesNothingToPlot) {
   EXPECT_THROW(PlotCurves({empty}, PlotOptions{}), Error);
 }
 
-
 // ---- Plots of precomputed aggregates (brhpo report).
 
 // Mean row of the pixels of exactly this colour in the image's x range [x0, x1); -1 if none.
@@ -259,8 +258,7 @@ TEST(PlotIntervals, DrawsEachIntervalWhereItLies) {
   o.metrics = {"IQM"};
   o.label_width = 100;
   // Row 0: [0.0, 0.2] (blue); row 1: [0.8, 1.0] (orange).
-  const Image im =
-      PlotIntervals({{"a", 0, {{0.1, 0.0, 0.2}}}, {"b", 1, {{0.9, 0.8, 1.0}}}}, o);
+  const Image im = PlotIntervals({{"a", 0, {{0.1, 0.0, 0.2}}}, {"b", 1, {{0.9, 0.8, 1.0}}}}, o);
   EXPECT_EQ(im.width, 100 + o.metric_width + 10);
   // The bars are the colour at 55 % over white; find their columns.
   auto mean_col = [&](std::array<int, 3> c) {
@@ -269,7 +267,8 @@ TEST(PlotIntervals, DrawsEachIntervalWhereItLies) {
     for (int y = 0; y < im.height; ++y) {
       for (int x = 0; x < im.width; ++x) {
         const auto p = im.Pixel(x, y);
-        if (std::abs(p[0] - c[0]) <= 3 && std::abs(p[1] - c[1]) <= 3 && std::abs(p[2] - c[2]) <= 3) {
+        if (std::abs(p[0] - c[0]) <= 3 && std::abs(p[1] - c[1]) <= 3 &&
+            std::abs(p[2] - c[2]) <= 3) {
           sum += x;
           ++n;
         }

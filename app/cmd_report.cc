@@ -55,7 +55,7 @@ void WritePicture(const ex::Report& report, const std::string& path) {
     panels.push_back(panel);
   }
   render::BandPlotOptions curves;
-  curves.y_label = "success_final, IQM over seeds (95 % CI)";
+  curves.title = "success_final at each evaluation: IQM over seeds, 95 % bootstrap band";
   std::vector<render::IntervalRow> rows;
   for (const ex::GroupSummary& g : report.groups) {
     auto value = [](const ex::Interval& i) { return render::IntervalValue{i.point, i.lo, i.hi}; };

@@ -108,6 +108,9 @@ std::string SlurmScript(const Sweep& sweep, const std::string& binary) {
   for (size_t i = 0; i < n; ++i) {
     PlannedRun r = sweep.runs[i];
     r.dir = Absolute(r.dir);
+    // A world file given by a relative path is made absolute too (a name stays a name).
+    std::error_code ec;
+    if (fs::is_regular_file(r.world, ec)) r.world = Absolute(r.world);
     s << "  " << i << ")\n";
     s << "    run=" << Quote(r.dir) << " steps=" << r.steps << "\n";
     s << "    fresh=(";

@@ -341,8 +341,7 @@ Image PlotBandCurves(const std::vector<CurvePanel>& panels, const BandPlotOption
                   cv::LINE_AA);
     }
     cv::rectangle(mat, {box.left, box.top}, {box.right, box.bottom}, ink, 1);
-    cv::putText(mat, panel.title + ": " + options.y_label, {ox + 10, oy + 18}, font, 0.5, ink, 1,
-                cv::LINE_AA);
+    cv::putText(mat, panel.title, {ox + 10, oy + 18}, font, 0.5, ink, 1, cv::LINE_AA);
     cv::putText(mat, "env steps", {(box.left + box.right) / 2 - 32, box.bottom + 36}, font, 0.45,
                 ink, 1, cv::LINE_AA);
     // Bands, then lines, clipped to the box.

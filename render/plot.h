@@ -93,8 +93,7 @@ struct BandPlotOptions {
   int panel_width = 420;   // px, per panel
   int panel_height = 300;  // px, per panel
   int columns = 3;         // panels per row
-  std::string y_label = "success_final";
-  std::string title;  // optional, above the panels
+  std::string title;       // optional, above the panels (say what the 0..1 axis is)
 };
 // Panels in rows of options.columns: each a 0..1 axis against env steps, each curve's band
 // drawn translucent under its line, and a legend of the panel's curves. Throws brhpo::Error when

@@ -52,7 +52,7 @@ cleanup() {
   for d in /proc/[0-9]*; do
     pid=${d#/proc/}
     [ "$pid" = $$ ] && continue
-    if tr '\0' '\n' < "$d/environ" 2> /dev/null | grep -qxF "SLURM_CONF=$conf"; then
+    if { tr '\0' '\n' < "$d/environ"; } 2> /dev/null | grep -qxF "SLURM_CONF=$conf"; then
       kill -9 "$pid" 2> /dev/null
     fi
   done

@@ -46,7 +46,7 @@ grep -q "^bad.yaml:2:10: error: worlds\[0\].world: world 'PointMase' does not lo
 printf 'steps: 10\nset: {batch_sise: 3}\nworlds: [PointMaze]\n' > bad2.yaml
 out=$("$brhpo" sweep plan bad2.yaml 2>&1)
 [ $? = 1 ] || fail "bad key: exit code"
-grep -q "^bad2.yaml:2:20: error: batch_sise: unknown .*batch_size" <<< "$out" ||
+grep -q "^bad2.yaml:2:19: error: batch_sise: unknown config key (did you mean .batch_size.?)" <<< "$out" ||
   fail "bad key message: $out"
 
 # ---- a run whose process fails is reported failed, with its log, and the command exits 1

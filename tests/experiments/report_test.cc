@@ -62,6 +62,15 @@ TEST_F(ReportTest, ScoreIsTheMeanOfTheLastThreeEvaluations) {
   EXPECT_DOUBLE_EQ(s.reachability, 0.9);
   EXPECT_TRUE(r.finished());  // 400 >= steps 300
   EXPECT_EQ(r.world, "PointMaze");
+  // Without train.csv: no wall time. With one (its last line half-written, as while a run
+  // writes it): the last complete row's wall_s and step.
+  EXPECT_TRUE(std::isnan(r.wall_s));
+  const fs::path dir = fs::path(root_) / "a";
+  std::ofstream(dir / "train.csv")
+      << "step,episode,wall_s,steps_per_s\n500,1,10.5,47\n1000,2,21,48\n15";
+  const RunResult with_train = ReadRunResult(dir.string());
+  EXPECT_DOUBLE_EQ(with_train.wall_s, 21);
+  EXPECT_EQ(with_train.train_step, 1000);
   // Fewer than three evaluations: those there are.
   const RunResult short_run = ReadRunResult(Run("b", "PointMaze", "brhpo", 2, {{100, 1, 1}}));
   EXPECT_DOUBLE_EQ(ScoreRun(short_run).final_success, 1.0);

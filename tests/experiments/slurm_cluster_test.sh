@@ -13,7 +13,6 @@
 set -u
 brhpo=${1:?usage: slurm_cluster_test.sh BRHPO ROOT}
 root=${2:?usage: slurm_cluster_test.sh BRHPO ROOT}
-brhpo=$(readlink -f "$brhpo")
 skip() {
   echo "slurm_cluster_test: SKIPPED: $*"
   exit 77
@@ -23,6 +22,7 @@ for p in sbatch squeue scontrol scancel slurmctld slurmd munged; do
     skip "no $p on PATH (bash scripts/install-deps.sh --cluster installs slurm-wlm and munge)"
 done
 [ "$(id -u)" = 0 ] || skip "not root: the single-node cluster's slurmd must run as root"
+brhpo=$(readlink -f "$brhpo")
 
 tmp=$(mktemp -d /tmp/brhpo_slurm.XXXXXX)
 chmod 755 "$tmp"

@@ -181,22 +181,25 @@ LocalRunSummary RunSweepLocally(const Sweep& sweep, const LocalRunOptions& optio
     const double elapsed = Now() - start;
     const int64_t now_steps = progress_of();
     const double rate = elapsed > 0 ? (now_steps - start_steps) / elapsed : 0;
-    char line[256];
-    std::snprintf(line, sizeof(line),
-                  "[sweep] %d/%zu done, %zu running, %d failed, %zu queued%s; %.0f steps/s; ETA %s",
-                  n_done, n, slots.size(), n_failed, queued,
+    // The counts decide whether this is news; the rate and ETA alone do not.
+    char counts[160];
+    std::snprintf(counts, sizeof(counts),
+                  "[sweep] %d/%zu done, %zu running, %d failed, %zu queued%s", n_done, n,
+                  slots.size(), n_failed, queued,
                   summary.busy_elsewhere > 0
                       ? (", " + std::to_string(summary.busy_elsewhere) + " busy elsewhere").c_str()
-                      : "",
-                  rate, rate > 0 ? FormatDuration((total_steps - now_steps) / rate).c_str() : "?");
-    if (!force && line == last_line && Now() - last_print < options.progress_seconds) return;
+                      : "");
+    if (!force && counts == last_line && Now() - last_print < options.progress_seconds) return;
+    char line[256];
+    std::snprintf(line, sizeof(line), "%s; %.0f steps/s; ETA %s", counts, rate,
+                  rate > 0 ? FormatDuration((total_steps - now_steps) / rate).c_str() : "?");
     if (options.rewrite_line) {
       std::fprintf(options.out, "\r%-110s", line);
     } else {
       std::fprintf(options.out, "%s\n", line);
     }
     std::fflush(options.out);
-    last_line = line;
+    last_line = counts;
     last_print = Now();
   };
 

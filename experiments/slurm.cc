@@ -218,7 +218,10 @@ std::vector<QueuedTask> QueryQueue(const std::string& job_name, bool* ok, std::s
   const int code =
       Capture({squeue, "--noheader", "--array", "--name=" + job_name, "--format=%i|%T"}, &output);
   if (code != 0) {
-    *why = "squeue failed: " + TrimEnd(output);
+    // Its last line says why (a client without a cluster prints several).
+    const std::string text = TrimEnd(output);
+    const size_t nl = text.rfind('\n');
+    *why = "squeue failed: " + (nl == std::string::npos ? text : text.substr(nl + 1));
     return {};
   }
   *ok = true;

@@ -1,7 +1,7 @@
 # The learning suite of bench/README.md (bench/learning.sh's), as a sweep: one command runs it
 # on this machine or as a Slurm job array, and `brhpo report` makes its tables.
 #
-#   brhpo sweep plan bench/sweeps/paper.yaml            # the 21 runs
+#   brhpo sweep plan bench/sweeps/paper.yaml            # the 19 runs
 #   brhpo sweep run bench/sweeps/paper.yaml --jobs 2    # here, two at a time
 #   brhpo sweep slurm bench/sweeps/paper.yaml --submit  # on a cluster, one array task each
 #   brhpo sweep status bench/sweeps/paper.yaml

@@ -161,7 +161,7 @@ requeued=""
 for _ in $(seq 1 600); do
   last=$(tail -n 1 "$run1/eval.csv" 2> /dev/null | cut -d, -f1)
   if [ -f "$run1/checkpoints/latest.ckpt" ] && [ "$last" -ge 500 ] 2> /dev/null &&
-    [ "$last" -lt 2500 ]; then
+    [ "$last" -lt 2000 ]; then
     scontrol requeue "${job}_1" || fail "scontrol requeue ${job}_1"
     requeued=$last
     break

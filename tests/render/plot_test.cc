@@ -241,7 +241,8 @@ TEST(PlotBandCurves, ShadesTheBand) {
       band += std::abs(p[0] - 205) <= 3 && std::abs(p[1] - 225) <= 3 && std::abs(p[2] - 239) <= 3;
     }
   }
-  EXPECT_GT(band, 1000);
+  // Half the 0..1 axis (about 100 px) over the 200 px counted, less the grid lines.
+  EXPECT_GT(band, 10000);
   const Image none = PlotBandCurves({{"w", {Flat(0.5, 0.0, 0)}}}, o);
   int band0 = 0;
   for (int y = 0; y < none.height; ++y) {
@@ -250,7 +251,7 @@ TEST(PlotBandCurves, ShadesTheBand) {
       band0 += std::abs(p[0] - 205) <= 3 && std::abs(p[1] - 225) <= 3 && std::abs(p[2] - 239) <= 3;
     }
   }
-  EXPECT_LT(band0, 50);
+  EXPECT_LT(band0, 1000);  // the line's anti-aliased edge only
 }
 
 TEST(PlotIntervals, DrawsEachIntervalWhereItLies) {

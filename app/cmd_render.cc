@@ -19,6 +19,7 @@
 #include "app/commands.h"
 #include "common/error.h"
 #include "common/trajectory.h"
+#include "experiments/report.h"
 #include "render/camera.h"
 #include "render/image.h"
 #include "render/plot.h"
@@ -166,12 +167,9 @@ struct PlotArgs {
   std::string right = "reachability";
 };
 
-// Config keys that do not change what a run learns, or only how long it runs: runs that differ
-// only in these are seeds of one config.
-bool SeedOnlyKey(const std::string& key) {
-  return key == "seed" || key == "threads" || key == "steps" || key == "checkpoint_every" ||
-         key == "record_episodes";
-}
+// Runs that differ only in seed-like keys (experiments/report.h: seed, threads, steps, ...) are
+// seeds of one config, for `brhpo plot` as for `brhpo report`.
+using experiments::SeedLikeKey;
 
 void RunPlot(const PlotArgs& a) {
   // Group the runs by their whole config.txt except the seed (and keys like it), in the order
@@ -195,7 +193,7 @@ void RunPlot(const PlotArgs& a) {
         g.has_config = true;
         g.config = ReadRunConfig(run);
         for (const std::string& k : ConfigKeys()) {
-          if (!SeedOnlyKey(k)) g.key += k + "=" + GetConfigValue(g.config, k) + "\n";
+          if (!SeedLikeKey(k)) g.key += k + "=" + GetConfigValue(g.config, k) + "\n";
         }
         g.curves.label = WorldLabel(g.config.world) + " " + AlgoName(g.config.algo);
       }
@@ -221,7 +219,7 @@ void RunPlot(const PlotArgs& a) {
     if (!groups[i].has_config) continue;
     std::string extra;
     for (const std::string& k : ConfigKeys()) {
-      if (SeedOnlyKey(k) || k == "world" || k == "algo") continue;
+      if (SeedLikeKey(k) || k == "world" || k == "algo") continue;
       const std::string value = GetConfigValue(groups[i].config, k);
       bool differs = false;
       for (size_t j = 0; j < groups.size(); ++j) {

@@ -113,4 +113,9 @@ grep -q "| PointMaze | brhpo | 2 | 2 | 2000 |" <<< "$out" || fail "report table:
 if ! grep -q "no picture: built with BRHPO_WITH_RENDER=OFF" <<< "$out"; then
   [ -s rep.png ] || fail "no rep.png: $out"
 fi
+# ---- report errors name the path and exit 1
+out=$("$brhpo" report out/logs 2>&1)
+[ $? = 1 ] || fail "report of a folder without runs: exit code: $out"
+grep -q "^out/logs: error: neither a run directory (no config.txt) nor a folder of runs" <<< "$out" ||
+  fail "report error: $out"
 echo "sweep_cli_test: ok"

@@ -21,6 +21,7 @@
 #include "common/trajectory.h"
 #include "render/camera.h"
 #include "render/image.h"
+#include "render/map_legend.h"
 #include "render/plot.h"
 #include "render/scene_renderer.h"
 #include "render/trajectory_video.h"
@@ -95,18 +96,6 @@ CameraKind OverviewCamera(const WorldSpec& spec) {
   return spec.kind == WorldKind::kMaze ? CameraKind::kTop : CameraKind::kFixed;
 }
 
-// A picture size with the scene's aspect ratio (top-down) and `width` columns, even sizes.
-void FitSize(const Scene& scene, CameraKind camera, int width, int* w, int* h) {
-  *w = width;
-  double aspect = 4.0 / 3.0;
-  if (camera == CameraKind::kTop && !scene.bounds.isEmpty()) {
-    const Eigen::Vector3f s = scene.bounds.sizes();
-    if (s.y() > 0) aspect = std::clamp(static_cast<double>(s.x() / s.y()), 0.5, 3.0);
-  }
-  *h = static_cast<int>(width / aspect + 0.5);
-  *h += *h % 2;
-}
-
 // The resolved config of a run directory (its config.txt), without opening its logs.
 BrhpoConfig ReadRunConfig(const std::string& run) {
   if (!fs::is_directory(run)) throw Error(Location{run, 0, 0, ""}, "no such run directory");
@@ -127,30 +116,16 @@ struct PreviewArgs {
   std::string out;
   std::string size;
   std::string camera;
+  bool grid_labels = false;
 };
 
 void RunPreview(const PreviewArgs& a) {
   const WorldSpec spec = LoadWorldByNameOrPath(a.world);
-  const Scene scene = render::WorldPreviewScene(spec);
-  const CameraKind camera =
-      a.camera.empty() ? OverviewCamera(spec) : render::ParseCameraKind(a.camera);
-  render::RenderOptions options;
-  if (a.size.empty()) {
-    FitSize(scene, camera, 800, &options.width, &options.height);
-  } else {
-    ParseSize(a.size, "--size", &options.width, &options.height);
-  }
-  options.supersample = 2;
-  render::SceneRenderer renderer(options);
-  const render::Camera cam = render::MakeCamera(camera, scene, options.width, options.height);
-  render::Overlay caption;
-  caption.caption.push_back(spec.name +
-                            (spec.kind == WorldKind::kMaze
-                                 ? "  " + std::to_string(spec.grid.cols) + "x" +
-                                       std::to_string(spec.grid.rows) + " cells of " +
-                                       std::to_string(spec.cell_size).substr(0, 4) + " m"
-                                 : std::string("  arm task")));
-  const render::Image image = renderer.Render(scene, cam, &caption);
+  render::PreviewOptions options;
+  if (!a.camera.empty()) options.camera = render::ParseCameraKind(a.camera);
+  if (!a.size.empty()) ParseSize(a.size, "--size", &options.width, &options.height);
+  options.grid_labels = a.grid_labels;
+  const render::Image image = render::RenderWorldPreview(spec, options);
   const std::string out = a.out.empty() ? spec.name + "-preview.png" : a.out;
   render::WritePng(image, out);
   std::printf("%s (%dx%d)\n", out.c_str(), image.width, image.height);
@@ -269,6 +244,7 @@ struct RenderArgs {
   int stride = 1;
   int first = 0;  // 0 = whole episodes
   bool until_success = false;
+  bool grid_labels = false;
 };
 
 // Keeps steps 0..last of a trajectory (subtasks that started by then, their ends clamped).
@@ -472,31 +448,46 @@ void RunRender(const RenderArgs& a) {
     base = render::WorldPreviewScene(spec);
   }
 
+  // Pictures from above are maps: the training-goal region, chasm pits and the legend.
+  Scene map_base = base;
+  render::AddMapVisuals(spec, &map_base);
+  render::MapLegendOptions legend_options;
+  legend_options.grid_labels = a.grid_labels;
   render::ReplayOptions replay;
   replay.camera = a.camera.empty() ? OverviewCamera(spec) : render::ParseCameraKind(a.camera);
   replay.frame_stride = a.stride;
-  render::SceneRenderer renderer(options);
+  replay.legend = std::make_shared<const render::MapLegend>(MakeMapLegend(spec, legend_options));
+  if (a.grid_labels) replay.top_margin = render::kGridLabelMargin;
+  auto scene_for = [&](CameraKind camera) -> const Scene& {
+    return camera == CameraKind::kTop ? map_base : base;
+  };
+  auto options_for = [&](CameraKind camera, render::RenderOptions o) {
+    if (camera == CameraKind::kTop) render::ApplyMapStyle(spec, &o);
+    return o;
+  };
+  render::SceneRenderer renderer(options_for(replay.camera, options));
   {
     render::VideoWriter video(out, options.width, options.height, a.fps);
     Progress progress("render", "frame");
-    const int frames =
-        render::WriteTrajectoryVideo(renderer, base, trajectories, replay, &video, progress);
+    const int frames = render::WriteTrajectoryVideo(renderer, scene_for(replay.camera),
+                                                    trajectories, replay, &video, progress);
     video.Close();
     std::printf("%s (%d frames, %dx%d, %s)\n", out.c_str(), frames, options.width, options.height,
                 video.codec().c_str());
   }
   // Stills of whole episodes, from above by default (the paper's state-subgoal picture).
-  render::RenderOptions still_options = options;
-  still_options.supersample = std::max(a.supersample, 2);
-  render::SceneRenderer still_renderer(still_options);
   render::ReplayOptions overview = replay;
   overview.camera = a.still_camera.empty()
                         ? OverviewCamera(spec)
                         : render::ParseCameraKind(a.still_camera, "--still-camera");
+  render::RenderOptions still_options = options_for(overview.camera, options);
+  still_options.supersample = std::max(a.supersample, 2);
+  render::SceneRenderer still_renderer(still_options);
   for (size_t e = 0; e < trajectories.size(); ++e) {
     const std::string path = still + (e == 0 ? "" : "-ep" + std::to_string(e)) + ".png";
-    render::WritePng(
-        render::RenderTrajectoryFrame(still_renderer, base, trajectories[e], -1, overview), path);
+    render::WritePng(render::RenderTrajectoryFrame(still_renderer, scene_for(overview.camera),
+                                                   trajectories[e], -1, overview),
+                     path);
     const Trajectory& t = trajectories[e];
     std::printf("%s (episode %d: success %s, final distance %.2f)\n", path.c_str(), t.episode,
                 t.success ? "yes" : "no", t.final_distance);
@@ -542,6 +533,9 @@ void RegisterRenderCommands(CLI::App& app) {
   render_cmd->add_flag("--until-success", rargs->until_success,
                        "end each episode at its first successful step (as the released code "
                        "does), so the red-to-blue shading spans the way to the goal");
+  render_cmd->add_flag("--grid-labels", rargs->grid_labels,
+                       "in pictures from above, write the x of each column and the y of each "
+                       "row along the grid's edges");
   render_cmd->callback([rargs] { RunRender(*rargs); });
 
   // plot RUN_DIR...: learning curves.
@@ -570,6 +564,8 @@ void RegisterRenderCommands(CLI::App& app) {
   preview->add_option("-o,--out", wargs->out, "PNG file (default <world>-preview.png)");
   preview->add_option("--size", wargs->size, "WIDTHxHEIGHT (default 800 wide, the maze's aspect)");
   preview->add_option("--camera", wargs->camera, "top, follow or fixed (default top for mazes)");
+  preview->add_flag("--grid-labels", wargs->grid_labels,
+                    "write the x of each column and the y of each row along the grid's edges");
   preview->callback([wargs] { RunPreview(*wargs); });
 }
 

@@ -1,24 +1,30 @@
 // Rendering benchmarks: `brhpo bench render` measures frames per second of the headless
 // renderer at 640x480 on a real task scene (the simulator's snapshot of a world, default
-// AntMaze, with a 500-step trajectory overlay and caption), for rendering alone and for
-// rendering plus video encoding (H.264 where available). As in `brhpo render`, frame i draws the
-// trajectory up to step i (its overlay rebuilt each frame), so consecutive frames differ and the
-// encoder has real work.
+// AntMaze, seen from above as `brhpo render` draws it: map visuals, legend, a 500-step
+// trajectory overlay), for rendering alone and for rendering plus video encoding (H.264 where
+// available, the file closed). As in `brhpo render`, frame i draws the trajectory up to step i,
+// so consecutive frames differ and the encoder has real work. The comparator, in the same run,
+// is the renderer with the settings that were the defaults before (4x MSAA, encoding in the
+// rendering thread, the path's geometry rebuilt every frame).
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "bench/bench.h"
 #include "common/rng.h"
 #include "common/trajectory.h"
 #include "render/camera.h"
+#include "render/map_legend.h"
 #include "render/overlay.h"
 #include "render/scene_renderer.h"
 #include "render/video_writer.h"
+#include "render/world_scene.h"
 #include "sim/tasks/make_env.h"
+#include "worlds/loader/world_loader.h"
 
 namespace brhpo::bench {
 namespace {
@@ -45,71 +51,122 @@ Trajectory SyntheticTrajectory(const Scene& scene, int steps) {
   return t;
 }
 
-void RunRenderBenchmark(const Options& opt, Report& report) {
-  const std::string world = opt.world.empty() ? "AntMaze" : opt.world;
-  const int width = static_cast<int>(opt.Param("width", 640.0));
-  const int height = static_cast<int>(opt.Param("height", 480.0));
-  const int msaa = static_cast<int>(opt.Param("msaa", 4.0));
+// One configuration of the renderer and the video writer.
+struct Setting {
+  std::string name;
+  int msaa = 1;
+  bool background_encoding = true;
+  bool cache_path = true;
+};
 
-  // The scene of a real task after a reset.
-  auto env = MakeEnv(world);
-  Rng rng(1);
-  ResetResult reset;
-  env->Reset(rng, GoalMode::kEval, &reset);
-  const Scene scene = env->Snapshot();
-  constexpr int kSteps = 500;
-  const Trajectory trajectory = SyntheticTrajectory(scene, kSteps);
-  auto frame_overlay = [&](int i) {
-    return render::TrajectoryOverlay(trajectory, 1 + i % kSteps, scene.floor_height + 0.05f);
-  };
+struct Rates {
+  double render_fps = 0.0;
+  double encode_fps = 0.0;
+  double kib_per_frame = 0.0;
+  std::string codec;
+};
 
+// Frames/s of `setting`, alone and with encoding, each for `seconds` (at least 5 frames).
+Rates Measure(const Setting& setting, const Scene& scene, const Trajectory& trajectory, int steps,
+              int width, int height, double seconds,
+              const std::shared_ptr<const render::MapLegend>& legend, std::string* gl_renderer) {
   render::RenderOptions options;
   options.width = width;
   options.height = height;
-  options.msaa_samples = msaa;
+  options.msaa_samples = setting.msaa;
+  options.cache_path = setting.cache_path;
   render::SceneRenderer renderer(options);
+  *gl_renderer = renderer.gl_renderer();
   const render::Camera camera = render::MakeCamera(render::CameraKind::kTop, scene, width, height);
-  report.Line("render: " + world + " (" + std::to_string(scene.visuals.size()) + " visuals) at " +
-              std::to_string(width) + "x" + std::to_string(height) + ", " + std::to_string(msaa) +
-              "x MSAA, " + renderer.gl_renderer());
-  report.Note("gl_renderer", renderer.gl_renderer());
-  report.Note("world", world);
-
+  auto overlay_of = [&](int i) {
+    render::Overlay o =
+        render::TrajectoryOverlay(trajectory, 1 + i % steps, scene.floor_height + 0.05f);
+    o.legend = legend;
+    return o;
+  };
+  Rates rates;
   // Rendering alone (frame read back into memory), after one warm-up frame.
   render::Image frame;
-  render::Overlay overlay = frame_overlay(0);
+  render::Overlay overlay = overlay_of(0);
   renderer.Render(scene, camera, &overlay, &frame);
   int frames = 0;
   double start = NowSeconds();
-  while (NowSeconds() - start < opt.seconds || frames < 5) {
-    overlay = frame_overlay(frames);
+  while (NowSeconds() - start < seconds || frames < 5) {
+    overlay = overlay_of(frames);
     renderer.Render(scene, camera, &overlay, &frame);
     ++frames;
   }
-  report.Figure("render_fps", frames / (NowSeconds() - start), "frames/s");
+  rates.render_fps = frames / (NowSeconds() - start);
 
-  // Rendering and encoding into a video file.
+  // Rendering and encoding into a video file, closing included.
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("brhpo_bench_render_" + std::to_string(::getpid()) + ".mp4"))
                                .string();
   {
-    render::VideoWriter video(path, width, height, 30.0);
+    render::VideoWriter video(path, width, height, 30.0, setting.background_encoding);
     frames = 0;
     start = NowSeconds();
-    while (NowSeconds() - start < opt.seconds || frames < 5) {
-      overlay = frame_overlay(frames);
+    while (NowSeconds() - start < seconds || frames < 5) {
+      overlay = overlay_of(frames);
       renderer.Render(scene, camera, &overlay, &frame);
       video.Write(frame);
       ++frames;
     }
     video.Close();
-    const double elapsed = NowSeconds() - start;
-    report.Figure("render_encode_fps", frames / elapsed, "frames/s");
-    report.Note("codec", video.codec());
-    const double bytes = static_cast<double>(std::filesystem::file_size(path));
-    report.Figure("video_kib_per_frame", bytes / 1024.0 / frames, "KiB");
+    rates.encode_fps = frames / (NowSeconds() - start);
+    rates.codec = video.codec();
+    rates.kib_per_frame = static_cast<double>(std::filesystem::file_size(path)) / 1024.0 / frames;
   }
   std::filesystem::remove(path);
+  return rates;
+}
+
+void RunRenderBenchmark(const Options& opt, Report& report) {
+  const std::string world = opt.world.empty() ? "AntMaze" : opt.world;
+  const int width = static_cast<int>(opt.Param("width", 640.0));
+  const int height = static_cast<int>(opt.Param("height", 480.0));
+  const render::RenderOptions defaults;
+  const int msaa = static_cast<int>(opt.Param("msaa", defaults.msaa_samples));
+
+  // The scene of a real task after a reset, drawn as `brhpo render` draws it from above: with
+  // the map's visuals and legend.
+  const WorldSpec spec = LoadWorldByNameOrPath(world);
+  auto env = MakeEnv(spec);
+  Rng rng(1);
+  ResetResult reset;
+  env->Reset(rng, GoalMode::kEval, &reset);
+  Scene scene = env->Snapshot();
+  render::AddMapVisuals(spec, &scene);
+  const auto legend = std::make_shared<const render::MapLegend>(render::MakeMapLegend(spec));
+  constexpr int kSteps = 500;
+  const Trajectory trajectory = SyntheticTrajectory(scene, kSteps);
+
+  // The comparator, measured in the same run: the settings before the defaults changed (4x
+  // MSAA, encoding in the rendering thread, the path rebuilt every frame); then the defaults
+  // (or --set msaa=N).
+  const Setting before{"4x MSAA, encode inline, path rebuilt", 4, false, false};
+  const Setting now{std::to_string(msaa) + "x MSAA, encode in background, path extended", msaa,
+                    true, true};
+  std::string gl_renderer;
+  report.Line("render: " + world + " (" + std::to_string(scene.visuals.size()) + " visuals) at " +
+              std::to_string(width) + "x" + std::to_string(height) + ", top camera, " +
+              std::to_string(kSteps) + "-step path with map legend");
+  const Rates old_rates =
+      Measure(before, scene, trajectory, kSteps, width, height, opt.seconds, legend, &gl_renderer);
+  const Rates new_rates =
+      Measure(now, scene, trajectory, kSteps, width, height, opt.seconds, legend, &gl_renderer);
+  report.Line("  comparator: " + before.name);
+  report.Figure("before_render_fps", old_rates.render_fps, "frames/s");
+  report.Figure("before_render_encode_fps", old_rates.encode_fps, "frames/s");
+  report.Line("  defaults: " + now.name);
+  report.Figure("render_fps", new_rates.render_fps, "frames/s");
+  report.Figure("render_encode_fps", new_rates.encode_fps, "frames/s");
+  report.Figure("video_kib_per_frame", new_rates.kib_per_frame, "KiB");
+  report.Figure("render_speedup", new_rates.render_fps / old_rates.render_fps, "x");
+  report.Figure("render_encode_speedup", new_rates.encode_fps / old_rates.encode_fps, "x");
+  report.Note("gl_renderer", gl_renderer);
+  report.Note("codec", new_rates.codec);
+  report.Note("world", world);
 }
 
 }  // namespace

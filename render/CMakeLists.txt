@@ -7,6 +7,7 @@ add_library(brhpo_render STATIC
   camera.cc
   gl_context.cc
   image.cc
+  map_legend.cc
   overlay.cc
   plot.cc
   scene_renderer.cc
@@ -18,5 +19,5 @@ target_include_directories(brhpo_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(brhpo_render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(brhpo_render
   PUBLIC brhpo_env_api brhpo_common brhpo_worlds Eigen3::Eigen
-  PRIVATE PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+  PRIVATE Threads::Threads PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 brhpo_target_defaults(brhpo_render)

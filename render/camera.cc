@@ -107,9 +107,14 @@ Camera TopDownCamera(const Eigen::AlignedBox3f& bounds_in, float floor_z, float 
   camera.view = LookAt(camera.eye, Eigen::Vector3f(c.x(), c.y(), bottom), Eigen::Vector3f::UnitY());
   const float near_m = 0.0f;
   const float far_m = top - bottom;
+  // The picture is a map in the world files' convention (worlds/README.md): x to the right and
+  // y DOWN, so that row 0 of a layout is at the top, as in the file. Seen from above, a
+  // right-handed world with z up has y pointing up, so this is the view from above reflected
+  // in its horizontal axis: the negative scale on NDC y. Nothing in the renderer culls faces,
+  // so the reversed winding changes nothing else; lighting is computed in the world frame.
   Eigen::Matrix4f p = Eigen::Matrix4f::Identity();
   p(0, 0) = 1.0f / hx;
-  p(1, 1) = 1.0f / hy;
+  p(1, 1) = -1.0f / hy;
   p(2, 2) = -2.0f / (far_m - near_m);
   p(2, 3) = -(far_m + near_m) / (far_m - near_m);
   camera.projection = p;
@@ -142,17 +147,17 @@ Camera FixedCamera(const Scene& scene, float aspect) {
                       distance + 4.0f * radius + 10.0f);
 }
 
-Camera MakeCamera(CameraKind kind, const Scene& scene, int width, int height) {
+Camera MakeCamera(CameraKind kind, const Scene& scene, int width, int height, float top_margin) {
   const float aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
   switch (kind) {
     case CameraKind::kTop:
-      return TopDownCamera(scene.bounds, scene.floor_height, aspect);
+      return TopDownCamera(scene.bounds, scene.floor_height, aspect, top_margin);
     case CameraKind::kFollow:
       return FollowCamera(scene, aspect);
     case CameraKind::kFixed:
       return FixedCamera(scene, aspect);
   }
-  return TopDownCamera(scene.bounds, scene.floor_height, aspect);
+  return TopDownCamera(scene.bounds, scene.floor_height, aspect, top_margin);
 }
 
 }  // namespace brhpo::render

@@ -26,7 +26,7 @@ struct Camera {
 };
 
 enum class CameraKind {
-  kTop,     // orthographic, straight down, fitted to Scene::bounds (+y up in the image)
+  kTop,     // orthographic, straight down, fitted to Scene::bounds; a map: +x right, +y down
   kFollow,  // perspective, behind and above Scene::focus (the robot)
   kFixed,   // perspective, fixed, looking at the centre of Scene::bounds (arm tasks)
 };
@@ -43,6 +43,10 @@ Camera LookAtCamera(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
 // Orthographic, straight down, showing the x-y extent of `bounds` plus `margin` (a fraction of
 // the larger side) on each side, widened along one axis to match `aspect`. Depth covers
 // bounds.z and floor_z. An empty box is treated as the unit square around the origin.
+// The image is a map in the world files' convention: +x to the right, +y DOWN (a maze's row 0
+// at the top, as written in its file). A right-handed z-up world seen from above has +y up, so
+// this picture is that view reflected top to bottom (a robot's left and right swap); the map
+// legend (map_legend.h) draws the axes so that a reader sees which way they run.
 Camera TopDownCamera(const Eigen::AlignedBox3f& bounds, float floor_z, float aspect,
                      float margin = 0.04f);
 
@@ -59,7 +63,9 @@ Camera FollowCamera(const Scene& scene, float aspect, const FollowOptions& optio
 // A fixed three-quarter view of Scene::bounds (the arm tasks' workspace).
 Camera FixedCamera(const Scene& scene, float aspect);
 
-// The camera of `kind` for `scene` in a width x height image.
-Camera MakeCamera(CameraKind kind, const Scene& scene, int width, int height);
+// The camera of `kind` for `scene` in a width x height image; `top_margin` is the top camera's
+// margin (TopDownCamera), unused by the others.
+Camera MakeCamera(CameraKind kind, const Scene& scene, int width, int height,
+                  float top_margin = 0.04f);
 
 }  // namespace brhpo::render

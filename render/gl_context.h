@@ -26,6 +26,7 @@ struct GlApi {
   X(PFNGLGENBUFFERSPROC, GenBuffers)                                         \
   X(PFNGLBINDBUFFERPROC, BindBuffer)                                         \
   X(PFNGLBUFFERDATAPROC, BufferData)                                         \
+  X(PFNGLBUFFERSUBDATAPROC, BufferSubData)                                   \
   X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                   \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                       \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)               \

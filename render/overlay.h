@@ -3,13 +3,17 @@
 // stretch of line (the paper's state-subgoal picture), and a caption burnt into the frame.
 //
 // Overlays are drawn after the scene, without depth test, so they are never hidden by walls.
+// Their edges are anti-aliased analytically (a one-pixel ramp of coverage), so they look smooth
+// without a multisample framebuffer.
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "common/trajectory.h"
+#include "render/map_legend.h"
 
 namespace brhpo::render {
 
@@ -25,6 +29,9 @@ struct Overlay {
   std::vector<std::string> caption;  // lines, top-left, white on a dark band
   float line_width = 3.0f;           // px at the output size
   float marker_size = 14.0f;         // px, side of a subgoal triangle at the output size
+  // Axes, scale bar, outlines and labels of a top-down map (map_legend.h), drawn under the
+  // path; null = none. Shared, so that a video's frames need not copy it.
+  std::shared_ptr<const MapLegend> legend;
 };
 
 // The gradient of the paper's figure: t = 0 pure red (1, 0, 0), t = 1 pure blue (0, 0, 1),

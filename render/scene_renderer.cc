@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "common/log.h"
+#include "common/text.h"
 #include "render/gl_context.h"
 
 namespace brhpo::render {
@@ -43,6 +44,7 @@ uniform vec3 u_light_dir;
 uniform float u_ambient;
 uniform int u_grid;
 uniform float u_grid_spacing;
+uniform vec2 u_grid_origin;
 uniform vec3 u_grid_color;
 uniform float u_grid_width;
 out vec4 frag_color;
@@ -51,7 +53,7 @@ void main() {
   float shade = u_ambient + (1.0 - u_ambient) * max(dot(n, u_light_dir), 0.0);
   vec3 base = u_color.rgb;
   if (u_grid == 1) {
-    vec2 c = v_world.xy / u_grid_spacing;
+    vec2 c = (v_world.xy - u_grid_origin) / u_grid_spacing;
     vec2 w = max(fwidth(c), vec2(1e-6));
     vec2 d = abs(fract(c - 0.5) - 0.5) / w;
     float coverage = clamp(0.5 * u_grid_width + 0.5 - min(d.x, d.y), 0.0, 1.0);
@@ -63,21 +65,31 @@ void main() {
 }
 )";
 
+// Overlay vertices carry three distances (px) to the edges of their primitive; a fragment's
+// coverage is the smallest, clamped to [0, 1]: a one-pixel anti-aliasing ramp inside every
+// edge, with no multisampling needed.
 const char* const kOverlayVertex = R"(#version 330 core
 layout(location = 0) in vec2 a_pixel;
 layout(location = 1) in vec4 a_color;
+layout(location = 2) in vec3 a_edge;
 uniform vec2 u_size;
 out vec4 v_color;
+out vec3 v_edge;
 void main() {
   gl_Position = vec4(a_pixel.x / u_size.x * 2.0 - 1.0, 1.0 - a_pixel.y / u_size.y * 2.0, 0.0, 1.0);
   v_color = a_color;
+  v_edge = a_edge;
 }
 )";
 
 const char* const kOverlayFragment = R"(#version 330 core
 in vec4 v_color;
+in vec3 v_edge;
 out vec4 frag_color;
-void main() { frag_color = v_color; }
+void main() {
+  float coverage = clamp(min(v_edge.x, min(v_edge.y, v_edge.z)), 0.0, 1.0);
+  frag_color = vec4(v_color.rgb, v_color.a * coverage);
+}
 )";
 
 // Interleaved vertex: position (3) then normal (3).
@@ -221,6 +233,105 @@ float NiceSpacing(float extent) {
   return 10.0f * decade;
 }
 
+// Where a legend's axes land in a width x height picture: the origin and the two arrow tips.
+// Each arrow points where the camera projects +x and +y, its length clamped to 24 * scale px ..
+// a fifth of the picture's smaller side. False when the origin cannot be projected.
+bool AxisPixels(const MapLegend& legend, const Camera& camera, int width, int height, float scale,
+                Eigen::Vector2f* origin, Eigen::Vector2f* x_tip, Eigen::Vector2f* y_tip) {
+  if (!camera.Project(legend.origin, width, height, origin) || !origin->allFinite()) return false;
+  const float longest = 0.2f * static_cast<float>(std::min(width, height));
+  const float shortest = std::min(24.0f * scale, longest);
+  auto tip = [&](const Eigen::Vector3f& axis, Eigen::Vector2f* out) {
+    Eigen::Vector2f p;
+    if (!camera.Project(legend.origin + legend.axis_length * axis, width, height, &p)) return false;
+    Eigen::Vector2f d = p - *origin;
+    const float length = d.norm();
+    if (!(length > 1e-3f) || !d.allFinite()) return false;
+    *out = *origin + std::clamp(length, shortest, longest) / length * d;
+    return true;
+  };
+  return tip(Eigen::Vector3f::UnitX(), x_tip) && tip(Eigen::Vector3f::UnitY(), y_tip);
+}
+
+// A top-down picture's scale bar: its ends (px, y down) in the bottom-right corner and its
+// length in metres (render/map_legend.h ScaleBarLength).
+struct ScaleBar {
+  bool valid = false;
+  Eigen::Vector2f left = Eigen::Vector2f::Zero(), right = Eigen::Vector2f::Zero();
+  float metres = 0.0f;
+};
+ScaleBar MakeScaleBar(const Camera& camera, int width, int height, float scale) {
+  ScaleBar bar;
+  Eigen::Vector2f a, b;
+  if (!camera.Project(Eigen::Vector3f::Zero(), width, height, &a) ||
+      !camera.Project(Eigen::Vector3f::UnitX(), width, height, &b)) {
+    return bar;
+  }
+  const float per_metre = (b - a).norm();
+  if (!(per_metre > 1e-6f) || !std::isfinite(per_metre)) return bar;
+  bar.metres = ScaleBarLength(static_cast<float>(width) / per_metre);
+  bar.right = Eigen::Vector2f(static_cast<float>(width) - 16.0f * scale,
+                              static_cast<float>(height) - 10.0f * scale);
+  bar.left = bar.right - Eigen::Vector2f(bar.metres * per_metre, 0.0f);
+  bar.valid = true;
+  return bar;
+}
+
+// Text with a white halo, so that it reads on walls, floor and paths alike. `anchor` is the
+// text's centre (align 0), its right end (align 1) or its bottom centre (align 2), px.
+void HaloText(cv::Mat& mat, const std::string& text, const Eigen::Vector2f& anchor, int align,
+              double font_scale, int thickness) {
+  int baseline = 0;
+  const cv::Size size =
+      cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, font_scale, thickness, &baseline);
+  cv::Point origin(static_cast<int>(std::lround(anchor.x() - 0.5f * size.width)),
+                   static_cast<int>(std::lround(anchor.y() + 0.5f * size.height)));
+  if (align == 1) origin.x = static_cast<int>(std::lround(anchor.x())) - size.width;
+  if (align == 2) origin.y = static_cast<int>(std::lround(anchor.y()));
+  cv::putText(mat, text, origin, cv::FONT_HERSHEY_SIMPLEX, font_scale, cv::Scalar(255, 255, 255),
+              thickness + 3, cv::LINE_AA);
+  cv::putText(mat, text, origin, cv::FONT_HERSHEY_SIMPLEX, font_scale, cv::Scalar(20, 20, 25),
+              thickness, cv::LINE_AA);
+}
+
+// The legend's text, on the finished picture: axis letters, the scale bar's length, goal
+// numbers and grid labels.
+void DrawLegendText(const MapLegend& legend, const Camera& camera, Image* image) {
+  if (image->empty()) return;
+  cv::Mat mat(image->height, image->width, CV_8UC3, image->rgb.data());
+  const int w = image->width, h = image->height;
+  const double font = std::clamp(std::min(w, h) / 1000.0, 0.32, 0.8);
+  Eigen::Vector2f o, x, y;
+  if (AxisPixels(legend, camera, w, h, 1.0f, &o, &x, &y)) {
+    HaloText(mat, "x", x + 9.0f * (x - o).normalized(), 0, 1.2 * font, 1);
+    HaloText(mat, "y", y + 9.0f * (y - o).normalized(), 0, 1.2 * font, 1);
+  }
+  if (legend.scale_bar && camera.orthographic) {
+    const ScaleBar bar = MakeScaleBar(camera, w, h, 1.0f);
+    if (bar.valid) {
+      HaloText(mat, FormatNumber(bar.metres) + " m",
+               Eigen::Vector2f(0.5f * (bar.left.x() + bar.right.x()), bar.left.y() - 5.0f), 2, font,
+               1);
+    }
+  }
+  for (const MapLegend::Label& label : legend.goal_labels) {
+    Eigen::Vector2f p;
+    if (!camera.Project(label.position, w, h, &p) || !p.allFinite()) continue;
+    HaloText(mat, label.text, p + Eigen::Vector2f(12.0f, -12.0f), 0, 1.6 * font, 2);
+  }
+  if (!camera.orthographic) return;
+  for (const MapLegend::Label& label : legend.column_labels) {
+    Eigen::Vector2f p;
+    if (!camera.Project(label.position, w, h, &p) || !p.allFinite()) continue;
+    HaloText(mat, label.text, p - Eigen::Vector2f(0.0f, 4.0f), 2, font, 1);
+  }
+  for (const MapLegend::Label& label : legend.row_labels) {
+    Eigen::Vector2f p;
+    if (!camera.Project(label.position, w, h, &p) || !p.allFinite()) continue;
+    HaloText(mat, label.text, p - Eigen::Vector2f(5.0f, 0.0f), 1, font, 1);
+  }
+}
+
 }  // namespace
 
 Eigen::Vector3f LightDirection() { return Eigen::Vector3f(0.35f, 0.25f, 1.0f).normalized(); }
@@ -248,19 +359,43 @@ struct SceneRenderer::Impl {
 
   GLuint mesh_program = 0;
   GLint u_model = -1, u_view_proj = -1, u_normal_matrix = -1, u_color = -1, u_light_dir = -1,
-        u_ambient = -1, u_grid = -1, u_grid_spacing = -1, u_grid_color = -1, u_grid_width = -1;
+        u_ambient = -1, u_grid = -1, u_grid_spacing = -1, u_grid_origin = -1, u_grid_color = -1,
+        u_grid_width = -1;
   GLuint overlay_program = 0;
   GLint u_size = -1;
+  // Two vertex buffers for overlays: `dynamic` is refilled every frame (legend under the path,
+  // subgoals and head over it); `path` holds the polyline and only grows while a video's
+  // frames extend the same path (PathCache).
   GLuint overlay_vao = 0, overlay_vbo = 0;
+  GLuint path_vao = 0, path_vbo = 0;
+  size_t path_capacity = 0;  // vertices the path buffer holds
+  size_t path_uploaded = 0;  // vertices of `path_vertices` already in it
 
   int fb_width = 0, fb_height = 0;  // internal size (output x supersample)
   int samples = 1;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_color = 0, resolve_depth = 0;
 
-  std::vector<float> overlay_vertices;  // (6 per vertex) x, y, r, g, b, a
-  std::vector<uint8_t> readback;        // (fb_height * fb_width * 4) RGBA, bottom-up
-  Image big;                            // supersampled frame before averaging
+  struct OverlayVertex {
+    float x, y;        // px of the internal framebuffer, y down
+    float r, g, b, a;  // colour
+    float e0, e1, e2;  // distances to the primitive's edges, px (kNoEdge: none)
+  };
+  std::vector<OverlayVertex> under;          // legend, drawn before the path
+  std::vector<OverlayVertex> over;           // subgoals and head, drawn after it
+  std::vector<OverlayVertex> path_vertices;  // the polyline
+  // What path_vertices was built from, so that the next frame appends only the new points.
+  struct PathCache {
+    std::vector<Eigen::Vector3f> points;  // (n) world
+    std::vector<Eigen::Vector3f> colors;  // (n)
+    Eigen::Matrix4f view_proj = Eigen::Matrix4f::Zero();
+    float half_width = -1.0f;
+    bool have_prev = false;  // the last point projected to `prev`
+    Eigen::Vector2f prev = Eigen::Vector2f::Zero();
+  } path_cache;
+  bool cache_path = true;
+  std::vector<uint8_t> readback;  // (fb_height * fb_width * 4) RGBA, bottom-up
+  Image big;                      // supersampled frame before averaging
 
   GLuint Compile(GLenum type, const char* source) {
     const GLuint shader = gl.CreateShader(type);
@@ -448,92 +583,256 @@ struct SceneRenderer::Impl {
     }
   }
 
-  // ---- Overlay geometry, in pixels of the internal framebuffer.
-  void PushVertex(const Eigen::Vector2f& p, const Eigen::Vector4f& c) {
-    overlay_vertices.insert(overlay_vertices.end(), {p.x(), p.y(), c(0), c(1), c(2), c(3)});
+  // ---- Overlay geometry, in pixels of the internal framebuffer. Primitives are grown by half
+  // a pixel so that the coverage ramp (kOverlayFragment) is centred on their true edges.
+  static constexpr float kNoEdge = 1e4f;
+
+  static void PushVertex(std::vector<OverlayVertex>* out, const Eigen::Vector2f& p,
+                         const Eigen::Vector4f& c, float e0 = kNoEdge, float e1 = kNoEdge,
+                         float e2 = kNoEdge) {
+    out->push_back(OverlayVertex{p.x(), p.y(), c(0), c(1), c(2), c(3), e0, e1, e2});
   }
-  void PushTriangle(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& c,
-                    const Eigen::Vector4f& color) {
-    PushVertex(a, color);
-    PushVertex(b, color);
-    PushVertex(c, color);
+
+  // A band of half-width hw from a to b (colours ca, cb), its long sides anti-aliased; with
+  // `caps` it reaches hw past both ends (square caps, for outlines that meet at corners).
+  static void PushSegment(std::vector<OverlayVertex>* out, Eigen::Vector2f a, Eigen::Vector2f b,
+                          const Eigen::Vector4f& ca, const Eigen::Vector4f& cb, float hw,
+                          bool caps) {
+    Eigen::Vector2f d = b - a;
+    const float length = d.norm();
+    if (!(length > 1e-4f)) return;
+    d /= length;
+    if (caps) {
+      a -= hw * d;
+      b += hw * d;
+    }
+    const float h = hw + 0.5f;
+    const Eigen::Vector2f n = h * Eigen::Vector2f(-d.y(), d.x());
+    const float w = 2.0f * h;
+    PushVertex(out, a + n, ca, 0.0f, w);
+    PushVertex(out, a - n, ca, w, 0.0f);
+    PushVertex(out, b + n, cb, 0.0f, w);
+    PushVertex(out, b + n, cb, 0.0f, w);
+    PushVertex(out, a - n, ca, w, 0.0f);
+    PushVertex(out, b - n, cb, w, 0.0f);
   }
-  void PushDisc(const Eigen::Vector2f& centre, float radius, const Eigen::Vector4f& color) {
-    const int segments = 12;
+
+  // A filled disc, its rim anti-aliased; more segments for larger discs.
+  static void PushDisc(std::vector<OverlayVertex>* out, const Eigen::Vector2f& centre, float radius,
+                       const Eigen::Vector4f& color) {
+    const float r = radius + 0.5f;
+    const int segments = std::clamp(static_cast<int>(2.0f * r), 8, 32);
     for (int i = 0; i < segments; ++i) {
       const float a0 = 2.0f * kPi * static_cast<float>(i) / segments;
       const float a1 = 2.0f * kPi * static_cast<float>(i + 1) / segments;
-      PushTriangle(centre, centre + radius * Eigen::Vector2f(std::cos(a0), std::sin(a0)),
-                   centre + radius * Eigen::Vector2f(std::cos(a1), std::sin(a1)), color);
+      PushVertex(out, centre, color, r);
+      PushVertex(out, centre + r * Eigen::Vector2f(std::cos(a0), std::sin(a0)), color, 0.0f);
+      PushVertex(out, centre + r * Eigen::Vector2f(std::cos(a1), std::sin(a1)), color, 0.0f);
     }
   }
-  void PushUpTriangle(const Eigen::Vector2f& centre, float side, const Eigen::Vector4f& color) {
+
+  // A filled triangle, all three edges anti-aliased: it is grown about its incentre by half a
+  // pixel, and vertex k carries its height over the opposite edge in e_k.
+  static void PushTriangle(std::vector<OverlayVertex>* out, const Eigen::Vector2f& a,
+                           const Eigen::Vector2f& b, const Eigen::Vector2f& c,
+                           const Eigen::Vector4f& color) {
+    const float la = (b - c).norm(), lb = (c - a).norm(), lc = (a - b).norm();
+    const Eigen::Vector2f ab = b - a, ac = c - a;
+    const float area2 = std::abs(ab.x() * ac.y() - ab.y() * ac.x());
+    const float perimeter = la + lb + lc;
+    if (!(area2 > 1e-6f) || !(perimeter > 0.0f)) return;
+    const Eigen::Vector2f incentre = (la * a + lb * b + lc * c) / perimeter;
+    const float inradius = area2 / perimeter;
+    const float k = (inradius + 0.5f) / inradius;
+    const Eigen::Vector2f A = incentre + k * (a - incentre);
+    const Eigen::Vector2f B = incentre + k * (b - incentre);
+    const Eigen::Vector2f C = incentre + k * (c - incentre);
+    PushVertex(out, A, color, k * area2 / la, 0.0f, 0.0f);
+    PushVertex(out, B, color, 0.0f, k * area2 / lb, 0.0f);
+    PushVertex(out, C, color, 0.0f, 0.0f, k * area2 / lc);
+  }
+
+  static void PushUpTriangle(std::vector<OverlayVertex>* out, const Eigen::Vector2f& centre,
+                             float side, const Eigen::Vector4f& color) {
     const float h = side * 0.8660254f;
-    PushTriangle(centre + Eigen::Vector2f(0.0f, -2.0f * h / 3.0f),
+    PushTriangle(out, centre + Eigen::Vector2f(0.0f, -2.0f * h / 3.0f),
                  centre + Eigen::Vector2f(-0.5f * side, h / 3.0f),
                  centre + Eigen::Vector2f(0.5f * side, h / 3.0f), color);
   }
 
-  void BuildOverlay(const Overlay& overlay, const Camera& camera, float scale) {
-    overlay_vertices.clear();
-    const float half_width = 0.5f * overlay.line_width * scale;
+  // An arrow from a to b: shaft and head, with a white halo under both.
+  static void PushArrow(std::vector<OverlayVertex>* out, const Eigen::Vector2f& a,
+                        const Eigen::Vector2f& b, const Eigen::Vector4f& color, float scale) {
+    Eigen::Vector2f d = b - a;
+    const float length = d.norm();
+    if (!(length > 1.0f)) return;
+    d /= length;
+    const Eigen::Vector2f n(-d.y(), d.x());
+    const float head = std::min(9.0f * scale, 0.45f * length);
+    const Eigen::Vector2f base = b - head * d;
+    const Eigen::Vector4f halo(1.0f, 1.0f, 1.0f, 0.85f);
+    PushSegment(out, a, base, halo, halo, 2.6f * scale, true);
+    PushTriangle(out, b + 2.0f * scale * d,
+                 base - 1.5f * scale * d + (0.45f * head + 2.0f * scale) * n,
+                 base - 1.5f * scale * d - (0.45f * head + 2.0f * scale) * n, halo);
+    PushSegment(out, a, base, color, color, 1.1f * scale, false);
+    PushTriangle(out, b, base + 0.45f * head * n, base - 0.45f * head * n, color);
+  }
+
+  static Eigen::Vector4f Rgba(const Eigen::Vector3f& c) {
+    return Eigen::Vector4f(c.x(), c.y(), c.z(), 1.0f);
+  }
+
+  // The polyline of overlay.path into path_vertices: a band per segment, a disc per point for
+  // round joins. When the path extends the one drawn last (same camera and width), only the
+  // new points are added.
+  void BuildPath(const Overlay& overlay, const Eigen::Matrix4f& view_proj, const Camera& camera,
+                 float half_width) {
     const size_t n = std::min(overlay.path.size(), overlay.path_colors.size());
-    auto rgba = [](const Eigen::Vector3f& c) { return Eigen::Vector4f(c.x(), c.y(), c.z(), 1.0f); };
-    // Polyline: a quad per segment, a disc per point for round joins.
-    Eigen::Vector2f prev;
-    bool have_prev = false;
-    for (size_t i = 0; i < n; ++i) {
+    PathCache& k = path_cache;
+    size_t from = 0;
+    const size_t m = k.points.size();
+    const bool extends = cache_path && k.half_width == half_width && k.view_proj == view_proj &&
+                         m <= n &&
+                         std::equal(k.points.begin(), k.points.end(), overlay.path.begin()) &&
+                         std::equal(k.colors.begin(), k.colors.end(), overlay.path_colors.begin());
+    if (extends) {
+      from = m;
+    } else {
+      path_vertices.clear();
+      path_uploaded = 0;
+      k.points.clear();
+      k.colors.clear();
+      k.have_prev = false;
+      k.view_proj = view_proj;
+      k.half_width = half_width;
+    }
+    for (size_t i = from; i < n; ++i) {
       Eigen::Vector2f p;
+      k.points.push_back(overlay.path[i]);
+      k.colors.push_back(overlay.path_colors[i]);
       if (!camera.Project(overlay.path[i], fb_width, fb_height, &p) || !p.allFinite()) {
-        have_prev = false;
+        k.have_prev = false;
         continue;
       }
-      const Eigen::Vector4f c = rgba(overlay.path_colors[i]);
-      if (have_prev) {
-        const Eigen::Vector4f c0 = rgba(overlay.path_colors[i - 1]);
-        Eigen::Vector2f d = p - prev;
-        if (d.norm() > 1e-4f) {
-          d.normalize();
-          const Eigen::Vector2f off = half_width * Eigen::Vector2f(-d.y(), d.x());
-          PushVertex(prev + off, c0);
-          PushVertex(prev - off, c0);
-          PushVertex(p + off, c);
-          PushVertex(p + off, c);
-          PushVertex(prev - off, c0);
-          PushVertex(p - off, c);
+      const Eigen::Vector4f c = Rgba(overlay.path_colors[i]);
+      if (k.have_prev) {
+        PushSegment(&path_vertices, k.prev, p, Rgba(overlay.path_colors[i - 1]), c, half_width,
+                    false);
+      }
+      PushDisc(&path_vertices, p, half_width, c);
+      k.prev = p;
+      k.have_prev = true;
+    }
+  }
+
+  // Outlines, axes and the scale bar of a map legend into `under`.
+  void BuildLegend(const MapLegend& legend, const Camera& camera, float scale) {
+    const Eigen::Vector4f ink(0.12f, 0.13f, 0.16f, 0.9f);
+    for (const MapLegend::Segment& s : legend.outlines) {
+      Eigen::Vector2f a, b;
+      if (!camera.Project(s.a, fb_width, fb_height, &a) ||
+          !camera.Project(s.b, fb_width, fb_height, &b)) {
+        continue;
+      }
+      PushSegment(&under, a, b, ink, ink, 1.0f * scale, true);
+    }
+    Eigen::Vector2f o, x, y;
+    if (AxisPixels(legend, camera, fb_width, fb_height, scale, &o, &x, &y)) {
+      const Eigen::Vector4f axis(0.08f, 0.08f, 0.1f, 1.0f);
+      PushArrow(&under, o, x, axis, scale);
+      PushArrow(&under, o, y, axis, scale);
+    }
+    if (legend.scale_bar && camera.orthographic) {
+      const ScaleBar bar = MakeScaleBar(camera, fb_width, fb_height, scale);
+      if (bar.valid) {
+        const Eigen::Vector4f paper(1.0f, 1.0f, 1.0f, 0.8f);
+        const Eigen::Vector2f pad(8.0f * scale, 0.0f);
+        // A white card behind bar and text, then the bar with end ticks.
+        const float top = bar.left.y() - 17.0f * scale, bottom = bar.left.y() + 6.0f * scale;
+        const float mid = 0.5f * (top + bottom);
+        PushSegment(&under, Eigen::Vector2f(bar.left.x() - pad.x(), mid),
+                    Eigen::Vector2f(bar.right.x() + pad.x(), mid), paper, paper,
+                    0.5f * (bottom - top), false);
+        PushSegment(&under, bar.left, bar.right, axis_ink(), axis_ink(), 1.5f * scale, false);
+        for (const Eigen::Vector2f& end : {bar.left, bar.right}) {
+          PushSegment(&under, end - Eigen::Vector2f(0.0f, 4.0f * scale),
+                      end + Eigen::Vector2f(0.0f, 2.0f * scale), axis_ink(), axis_ink(),
+                      1.0f * scale, false);
         }
       }
-      PushDisc(p, half_width, c);
-      prev = p;
-      have_prev = true;
     }
-    // Subgoals: a dark outline, then the triangle in its subtask's colour.
+  }
+  static Eigen::Vector4f axis_ink() { return Eigen::Vector4f(0.08f, 0.08f, 0.1f, 1.0f); }
+
+  // Subgoal triangles and the head dot into `over`.
+  void BuildMarkers(const Overlay& overlay, const Camera& camera, float scale, float half_width) {
     const float side = overlay.marker_size * scale;
+    const Eigen::Vector4f dark(0.1f, 0.1f, 0.1f, 1.0f);
     for (const Overlay::Marker& m : overlay.subgoals) {
       Eigen::Vector2f p;
       if (!camera.Project(m.position, fb_width, fb_height, &p) || !p.allFinite()) continue;
-      PushUpTriangle(p, side + 4.0f * scale, Eigen::Vector4f(0.1f, 0.1f, 0.1f, 1.0f));
-      PushUpTriangle(p, side, rgba(m.color));
+      PushUpTriangle(&over, p, side + 4.0f * scale, dark);
+      PushUpTriangle(&over, p, side, Rgba(m.color));
     }
+    const size_t n = std::min(overlay.path.size(), overlay.path_colors.size());
     if (overlay.draw_head && n > 0) {
       Eigen::Vector2f p;
       if (camera.Project(overlay.path[n - 1], fb_width, fb_height, &p) && p.allFinite()) {
-        PushDisc(p, 2.2f * half_width + 2.0f * scale, Eigen::Vector4f(0.1f, 0.1f, 0.1f, 1.0f));
-        PushDisc(p, 1.6f * half_width + 1.0f * scale, rgba(overlay.path_colors[n - 1]));
+        PushDisc(&over, p, 2.2f * half_width + 2.0f * scale, dark);
+        PushDisc(&over, p, 1.6f * half_width + 1.0f * scale, Rgba(overlay.path_colors[n - 1]));
       }
     }
   }
 
+  void BuildOverlay(const Overlay& overlay, const Camera& camera, float scale) {
+    under.clear();
+    over.clear();
+    const float half_width = 0.5f * overlay.line_width * scale;
+    if (overlay.legend) BuildLegend(*overlay.legend, camera, scale);
+    BuildPath(overlay, camera.projection * camera.view, camera, half_width);
+    BuildMarkers(overlay, camera, scale, half_width);
+  }
+
+  void DrawVertices(GLuint vao, GLint first, size_t count) {
+    if (count == 0) return;
+    gl.BindVertexArray(vao);
+    glDrawArrays(GL_TRIANGLES, first, static_cast<GLsizei>(count));
+  }
+
   void DrawOverlay() {
-    if (overlay_vertices.empty()) return;
     glDisable(GL_DEPTH_TEST);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     gl.UseProgram(overlay_program);
     gl.Uniform2f(u_size, static_cast<float>(fb_width), static_cast<float>(fb_height));
-    gl.BindVertexArray(overlay_vao);
-    gl.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(overlay_vertices.size() * sizeof(float)),
-                  overlay_vertices.data(), GL_STREAM_DRAW);
-    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(overlay_vertices.size() / 6));
+    // Legend and markers: one upload per frame.
+    if (!under.empty() || !over.empty()) {
+      under.insert(under.end(), over.begin(), over.end());
+      gl.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
+      gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(under.size() * sizeof(OverlayVertex)),
+                    under.data(), GL_STREAM_DRAW);
+    }
+    // The path: only the vertices added since the last frame, unless the buffer must grow.
+    if (path_vertices.size() > path_uploaded) {
+      gl.BindBuffer(GL_ARRAY_BUFFER, path_vbo);
+      if (path_vertices.size() > path_capacity) {
+        path_capacity = std::max<size_t>(2 * path_vertices.size(), 4096);
+        gl.BufferData(GL_ARRAY_BUFFER,
+                      static_cast<GLsizeiptr>(path_capacity * sizeof(OverlayVertex)), nullptr,
+                      GL_DYNAMIC_DRAW);
+        path_uploaded = 0;
+      }
+      gl.BufferSubData(
+          GL_ARRAY_BUFFER, static_cast<GLintptr>(path_uploaded * sizeof(OverlayVertex)),
+          static_cast<GLsizeiptr>((path_vertices.size() - path_uploaded) * sizeof(OverlayVertex)),
+          path_vertices.data() + path_uploaded);
+      path_uploaded = path_vertices.size();
+    }
+    const size_t n_under = under.size() - over.size();
+    DrawVertices(overlay_vao, 0, n_under);
+    DrawVertices(path_vao, 0, path_vertices.size());
+    DrawVertices(overlay_vao, static_cast<GLint>(n_under), over.size());
     gl.BindVertexArray(0);
   }
 };
@@ -563,6 +862,7 @@ SceneRenderer::SceneRenderer(const RenderOptions& options) : options_(options) {
   r.u_ambient = loc("u_ambient");
   r.u_grid = loc("u_grid");
   r.u_grid_spacing = loc("u_grid_spacing");
+  r.u_grid_origin = loc("u_grid_origin");
   r.u_grid_color = loc("u_grid_color");
   r.u_grid_width = loc("u_grid_width");
   r.overlay_program = r.Link(kOverlayVertex, kOverlayFragment);
@@ -573,17 +873,24 @@ SceneRenderer::SceneRenderer(const RenderOptions& options) : options_(options) {
   r.cylinder = r.Build(MakeCylinder);
   r.quad = r.Build(MakeQuad);
 
-  gl.GenVertexArrays(1, &r.overlay_vao);
-  gl.BindVertexArray(r.overlay_vao);
-  gl.GenBuffers(1, &r.overlay_vbo);
-  gl.BindBuffer(GL_ARRAY_BUFFER, r.overlay_vbo);
-  gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  gl.EnableVertexAttribArray(0);
-  gl.VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                         reinterpret_cast<void*>(2 * sizeof(float)));
-  gl.EnableVertexAttribArray(1);
+  for (auto [vao, vbo] : {std::pair{&r.overlay_vao, &r.overlay_vbo}, {&r.path_vao, &r.path_vbo}}) {
+    gl.GenVertexArrays(1, vao);
+    gl.BindVertexArray(*vao);
+    gl.GenBuffers(1, vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, *vbo);
+    const GLsizei stride = sizeof(Impl::OverlayVertex);
+    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, stride, nullptr);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride,
+                           reinterpret_cast<void*>(2 * sizeof(float)));
+    gl.EnableVertexAttribArray(1);
+    gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride,
+                           reinterpret_cast<void*>(6 * sizeof(float)));
+    gl.EnableVertexAttribArray(2);
+  }
   gl.BindVertexArray(0);
 
+  r.cache_path = options.cache_path;
   r.MakeFramebuffers(options);
   if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
     throw Error("render: OpenGL error " + std::to_string(err) + " while setting up");
@@ -602,6 +909,8 @@ SceneRenderer::~SceneRenderer() {
   r.Release(&r.quad);
   gl.DeleteVertexArrays(1, &r.overlay_vao);
   gl.DeleteBuffers(1, &r.overlay_vbo);
+  gl.DeleteVertexArrays(1, &r.path_vao);
+  gl.DeleteBuffers(1, &r.path_vbo);
   gl.DeleteProgram(r.mesh_program);
   gl.DeleteProgram(r.overlay_program);
   for (GLuint* fbo : {&r.msaa_fbo, &r.resolve_fbo}) {
@@ -658,9 +967,14 @@ void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overl
     const float spacing = options_.grid_spacing > 0 ? options_.grid_spacing : NiceSpacing(extent);
     gl.Uniform1i(r.u_grid, 1);
     gl.Uniform1f(r.u_grid_spacing, spacing);
+    gl.Uniform2f(r.u_grid_origin, options_.grid_origin.x(), options_.grid_origin.y());
     gl.Uniform3fv(r.u_grid_color, 1, options_.grid_color.data());
     gl.Uniform1f(r.u_grid_width, 1.0f * scale);
-    const float half = 3.0f * extent + 20.0f;
+    // The ground plane, or (floor_within_bounds) only the bounds' x-y extent of it.
+    Eigen::Vector3f half(3.0f * extent + 20.0f, 3.0f * extent + 20.0f, 1.0f);
+    if (options_.floor_within_bounds) {
+      half.head<2>() = 0.5f * bounds.sizes().head<2>().cwiseMax(1e-4f);
+    }
     Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
     pose.translation() =
         Eigen::Vector3f(bounds.center().x(), bounds.center().y(), scene.floor_height);
@@ -669,7 +983,7 @@ void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overl
     // Pushed back a little so that faces lying on the floor win the depth test.
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);
-    r.Draw(r.quad, Impl::Scaled(pose, Eigen::Vector3f(half, half, 1.0f)), floor);
+    r.Draw(r.quad, Impl::Scaled(pose, half), floor);
     glDisable(GL_POLYGON_OFFSET_FILL);
     gl.Uniform1i(r.u_grid, 0);
   }
@@ -736,10 +1050,15 @@ void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overl
     cv::Mat small(options_.height, options_.width, CV_8UC3, out->rgb.data());
     cv::resize(big, small, small.size(), 0, 0, cv::INTER_AREA);
   }
-  if (overlay != nullptr && !overlay->caption.empty()) DrawCaption(overlay->caption, out);
+  if (overlay != nullptr && overlay->legend) DrawLegendText(*overlay->legend, camera, out);
+  if (overlay != nullptr && !overlay->caption.empty()) {
+    // Grid labels run along the top edge: the caption moves to the bottom left.
+    const bool bottom = overlay->legend && !overlay->legend->column_labels.empty();
+    DrawCaption(overlay->caption, out, bottom);
+  }
 }
 
-void DrawCaption(const std::vector<std::string>& lines, Image* image) {
+void DrawCaption(const std::vector<std::string>& lines, Image* image, bool bottom) {
   if (lines.empty() || image->empty()) return;
   cv::Mat mat(image->height, image->width, CV_8UC3, image->rgb.data());
   const double font_scale = std::clamp(image->height / 900.0, 0.35, 1.2);
@@ -755,12 +1074,13 @@ void DrawCaption(const std::vector<std::string>& lines, Image* image) {
         cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, font_scale, thickness, &baseline).width);
   }
   // A translucent dark band behind the text.
-  const cv::Rect band(0, 0, std::min(width + 12, image->width),
-                      std::min(line_height * static_cast<int>(lines.size()) + 6, image->height));
+  const int band_height = std::min(line_height * static_cast<int>(lines.size()) + 6, image->height);
+  const int top = bottom ? image->height - band_height : 0;
+  const cv::Rect band(0, top, std::min(width + 12, image->width), band_height);
   cv::Mat roi = mat(band);
   roi.convertTo(roi, -1, 0.35, 0.0);
   for (size_t i = 0; i < lines.size(); ++i) {
-    const cv::Point origin(6, 3 + line_height * static_cast<int>(i + 1) - baseline - 2);
+    const cv::Point origin(6, top + 3 + line_height * static_cast<int>(i + 1) - baseline - 2);
     cv::putText(mat, lines[i], origin, cv::FONT_HERSHEY_SIMPLEX, font_scale,
                 cv::Scalar(255, 255, 255), thickness, cv::LINE_AA);
   }

@@ -29,9 +29,17 @@ struct RenderOptions {
   Eigen::Vector3f floor_color{0.86f, 0.85f, 0.82f};  // RGB [0, 1]
   Eigen::Vector3f grid_color{0.66f, 0.66f, 0.64f};   // RGB [0, 1]
   float grid_spacing = 0.0f;  // m between grid lines; 0 = auto (a round number, ~30 lines)
-  bool draw_goal = true;      // a sphere at Scene::goal when Scene::has_goal
+  Eigen::Vector2f grid_origin{0.0f, 0.0f};  // m, (x, y) a grid line of each direction crosses
+  // Draw the floor only under Scene::bounds (x-y), the background elsewhere: top-down maps,
+  // where the outside of the maze should not look like floor.
+  bool floor_within_bounds = false;
+  bool draw_goal = true;  // a sphere at Scene::goal when Scene::has_goal
   Eigen::Vector4f goal_color{0.10f, 0.78f, 0.22f, 1.0f};  // RGBA [0, 1]
   float goal_radius = 0.0f;  // m; 0 = auto (2 % of the bounds' larger side, at least 0.03)
+  // Keep the trajectory's geometry between frames and add only the new points when a frame's
+  // path extends the last one (same points, colours, camera): a video's frames. false = rebuild
+  // it every frame (the benchmark's comparator); the picture is the same either way.
+  bool cache_path = true;
 };
 
 // The lighting model, exposed so tests can predict colours: a face with unit normal n and
@@ -66,8 +74,9 @@ class SceneRenderer {
   std::unique_ptr<Impl> impl_;
 };
 
-// Burns caption lines into an image (top-left, white text on a dark band); used by the
-// renderer for Overlay::caption and by plots. Lines are drawn in order, one per row.
-void DrawCaption(const std::vector<std::string>& lines, Image* image);
+// Burns caption lines into an image (top-left, or bottom-left with `bottom`; white text on a
+// dark band); used by the renderer for Overlay::caption and by plots. Lines are drawn in order,
+// one per row.
+void DrawCaption(const std::vector<std::string>& lines, Image* image, bool bottom = false);
 
 }  // namespace brhpo::render

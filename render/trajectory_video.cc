@@ -46,6 +46,13 @@ void ApplyPoses(const std::vector<std::string>& names, const std::vector<float>&
 
 Image RenderTrajectoryFrame(SceneRenderer& renderer, const Scene& base,
                             const Trajectory& trajectory, int t, const ReplayOptions& options) {
+  Image image;
+  RenderTrajectoryFrame(renderer, base, trajectory, t, options, &image);
+  return image;
+}
+
+void RenderTrajectoryFrame(SceneRenderer& renderer, const Scene& base, const Trajectory& trajectory,
+                           int t, const ReplayOptions& options, Image* out) {
   const int last = LastStep(trajectory);
   if (last < 0) throw Error("render: trajectory of '" + trajectory.task + "' has no steps");
   if (t < 0 || t > last) t = last;
@@ -70,9 +77,10 @@ Image RenderTrajectoryFrame(SceneRenderer& renderer, const Scene& base,
 
   Overlay overlay = TrajectoryOverlay(trajectory, t, plane_z);
   overlay.draw_head = !has_poses && options.head_without_poses;
+  if (options.camera == CameraKind::kTop) overlay.legend = options.legend;
   const RenderOptions& ro = renderer.options();
-  const Camera camera = MakeCamera(options.camera, scene, ro.width, ro.height);
-  return renderer.Render(scene, camera, &overlay);
+  const Camera camera = MakeCamera(options.camera, scene, ro.width, ro.height, options.top_margin);
+  renderer.Render(scene, camera, &overlay, out);
 }
 
 int ReplayFrameCount(const std::vector<Trajectory>& trajectories, const ReplayOptions& options) {
@@ -88,14 +96,17 @@ int WriteTrajectoryVideo(SceneRenderer& renderer, const Scene& base,
   const int stride = std::max(options.frame_stride, 1);
   const int total = ReplayFrameCount(trajectories, options);
   int done = 0;
+  Image frame;
   for (const Trajectory& trajectory : trajectories) {
     const int last = LastStep(trajectory);
     for (int t = 0; t <= last; t += stride) {
-      video->Write(RenderTrajectoryFrame(renderer, base, trajectory, t, options));
+      RenderTrajectoryFrame(renderer, base, trajectory, t, options, &frame);
+      video->Write(frame);
       if (progress) progress(++done, total);
     }
     if (last % stride != 0) {
-      video->Write(RenderTrajectoryFrame(renderer, base, trajectory, last, options));
+      RenderTrajectoryFrame(renderer, base, trajectory, last, options, &frame);
+      video->Write(frame);
       if (progress) progress(++done, total);
     }
   }

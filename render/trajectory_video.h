@@ -7,12 +7,14 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "common/trajectory.h"
 #include "render/camera.h"
 #include "render/image.h"
+#include "render/map_legend.h"
 #include "render/scene_renderer.h"
 #include "render/video_writer.h"
 #include "sim/scene.h"
@@ -32,12 +34,19 @@ struct ReplayOptions {
   // Draw a dot at the current point when the trajectory carries no poses (nothing else shows
   // where the robot is).
   bool head_without_poses = true;
+  // The map legend (axes, scale bar, outlines, goal numbers) of frames seen by the top camera;
+  // null = none. Other cameras never draw it.
+  std::shared_ptr<const MapLegend> legend;
+  float top_margin = 0.04f;  // the top camera's margin (TopDownCamera)
 };
 
 // One frame: the scene at step t with the overlay of steps 0..t (t < 0 or past the end = the
 // last step, i.e. the whole trajectory: the still picture).
 Image RenderTrajectoryFrame(SceneRenderer& renderer, const Scene& base,
                             const Trajectory& trajectory, int t, const ReplayOptions& options);
+// The same into *out, reusing its pixels (a video's frames).
+void RenderTrajectoryFrame(SceneRenderer& renderer, const Scene& base, const Trajectory& trajectory,
+                           int t, const ReplayOptions& options, Image* out);
 
 // Called after each frame with (frames done, frames in all).
 using ProgressFn = std::function<void(int, int)>;

@@ -1,10 +1,16 @@
 #include "render/video_writer.h"
 
+#include <algorithm>
+#include <array>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
+#include <mutex>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <thread>
 #include <vector>
 
 #include "common/error.h"
@@ -13,12 +19,56 @@
 namespace brhpo::render {
 
 struct VideoWriter::Impl {
-  cv::VideoWriter writer;
-  cv::Mat bgr;  // (height x width) conversion buffer, reused
+  cv::VideoWriter writer;  // used by the encoder thread only while it runs
+  cv::Mat bgr;             // (height x width) conversion buffer, reused
+
+  // ---- Background encoding: frames wait in slots, encoded in the order written.
+  static constexpr int kSlots = 2;  // one being encoded, one being filled
+  std::thread worker;
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::array<Image, kSlots> slots;
+  std::deque<int> queued;       // slots holding frames to encode, oldest first
+  std::vector<int> free_slots;  // slots the caller may fill
+  bool closing = false;         // no more frames will come
+  std::string error;            // the first encoder failure, "" if none
+
+  void Encode(const Image& frame) {
+    const cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<uint8_t*>(frame.rgb.data()));
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    writer.write(bgr);
+  }
+
+  // The encoder thread: takes the oldest queued frame, encodes it, frees its slot.
+  void Run() {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (true) {
+      changed.wait(lock, [&] { return !queued.empty() || closing; });
+      if (queued.empty()) return;  // closing, and every frame encoded
+      const int slot = queued.front();
+      queued.pop_front();
+      lock.unlock();
+      std::string failure;
+      try {
+        Encode(slots[static_cast<size_t>(slot)]);
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+      lock.lock();
+      if (!failure.empty() && error.empty()) error = "encoding failed: " + failure;
+      free_slots.push_back(slot);
+      changed.notify_all();
+    }
+  }
 };
 
-VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
-    : impl_(std::make_unique<Impl>()), path_(path), width_(width), height_(height) {
+VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps,
+                         bool background)
+    : impl_(std::make_unique<Impl>()),
+      path_(path),
+      width_(width),
+      height_(height),
+      background_(background) {
   const Location where{path, 0, 0, ""};
   if (width < 2 || height < 2 || width % 2 != 0 || height % 2 != 0) {
     throw Error(where, "video size must be even and at least 2x2, got " + std::to_string(width) +
@@ -53,10 +103,17 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
     throw Error(where,
                 "OpenCV's FFmpeg backend could not open a video writer (tried " + tried + ")");
   }
+  if (background_) {
+    for (int i = 0; i < Impl::kSlots; ++i) {
+      impl_->slots[static_cast<size_t>(i)] = Image(width, height);
+      impl_->free_slots.push_back(i);
+    }
+    impl_->worker = std::thread([impl = impl_.get()] { impl->Run(); });
+  }
 }
 
 VideoWriter::~VideoWriter() {
-  if (!impl_ || !impl_->writer.isOpened()) return;
+  if (!impl_ || (!impl_->writer.isOpened() && !impl_->worker.joinable())) return;
   try {
     Close();
   } catch (const Error& e) {
@@ -71,9 +128,27 @@ void VideoWriter::Write(const Image& frame) {
                 "frame is " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
                     ", the video " + std::to_string(width_) + "x" + std::to_string(height_));
   }
-  const cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<uint8_t*>(frame.rgb.data()));
-  cv::cvtColor(rgb, impl_->bgr, cv::COLOR_RGB2BGR);
-  impl_->writer.write(impl_->bgr);
+  if (!background_) {
+    impl_->Encode(frame);
+    ++frames_;
+    return;
+  }
+  // Wait for a free slot, fill it outside the lock, queue it.
+  Impl& r = *impl_;
+  int slot = -1;
+  {
+    std::unique_lock<std::mutex> lock(r.mutex);
+    r.changed.wait(lock, [&] { return !r.free_slots.empty() || !r.error.empty(); });
+    if (!r.error.empty()) throw Error(Location{path_, 0, 0, ""}, r.error);
+    slot = r.free_slots.back();
+    r.free_slots.pop_back();
+  }
+  std::copy(frame.rgb.begin(), frame.rgb.end(), r.slots[static_cast<size_t>(slot)].rgb.begin());
+  {
+    std::lock_guard<std::mutex> lock(r.mutex);
+    r.queued.push_back(slot);
+  }
+  r.changed.notify_all();
   ++frames_;
 }
 
@@ -89,8 +164,21 @@ int FramesInFile(const std::string& path) {
 }  // namespace
 
 void VideoWriter::Close() {
-  if (!impl_->writer.isOpened()) return;
-  impl_->writer.release();
+  Impl& r = *impl_;
+  if (r.worker.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(r.mutex);
+      r.closing = true;
+    }
+    r.changed.notify_all();
+    r.worker.join();
+  }
+  if (!r.writer.isOpened()) return;
+  r.writer.release();
+  if (!r.error.empty()) {
+    std::remove(temp_path_.c_str());
+    throw Error(Location{path_, 0, 0, ""}, r.error);
+  }
   // OpenCV's writer reports no write errors: a full disk (ENOSPC) or a file-size limit (EFBIG)
   // shows only as a short or unreadable file. Count what reached the file before naming it.
   if (frames_ > 0) {

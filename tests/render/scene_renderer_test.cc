@@ -63,7 +63,11 @@ Trajectory LTrajectory() {
     SubtaskRecord s;
     s.start_step = 10 * k;
     s.end_step = 10 * k + 10;
-    s.subgoal = t.achieved[static_cast<size_t>(s.end_step)] + Eigen::Vector2f(-1.2f, 0.0f);
+    // 1.2 m beside the path (below the first leg, right of the second), so that the triangles'
+    // anti-aliased edges keep clear of the pixels probed on the path and the floor.
+    const Eigen::Vector2f beside =
+        s.end_step <= 20 ? Eigen::Vector2f(0.0f, -1.2f) : Eigen::Vector2f(1.2f, 0.0f);
+    s.subgoal = t.achieved[static_cast<size_t>(s.end_step)] + beside;
     s.reachability = 0.5f;
     t.subtasks.push_back(s);
   }
@@ -242,6 +246,60 @@ TEST(SceneRenderer, AntiAliasingSoftensEdges) {
   EXPECT_GE(levels(4), 5u);
 }
 
+// Without multisampling, overlay lines still have soft edges: a black diagonal over a plain
+// floor shows many grey levels, not two.
+TEST(SceneRenderer, OverlayEdgesAreAntiAliasedWithoutMsaa) {
+  RenderOptions options = SmallOptions();
+  options.msaa_samples = 1;
+  options.draw_goal = false;
+  options.grid_spacing = 100.0f;  // no grid lines in view
+  SceneRenderer renderer(options);
+  Scene scene = WallScene();
+  scene.visuals.clear();
+  Overlay overlay;
+  for (int i = 0; i <= 20; ++i) {
+    const float u = -4.0f + 0.4f * static_cast<float>(i);
+    overlay.path.push_back(Eigen::Vector3f(u, 0.6f * u, 0.05f));
+    overlay.path_colors.push_back(Eigen::Vector3f::Zero());
+  }
+  overlay.line_width = 4.0f;
+  const Camera camera = MakeCamera(CameraKind::kTop, scene, options.width, options.height);
+  const Image image = renderer.Render(scene, camera, &overlay);
+  std::set<int> values;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) values.insert(image.Pixel(x, y)[0]);
+  }
+  EXPECT_GE(values.size(), 12u);
+  ExpectNear(At(image, camera, {2.0f, 1.2f, 0.05f}), {0, 0, 0}, 8, "line centre");
+}
+
+// The path's geometry kept between frames (a video's growing path) gives the same pictures as
+// rebuilding it every frame, also when the next frame draws another trajectory.
+TEST(SceneRenderer, KeptPathGeometryGivesTheSamePicturesAsRebuilding) {
+  RenderOptions cached = SmallOptions();
+  RenderOptions rebuilt = cached;
+  rebuilt.cache_path = false;
+  SceneRenderer a(cached), b(rebuilt);
+  const Scene scene = WallScene();
+  const Camera camera = MakeCamera(CameraKind::kTop, scene, cached.width, cached.height);
+  const Trajectory l = LTrajectory();
+  Trajectory other = l;
+  for (Eigen::VectorXf& p : other.achieved) p = -p;
+  for (int t : {0, 1, 2, 10, 30, 31, 60, 20, -1}) {
+    for (const Trajectory* traj : std::initializer_list<const Trajectory*>{&l, &other}) {
+      const Overlay overlay = TrajectoryOverlay(*traj, t, 0.05f);
+      EXPECT_EQ(a.Render(scene, camera, &overlay).rgb, b.Render(scene, camera, &overlay).rgb)
+          << "step " << t;
+    }
+  }
+  // Frames of one growing path, as a video draws them.
+  for (int t = 0; t <= 60; t += 3) {
+    const Overlay overlay = TrajectoryOverlay(l, t, 0.05f);
+    ASSERT_EQ(a.Render(scene, camera, &overlay).rgb, b.Render(scene, camera, &overlay).rgb)
+        << "step " << t;
+  }
+}
+
 TEST(SceneRenderer, FollowAndFixedCamerasLookAtTheirTargets) {
   RenderOptions options = SmallOptions();
   options.draw_goal = false;
@@ -270,18 +328,19 @@ TEST(SceneRenderer, FollowAndFixedCamerasLookAtTheirTargets) {
   }
 }
 
-TEST(Camera, TopDownCentresTheBoundsAndKeepsYUp) {
+TEST(Camera, TopDownCentresTheBoundsAndPutsYDown) {
   const Scene scene = WallScene();
   const Camera camera = MakeCamera(CameraKind::kTop, scene, 320, 240);
-  Eigen::Vector2f centre, north, east;
+  Eigen::Vector2f centre, plus_y, east;
   ASSERT_TRUE(camera.Project({0, 0, 0}, 320, 240, &centre));
-  ASSERT_TRUE(camera.Project({0, 1, 0}, 320, 240, &north));
+  ASSERT_TRUE(camera.Project({0, 1, 0}, 320, 240, &plus_y));
   ASSERT_TRUE(camera.Project({1, 0, 0}, 320, 240, &east));
   EXPECT_NEAR(centre.x(), 160.0f, 1e-3f);
   EXPECT_NEAR(centre.y(), 120.0f, 1e-3f);
-  EXPECT_LT(north.y(), centre.y());                                   // +y is up in the picture
-  EXPECT_GT(east.x(), centre.x());                                    // +x is right
-  EXPECT_NEAR(centre.y() - north.y(), east.x() - centre.x(), 1e-3f);  // square pixels
+  // A map in the world files' convention: +y runs down the picture as it runs down the file.
+  EXPECT_GT(plus_y.y(), centre.y());
+  EXPECT_GT(east.x(), centre.x());                                     // +x is right
+  EXPECT_NEAR(plus_y.y() - centre.y(), east.x() - centre.x(), 1e-3f);  // square pixels
   EXPECT_THROW(ParseCameraKind("sideways"), Error);
   EXPECT_EQ(ParseCameraKind("follow"), CameraKind::kFollow);
 }

@@ -7,6 +7,8 @@
 
 #include <csignal>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <opencv2/videoio.hpp>
 #include <random>
 
@@ -55,6 +57,15 @@ void ExpectVideo(const std::string& path, int frames, int w, int h) {
   EXPECT_LT(c[0], 70);
 }
 
+void ExpectFrames(const std::string& path, int frames) {
+  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
+  ASSERT_TRUE(cap.isOpened()) << path;
+  int count = 0;
+  cv::Mat frame;
+  while (cap.read(frame)) ++count;
+  EXPECT_EQ(count, frames) << path;
+}
+
 TEST(VideoWriter, Mp4HasTheFramesAndSizeWritten) {
   const std::string path = TempPath("solid.mp4");
   {
@@ -69,6 +80,35 @@ TEST(VideoWriter, Mp4HasTheFramesAndSizeWritten) {
   ExpectVideo(path, 12, 160, 120);
   // Nothing left under the temporary name.
   EXPECT_FALSE(std::filesystem::exists(TempPath("solid.part.mp4")));
+}
+
+// Encoding on the background thread writes the same file, byte for byte, as encoding in the
+// caller's thread; the frame handed to Write() may be changed at once.
+TEST(VideoWriter, BackgroundEncodingWritesTheSameFile) {
+  auto write = [](const std::string& path, bool background) {
+    VideoWriter video(path, 160, 120, 30.0, background);
+    EXPECT_EQ(video.background(), background);
+    Image frame(160, 120);
+    for (int i = 0; i < 30; ++i) {
+      for (size_t k = 0; k < frame.rgb.size(); ++k) {
+        frame.rgb[k] = static_cast<uint8_t>((k / 3 + 7 * i) % 251);
+      }
+      video.Write(frame);  // then overwritten by the next iteration at once
+    }
+    video.Close();
+  };
+  const std::string inline_path = TempPath("inline.mp4");
+  const std::string background_path = TempPath("background.mp4");
+  write(inline_path, false);
+  write(background_path, true);
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string a = bytes(inline_path), b = bytes(background_path);
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << a.size() << " vs " << b.size() << " bytes";
+  ExpectFrames(background_path, 30);
 }
 
 TEST(VideoWriter, AviUsesMotionJpeg) {

@@ -238,7 +238,7 @@ struct RenderArgs {
   bool recorded = false;
   int64_t step = -1;
   std::string size = "640x480";
-  int msaa = 4;
+  int msaa = -1;  // -1: 1 for the top camera, 4 for the others (RenderAntiAliasing)
   int supersample = 1;
   double fps = 25.0;
   int stride = 1;
@@ -398,13 +398,15 @@ void RunRender(const RenderArgs& a) {
   // Camera names are checked before an evaluation that may take minutes.
   if (!a.camera.empty()) render::ParseCameraKind(a.camera);
   if (!a.still_camera.empty()) render::ParseCameraKind(a.still_camera, "--still-camera");
-  if (a.msaa < 1 || a.msaa > 64) throw Error(Location{"", 0, 0, "--msaa"}, "must be in 1..64");
+  if (a.msaa != -1 && (a.msaa < 1 || a.msaa > 64)) {
+    throw Error(Location{"", 0, 0, "--msaa"}, "must be in 1..64");
+  }
   if (a.supersample < 1 || a.supersample > 4) {
     throw Error(Location{"", 0, 0, "--supersample"}, "must be in 1..4");
   }
   render::RenderOptions options;
   ParseSize(a.size, "--size", &options.width, &options.height);
-  options.msaa_samples = a.msaa;
+
   options.supersample = a.supersample;
   if (options.width % 2 != 0 || options.height % 2 != 0) {
     throw Error(Location{"", 0, 0, "--size"}, "video sizes must be even, got '" + a.size + "'");
@@ -465,7 +467,9 @@ void RunRender(const RenderArgs& a) {
     if (camera == CameraKind::kTop) render::ApplyMapStyle(spec, &o);
     return o;
   };
-  render::SceneRenderer renderer(options_for(replay.camera, options));
+  render::RenderOptions video_options = options_for(replay.camera, options);
+  video_options.msaa_samples = a.msaa > 0 ? a.msaa : render::DefaultMsaa(replay.camera);
+  render::SceneRenderer renderer(video_options);
   {
     render::VideoWriter video(out, options.width, options.height, a.fps);
     Progress progress("render", "frame");
@@ -482,6 +486,7 @@ void RunRender(const RenderArgs& a) {
                         : render::ParseCameraKind(a.still_camera, "--still-camera");
   render::RenderOptions still_options = options_for(overview.camera, options);
   still_options.supersample = std::max(a.supersample, 2);
+  still_options.msaa_samples = a.msaa > 0 ? a.msaa : 4;  // one picture: the finest
   render::SceneRenderer still_renderer(still_options);
   for (size_t e = 0; e < trajectories.size(); ++e) {
     const std::string path = still + (e == 0 ? "" : "-ep" + std::to_string(e)) + ".png";
@@ -522,7 +527,9 @@ void RegisterRenderCommands(CLI::App& app) {
                          "with --recorded: the training step of the recording (default: newest)");
   render_cmd->add_option("--size", rargs->size, "frame size WIDTHxHEIGHT (default 640x480)");
   render_cmd->add_option("--msaa", rargs->msaa,
-                         "anti-aliasing samples per pixel, 1 = off (default 4)");
+                         "multisample anti-aliasing samples per pixel, 1 = off (default: 1 for "
+                         "the top camera, whose overlays are smoothed without it; 4 for follow "
+                         "and fixed; the stills 4)");
   render_cmd->add_option(
       "--supersample", rargs->supersample,
       "render at N times the size and average down (default 1; stills at least 2)");

@@ -3,9 +3,9 @@
 // AntMaze, seen from above as `brhpo render` draws it: map visuals, legend, a 500-step
 // trajectory overlay), for rendering alone and for rendering plus video encoding (H.264 where
 // available, the file closed). As in `brhpo render`, frame i draws the trajectory up to step i,
-// so consecutive frames differ and the encoder has real work. The comparator, in the same run,
-// is the renderer with the settings that were the defaults before (4x MSAA, encoding in the
-// rendering thread, the path's geometry rebuilt every frame).
+// and the robot's visuals move along it, so consecutive frames differ and the encoder has real
+// work. The comparator, in the same run, is the renderer with the settings that were the
+// defaults before (4x MSAA, encoding in the rendering thread, everything drawn every frame).
 #include <unistd.h>
 
 #include <cmath>
@@ -57,6 +57,7 @@ struct Setting {
   int msaa = 1;
   bool background_encoding = true;
   bool cache_path = true;
+  bool cache_static = true;
 };
 
 struct Rates {
@@ -75,6 +76,7 @@ Rates Measure(const Setting& setting, const Scene& scene, const Trajectory& traj
   options.height = height;
   options.msaa_samples = setting.msaa;
   options.cache_path = setting.cache_path;
+  options.cache_static = setting.cache_static;
   render::SceneRenderer renderer(options);
   *gl_renderer = renderer.gl_renderer();
   const render::Camera camera = render::MakeCamera(render::CameraKind::kTop, scene, width, height);
@@ -84,16 +86,30 @@ Rates Measure(const Setting& setting, const Scene& scene, const Trajectory& traj
     o.legend = legend;
     return o;
   };
+  // The robot walks along the path: its visuals (named "robot/link") move every frame, as in
+  // a video of an episode; walls, floor and the goal stay.
+  Scene moving = scene;
+  auto scene_of = [&](int i) -> const Scene& {
+    const Eigen::VectorXf& p = trajectory.achieved[static_cast<size_t>(1 + i % steps)];
+    const Eigen::Vector3f shift(p(0) - trajectory.achieved[0](0), p(1) - trajectory.achieved[0](1),
+                                0.0f);
+    for (size_t k = 0; k < scene.visuals.size(); ++k) {
+      if (scene.visuals[k].name.find('/') == std::string::npos) continue;
+      moving.visuals[k].pose = scene.visuals[k].pose;
+      moving.visuals[k].pose.pretranslate(shift);
+    }
+    return moving;
+  };
   Rates rates;
   // Rendering alone (frame read back into memory), after one warm-up frame.
   render::Image frame;
   render::Overlay overlay = overlay_of(0);
-  renderer.Render(scene, camera, &overlay, &frame);
+  renderer.Render(scene_of(0), camera, &overlay, &frame);
   int frames = 0;
   double start = NowSeconds();
   while (NowSeconds() - start < seconds || frames < 5) {
     overlay = overlay_of(frames);
-    renderer.Render(scene, camera, &overlay, &frame);
+    renderer.Render(scene_of(frames), camera, &overlay, &frame);
     ++frames;
   }
   rates.render_fps = frames / (NowSeconds() - start);
@@ -108,7 +124,7 @@ Rates Measure(const Setting& setting, const Scene& scene, const Trajectory& traj
     start = NowSeconds();
     while (NowSeconds() - start < seconds || frames < 5) {
       overlay = overlay_of(frames);
-      renderer.Render(scene, camera, &overlay, &frame);
+      renderer.Render(scene_of(frames), camera, &overlay, &frame);
       video.Write(frame);
       ++frames;
     }
@@ -125,8 +141,8 @@ void RunRenderBenchmark(const Options& opt, Report& report) {
   const std::string world = opt.world.empty() ? "AntMaze" : opt.world;
   const int width = static_cast<int>(opt.Param("width", 640.0));
   const int height = static_cast<int>(opt.Param("height", 480.0));
-  const render::RenderOptions defaults;
-  const int msaa = static_cast<int>(opt.Param("msaa", defaults.msaa_samples));
+  const int msaa =
+      static_cast<int>(opt.Param("msaa", render::DefaultMsaa(render::CameraKind::kTop)));
 
   // The scene of a real task after a reset, drawn as `brhpo render` draws it from above: with
   // the map's visuals and legend.
@@ -142,11 +158,13 @@ void RunRenderBenchmark(const Options& opt, Report& report) {
   const Trajectory trajectory = SyntheticTrajectory(scene, kSteps);
 
   // The comparator, measured in the same run: the settings before the defaults changed (4x
-  // MSAA, encoding in the rendering thread, the path rebuilt every frame); then the defaults
-  // (or --set msaa=N).
-  const Setting before{"4x MSAA, encode inline, path rebuilt", 4, false, false};
-  const Setting now{std::to_string(msaa) + "x MSAA, encode in background, path extended", msaa,
-                    true, true};
+  // MSAA, encoding in the rendering thread, walls, floor and path drawn anew every frame); then
+  // the defaults (or --set msaa=N).
+  const Setting before{"4x MSAA, encode inline, everything drawn every frame", 4, false, false,
+                       false};
+  const Setting now{std::to_string(msaa) +
+                        "x MSAA, encode in background, static layer and path kept between frames",
+                    msaa, true, true, true};
   std::string gl_renderer;
   report.Line("render: " + world + " (" + std::to_string(scene.visuals.size()) + " visuals) at " +
               std::to_string(width) + "x" + std::to_string(height) + ", top camera, " +

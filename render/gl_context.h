@@ -60,7 +60,8 @@ struct GlApi {
   X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample) \
   X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)               \
   X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)                 \
-  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)
+  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                               \
+  X(PFNGLCOPYIMAGESUBDATAPROC, CopyImageSubData)
 #define BRHPO_GL_DECLARE(type, name) type name = nullptr;
   BRHPO_GL_FUNCTIONS(BRHPO_GL_DECLARE)
 #undef BRHPO_GL_DECLARE

@@ -128,10 +128,8 @@ void MakeBox(std::vector<Vertex>* v, std::vector<uint32_t>* idx) {
   }
 }
 
-// Unit sphere, radius 1.
-void MakeSphere(std::vector<Vertex>* v, std::vector<uint32_t>* idx) {
-  const int stacks = 16;
-  const int slices = 32;
+// Unit sphere, radius 1, of `stacks` x `slices` quads.
+void MakeSphere(std::vector<Vertex>* v, std::vector<uint32_t>* idx, int stacks, int slices) {
   for (int i = 0; i <= stacks; ++i) {
     const float theta = kPi * static_cast<float>(i) / stacks;
     for (int j = 0; j <= slices; ++j) {
@@ -150,9 +148,8 @@ void MakeSphere(std::vector<Vertex>* v, std::vector<uint32_t>* idx) {
   }
 }
 
-// Unit cylinder: radius 1, z in [-1, 1], with caps.
-void MakeCylinder(std::vector<Vertex>* v, std::vector<uint32_t>* idx) {
-  const int slices = 32;
+// Unit cylinder: radius 1, z in [-1, 1], with caps, of `slices` sides.
+void MakeCylinder(std::vector<Vertex>* v, std::vector<uint32_t>* idx, int slices) {
   for (int j = 0; j <= slices; ++j) {
     const float phi = 2.0f * kPi * static_cast<float>(j) / slices;
     const Eigen::Vector3f n(std::cos(phi), std::sin(phi), 0.0f);
@@ -334,6 +331,8 @@ void DrawLegendText(const MapLegend& legend, const Camera& camera, Image* image)
 
 }  // namespace
 
+int DefaultMsaa(CameraKind camera) { return camera == CameraKind::kTop ? 1 : 4; }
+
 Eigen::Vector3f LightDirection() { return Eigen::Vector3f(0.35f, 0.25f, 1.0f).normalized(); }
 
 float ShadeFactor(const Eigen::Vector3f& normal) {
@@ -351,6 +350,12 @@ struct SceneRenderer::Impl {
     GLsizei count = 0;
   };
   Geometry box, sphere, cylinder, quad;
+  // Coarser spheres and cylinders for shapes that cover few pixels (an ant's legs seen from
+  // above): the same silhouette to within a fraction of a pixel, an eighth of the triangles.
+  Geometry small_sphere, small_cylinder;
+  static constexpr float kSmallShapePx = 6.0f;  // projected radius below which they are used
+  Eigen::Matrix4f view_proj = Eigen::Matrix4f::Identity();  // of the frame being drawn
+  float px_per_ndc = 1.0f;                                  // fb_height / 2
   struct CachedMesh {
     std::shared_ptr<const SceneMesh> keep;  // keeps the pointer key valid
     Geometry geometry;
@@ -375,6 +380,79 @@ struct SceneRenderer::Impl {
   int samples = 1;
   GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_color = 0, resolve_depth = 0;
+
+  // ---- The static layer: floor, goal marker and the opaque visuals that did not change since
+  // the previous frame, drawn once into their own framebuffer (colour and depth, `samples`
+  // samples) and copied into each following frame before the visuals that move are drawn. It
+  // is kept while the camera, floor, bounds, goal and those visuals stay exactly the same.
+  struct LayerKey {
+    Eigen::Matrix4f view_proj = Eigen::Matrix4f::Zero();
+    float floor_height = 0.0f;
+    Eigen::Vector3f bounds_min = Eigen::Vector3f::Zero(), bounds_max = Eigen::Vector3f::Zero();
+    bool has_goal = false;
+    Eigen::Vector3f goal = Eigen::Vector3f::Zero();
+    bool operator==(const LayerKey& o) const {
+      return view_proj == o.view_proj && floor_height == o.floor_height &&
+             bounds_min == o.bounds_min && bounds_max == o.bounds_max && has_goal == o.has_goal &&
+             goal == o.goal;
+    }
+  };
+  bool cache_static = true;
+  GLuint layer_fbo = 0, layer_color = 0, layer_depth = 0;
+  bool layer_valid = false;
+  LayerKey layer_key;
+  std::vector<char> in_layer;              // (visuals) 1 = drawn in the layer
+  std::vector<SceneVisual> layer_visuals;  // (visuals) as they were when the layer was drawn
+  bool previous_valid = false;
+  LayerKey previous_key;
+  std::vector<SceneVisual> previous;  // the previous frame's visuals
+
+  static bool Same(const SceneVisual& a, const SceneVisual& b) {
+    return a.kind == b.kind && a.half_extents == b.half_extents && a.radius == b.radius &&
+           a.half_length == b.half_length && a.mesh == b.mesh && a.rgba == b.rgba &&
+           a.pose.matrix() == b.pose.matrix() && a.name == b.name;
+  }
+  bool LayerMatches(const Scene& scene, const LayerKey& key) const {
+    if (!layer_valid || !(key == layer_key) || scene.visuals.size() != layer_visuals.size()) {
+      return false;
+    }
+    for (size_t i = 0; i < scene.visuals.size(); ++i) {
+      if (in_layer[i] && !Same(scene.visuals[i], layer_visuals[i])) return false;
+    }
+    return true;
+  }
+  // Chooses the layer's visuals (opaque, unchanged since the previous frame); false when there
+  // is no previous frame of the same camera and visual count to compare with.
+  bool ChooseLayer(const Scene& scene, const LayerKey& key) {
+    if (!previous_valid || !(key == previous_key) || previous.size() != scene.visuals.size()) {
+      return false;
+    }
+    in_layer.assign(scene.visuals.size(), 0);
+    for (size_t i = 0; i < scene.visuals.size(); ++i) {
+      const SceneVisual& v = scene.visuals[i];
+      in_layer[i] = v.rgba.w() >= 1.0f && Same(v, previous[i]) ? 1 : 0;
+    }
+    layer_visuals = scene.visuals;
+    layer_key = key;
+    layer_valid = true;
+    return true;
+  }
+  void MakeLayerFramebuffer() {
+    if (layer_fbo) return;
+    gl.GenFramebuffers(1, &layer_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, layer_fbo);
+    const GLsizei n = samples > 1 ? samples : 0;
+    gl.GenRenderbuffers(1, &layer_color);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, layer_color);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, fb_width, fb_height);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, layer_color);
+    gl.GenRenderbuffers(1, &layer_depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, layer_depth);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT24, fb_width,
+                                      fb_height);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, layer_depth);
+    CheckFramebuffer("static layer");
+  }
 
   struct OverlayVertex {
     float x, y;        // px of the internal framebuffer, y down
@@ -555,24 +633,46 @@ struct SceneRenderer::Impl {
     return m;
   }
 
+  // The radius, in framebuffer pixels, of a sphere of `radius` m at `centre` (projected at its
+  // centre's depth; the larger of the two for an orthographic camera).
+  float ProjectedRadius(const Eigen::Vector3f& centre, float radius) const {
+    const Eigen::Vector4f clip = view_proj * centre.homogeneous();
+    if (!(clip.w() > 1e-6f)) return 1e9f;  // behind or at the eye: draw it finely
+    const float scale = std::max(std::abs(view_proj(0, 0)) + std::abs(view_proj(0, 1)),
+                                 std::abs(view_proj(1, 1)) + std::abs(view_proj(1, 0)));
+    return radius * scale * px_per_ndc / clip.w();
+  }
+  const Geometry& SphereFor(const Eigen::Vector3f& centre, float radius) const {
+    return ProjectedRadius(centre, radius) < kSmallShapePx ? small_sphere : sphere;
+  }
+  const Geometry& CylinderFor(const SceneVisual& v) const {
+    const float extent = std::max(v.radius, v.half_length);
+    return ProjectedRadius(v.pose.translation(), extent) < kSmallShapePx ? small_cylinder
+                                                                         : cylinder;
+  }
+
   void DrawVisual(const SceneVisual& v) {
     switch (v.kind) {
       case ShapeKind::kBox:
         Draw(box, Scaled(v.pose, v.half_extents), v.rgba);
         break;
       case ShapeKind::kSphere:
-        Draw(sphere, Scaled(v.pose, Eigen::Vector3f::Constant(v.radius)), v.rgba);
+        Draw(SphereFor(v.pose.translation(), v.radius),
+             Scaled(v.pose, Eigen::Vector3f::Constant(v.radius)), v.rgba);
         break;
       case ShapeKind::kCylinder:
-        Draw(cylinder, Scaled(v.pose, Eigen::Vector3f(v.radius, v.radius, v.half_length)), v.rgba);
+        Draw(CylinderFor(v), Scaled(v.pose, Eigen::Vector3f(v.radius, v.radius, v.half_length)),
+             v.rgba);
         break;
       case ShapeKind::kCapsule: {
         // A cylinder and two spheres at its ends (scaling one mesh would squash the caps).
-        Draw(cylinder, Scaled(v.pose, Eigen::Vector3f(v.radius, v.radius, v.half_length)), v.rgba);
+        Draw(CylinderFor(v), Scaled(v.pose, Eigen::Vector3f(v.radius, v.radius, v.half_length)),
+             v.rgba);
         for (float sign : {-1.0f, 1.0f}) {
           Eigen::Isometry3f end = v.pose;
           end.translate(Eigen::Vector3f(0, 0, sign * v.half_length));
-          Draw(sphere, Scaled(end, Eigen::Vector3f::Constant(v.radius)), v.rgba);
+          Draw(SphereFor(end.translation(), v.radius),
+               Scaled(end, Eigen::Vector3f::Constant(v.radius)), v.rgba);
         }
         break;
       }
@@ -868,9 +968,13 @@ SceneRenderer::SceneRenderer(const RenderOptions& options) : options_(options) {
   r.overlay_program = r.Link(kOverlayVertex, kOverlayFragment);
   r.u_size = gl.GetUniformLocation(r.overlay_program, "u_size");
 
+  using V = std::vector<Vertex>;
+  using I = std::vector<uint32_t>;
   r.box = r.Build(MakeBox);
-  r.sphere = r.Build(MakeSphere);
-  r.cylinder = r.Build(MakeCylinder);
+  r.sphere = r.Build([](V* v, I* i) { MakeSphere(v, i, 16, 32); });
+  r.cylinder = r.Build([](V* v, I* i) { MakeCylinder(v, i, 32); });
+  r.small_sphere = r.Build([](V* v, I* i) { MakeSphere(v, i, 6, 12); });
+  r.small_cylinder = r.Build([](V* v, I* i) { MakeCylinder(v, i, 12); });
   r.quad = r.Build(MakeQuad);
 
   for (auto [vao, vbo] : {std::pair{&r.overlay_vao, &r.overlay_vbo}, {&r.path_vao, &r.path_vbo}}) {
@@ -891,6 +995,7 @@ SceneRenderer::SceneRenderer(const RenderOptions& options) : options_(options) {
   gl.BindVertexArray(0);
 
   r.cache_path = options.cache_path;
+  r.cache_static = options.cache_static;
   r.MakeFramebuffers(options);
   if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
     throw Error("render: OpenGL error " + std::to_string(err) + " while setting up");
@@ -906,6 +1011,8 @@ SceneRenderer::~SceneRenderer() {
   r.Release(&r.box);
   r.Release(&r.sphere);
   r.Release(&r.cylinder);
+  r.Release(&r.small_sphere);
+  r.Release(&r.small_cylinder);
   r.Release(&r.quad);
   gl.DeleteVertexArrays(1, &r.overlay_vao);
   gl.DeleteBuffers(1, &r.overlay_vbo);
@@ -913,10 +1020,11 @@ SceneRenderer::~SceneRenderer() {
   gl.DeleteBuffers(1, &r.path_vbo);
   gl.DeleteProgram(r.mesh_program);
   gl.DeleteProgram(r.overlay_program);
-  for (GLuint* fbo : {&r.msaa_fbo, &r.resolve_fbo}) {
+  for (GLuint* fbo : {&r.msaa_fbo, &r.resolve_fbo, &r.layer_fbo}) {
     if (*fbo) gl.DeleteFramebuffers(1, fbo);
   }
-  for (GLuint* rb : {&r.msaa_color, &r.msaa_depth, &r.resolve_color, &r.resolve_depth}) {
+  for (GLuint* rb : {&r.msaa_color, &r.msaa_depth, &r.resolve_color, &r.resolve_depth,
+                     &r.layer_color, &r.layer_depth}) {
     if (*rb) gl.DeleteRenderbuffers(1, rb);
   }
 }
@@ -937,12 +1045,11 @@ void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overl
   r.context.MakeCurrent();
   const float scale = static_cast<float>(options_.supersample);
 
-  // ---- Target and clear.
-  gl.BindFramebuffer(GL_FRAMEBUFFER, r.samples > 1 ? r.msaa_fbo : r.resolve_fbo);
+  // ---- Target and state.
+  const GLuint draw_fbo = r.samples > 1 ? r.msaa_fbo : r.resolve_fbo;
   glViewport(0, 0, r.fb_width, r.fb_height);
   const Eigen::Vector3f& bg = options_.background;
   glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
@@ -957,13 +1064,26 @@ void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overl
   gl.Uniform3fv(r.u_light_dir, 1, light.data());
   gl.Uniform1f(r.u_ambient, kAmbient);
   gl.Uniform1i(r.u_grid, 0);
+  r.view_proj = view_proj;
+  r.px_per_ndc = 0.5f * static_cast<float>(r.fb_height);
 
   Eigen::AlignedBox3f bounds = scene.bounds;
   if (bounds.isEmpty())
     bounds = Eigen::AlignedBox3f(Eigen::Vector3f(-1, -1, 0), Eigen::Vector3f(1, 1, 1));
   const float extent = std::max(bounds.sizes().head<2>().maxCoeff(), 1e-3f);
 
-  if (options_.draw_floor) {
+  // The goal marker and the floor. The floor comes after the opaque visuals, so that the depth
+  // test rejects its (grid-shaded) fragments under walls and platforms before they are shaded.
+  auto draw_goal = [&] {
+    if (!options_.draw_goal || !scene.has_goal) return;
+    const float radius =
+        options_.goal_radius > 0 ? options_.goal_radius : std::max(0.02f * extent, 0.03f);
+    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+    pose.translation() = scene.goal;
+    r.Draw(r.sphere, Impl::Scaled(pose, Eigen::Vector3f::Constant(radius)), options_.goal_color);
+  };
+  auto draw_floor = [&] {
+    if (!options_.draw_floor) return;
     const float spacing = options_.grid_spacing > 0 ? options_.grid_spacing : NiceSpacing(extent);
     gl.Uniform1i(r.u_grid, 1);
     gl.Uniform1f(r.u_grid_spacing, spacing);
@@ -986,19 +1106,59 @@ void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overl
     r.Draw(r.quad, Impl::Scaled(pose, half), floor);
     glDisable(GL_POLYGON_OFFSET_FILL);
     gl.Uniform1i(r.u_grid, 0);
+  };
+
+  // What stayed the same since the previous frame comes from the static layer (drawn now if it
+  // is new); the rest is drawn over it. Without a layer: everything, in the same order.
+  Impl::LayerKey key;
+  key.view_proj = view_proj;
+  key.floor_height = scene.floor_height;
+  key.bounds_min = bounds.min();
+  key.bounds_max = bounds.max();
+  key.has_goal = scene.has_goal;
+  key.goal = scene.goal;
+  bool layer = r.cache_static && r.LayerMatches(scene, key);
+  if (!layer && r.cache_static && r.ChooseLayer(scene, key)) {
+    r.MakeLayerFramebuffer();
+    gl.BindFramebuffer(GL_FRAMEBUFFER, r.layer_fbo);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    for (size_t i = 0; i < scene.visuals.size(); ++i) {
+      if (r.in_layer[i]) r.DrawVisual(scene.visuals[i]);
+    }
+    draw_goal();
+    draw_floor();
+    layer = true;
+  }
+  gl.BindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
+  if (layer) {
+    // A plain copy of both buffers (OpenGL 4.3; llvmpipe copies memory, where a blit would
+    // draw two full-screen passes).
+    const GLuint color = r.samples > 1 ? r.msaa_color : r.resolve_color;
+    const GLuint depth = r.samples > 1 ? r.msaa_depth : r.resolve_depth;
+    gl.CopyImageSubData(r.layer_color, GL_RENDERBUFFER, 0, 0, 0, 0, color, GL_RENDERBUFFER, 0, 0, 0,
+                        0, r.fb_width, r.fb_height, 1);
+    gl.CopyImageSubData(r.layer_depth, GL_RENDERBUFFER, 0, 0, 0, 0, depth, GL_RENDERBUFFER, 0, 0, 0,
+                        0, r.fb_width, r.fb_height, 1);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
+    for (size_t i = 0; i < scene.visuals.size(); ++i) {
+      const SceneVisual& v = scene.visuals[i];
+      if (!r.in_layer[i] && v.rgba.w() >= 1.0f) r.DrawVisual(v);
+    }
+  } else {
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    for (const SceneVisual& v : scene.visuals) {
+      if (v.rgba.w() >= 1.0f) r.DrawVisual(v);
+    }
+    draw_goal();
+    draw_floor();
+  }
+  if (r.cache_static) {
+    r.previous = scene.visuals;
+    r.previous_key = key;
+    r.previous_valid = true;
   }
 
-  // Opaque visuals, then the goal marker, then translucent visuals (blended, no depth writes).
-  for (const SceneVisual& v : scene.visuals) {
-    if (v.rgba.w() >= 1.0f) r.DrawVisual(v);
-  }
-  if (options_.draw_goal && scene.has_goal) {
-    const float radius =
-        options_.goal_radius > 0 ? options_.goal_radius : std::max(0.02f * extent, 0.03f);
-    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
-    pose.translation() = scene.goal;
-    r.Draw(r.sphere, Impl::Scaled(pose, Eigen::Vector3f::Constant(radius)), options_.goal_color);
-  }
+  // Translucent visuals last (blended, no depth writes).
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);

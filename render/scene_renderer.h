@@ -21,8 +21,10 @@ struct RenderOptions {
   int width = 640;   // output size, px (1..8192)
   int height = 480;  // px
   // Anti-aliasing: a multisample framebuffer of this many samples (1 = off) and/or rendering
-  // at supersample x the size and averaging down (1 = off). Both may be combined.
-  int msaa_samples = 4;
+  // at supersample x the size and averaging down (1 = off). Both may be combined. Overlays
+  // (paths, subgoals, legend) are anti-aliased analytically either way; a top-down map's
+  // walls are axis-aligned, so 1 sample is the video default (DefaultMsaa).
+  int msaa_samples = 1;
   int supersample = 1;
   Eigen::Vector3f background{0.93f, 0.94f, 0.96f};  // RGB [0, 1], where nothing is drawn
   bool draw_floor = true;
@@ -40,7 +42,17 @@ struct RenderOptions {
   // path extends the last one (same points, colours, camera): a video's frames. false = rebuild
   // it every frame (the benchmark's comparator); the picture is the same either way.
   bool cache_path = true;
+  // Draw the floor, the goal marker and the opaque visuals that did not change since the
+  // previous frame once, into a static layer, and copy it into the following frames before
+  // drawing what moved (a video's walls and floor under a walking robot). false = draw
+  // everything every frame (the benchmark's comparator). The pictures are the same either way.
+  bool cache_static = true;
 };
+
+// The multisample count videos use by default: 1 for the top camera (axis-aligned walls,
+// analytically smoothed overlays; 3x the frame rate of 4 samples), 4 for the perspective
+// cameras, where slanted edges would show their steps.
+int DefaultMsaa(CameraKind camera);
 
 // The lighting model, exposed so tests can predict colours: a face with unit normal n and
 // colour c is drawn as c * (kAmbient + (1 - kAmbient) * max(0, n . LightDirection())).

@@ -208,6 +208,7 @@ Image RenderWorldPreview(const WorldSpec& spec, const PreviewOptions& options) {
     ro.height += ro.height % 2;
   }
   ro.supersample = options.supersample;
+  ro.msaa_samples = options.msaa_samples;
   if (map) ApplyMapStyle(spec, &ro);
   SceneRenderer renderer(ro);
   const float margin = options.grid_labels ? kGridLabelMargin : 0.04f;

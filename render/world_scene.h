@@ -39,6 +39,7 @@ struct PreviewOptions {
   std::optional<CameraKind> camera;  // default: top for mazes, fixed for arm worlds
   bool grid_labels = false;          // the x of each column and the y of each row on the edges
   int supersample = 2;
+  int msaa_samples = 4;  // one picture: the finest anti-aliasing
 };
 
 // The picture of `brhpo world preview`: WorldPreviewScene with the map visuals, seen from above

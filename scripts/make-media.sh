@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the pictures and videos of media/ shown in the README's Gallery section.
 #   bash scripts/make-media.sh [BRHPO_BINARY [PART...]]   (default: build/app/brhpo, every part)
-# Parts: previews (world previews, no physics); ant (an ant in AntMaze: a 1000-step run, random
+# Parts: previews (world previews, no physics); quality (the render README's side-by-side of the
+# old 4x MSAA video frame and the new default, from the PointMaze run below, needs ffmpeg); ant (an ant in AntMaze: a 1000-step run, random
 # actions throughout since start_steps is 5000, evaluated and filmed by the follow camera);
 # pointmaze (draws the PointMaze runs of `bench/learning.sh suite PointMaze`, PM_RUNS, default
 # runs/learning/PointMaze-brhpo-s*: seed 1's final checkpoint's evaluation episode up to the
@@ -23,8 +24,27 @@ for part in $parts; do
   case "$part" in
     previews)
       "$brhpo" world preview PointMaze -o media/pointmaze-preview.png --size 480x480
-      "$brhpo" world preview AntBigMaze -o media/antbigmaze-preview.png --size 800x400
+      "$brhpo" world preview AntBigMaze -o media/antbigmaze-preview.png --size 800x400 --grid-labels
       "$brhpo" world preview AntFall -o media/antfall-preview.png --size 400x560
+      "$brhpo" world preview AntPush -o media/antpush-preview.png --size 480x480
+      ;;
+    quality)
+      # One PointMaze evaluation episode (seed 1's final checkpoint, as in the pointmaze part) as
+      # a 640x480 video with the old default (4x MSAA) and the new one (1 sample, analytic
+      # smoothing of the overlay); the last frame of each, as the viewer sees it after H.264, its
+      # middle 320x240 enlarged 2x without smoothing: left 4x MSAA, right the default.
+      runs=${PM_RUNS:-$(ls -d runs/learning/PointMaze-brhpo-s* 2> /dev/null | tr '\n' ' ')}
+      read -r -a dirs <<< "$runs"
+      [[ ${#dirs[@]} -gt 0 ]] || { echo "make-media: no PointMaze runs (bench/learning.sh suite PointMaze)" >&2; exit 1; }
+      "$brhpo" render "${dirs[0]}" --until-success --msaa 4 -o runs/media/quality-msaa4.mp4
+      "$brhpo" render "${dirs[0]}" --until-success -o runs/media/quality-default.mp4
+      for v in msaa4 default; do
+        ffmpeg -loglevel error -y -sseof -0.5 -i runs/media/quality-$v.mp4 -update 1 \
+          runs/media/quality-$v-last.png
+      done
+      ffmpeg -loglevel error -y -i runs/media/quality-msaa4-last.png -i runs/media/quality-default-last.png \
+        -filter_complex "[0]crop=320:240:160:120,scale=640:480:flags=neighbor[a];[1]crop=320:240:160:120,scale=640:480:flags=neighbor[b];[a][b]hstack=inputs=2" \
+        -frames:v 1 media/render-quality.png
       ;;
     ant)
       rm -rf runs/media/antmaze
@@ -53,7 +73,7 @@ for part in $parts; do
         --title "AntMazeSmall, seed 1: BrHPO and flat SAC"
       ;;
     *)
-      echo "make-media: unknown part '$part' (previews, ant, pointmaze, antmazesmall)" >&2
+      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall)" >&2
       exit 1
       ;;
   esac

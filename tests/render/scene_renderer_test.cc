@@ -300,6 +300,37 @@ TEST(SceneRenderer, KeptPathGeometryGivesTheSamePicturesAsRebuilding) {
   }
 }
 
+// Drawing what stayed the same from the static layer gives the same pictures as drawing
+// everything: while a ball moves over the wall scene, when the wall changes colour, when the
+// number of visuals changes, and when the camera moves; with and without multisampling.
+TEST(SceneRenderer, StaticLayerGivesTheSamePicturesAsDrawingEverything) {
+  for (int samples : {1, 4}) {
+    RenderOptions layered = SmallOptions();
+    layered.msaa_samples = samples;
+    RenderOptions plain = layered;
+    plain.cache_static = false;
+    SceneRenderer a(layered), b(plain);
+    Scene scene = WallScene();
+    SceneVisual ball;
+    ball.name = "ball";
+    ball.kind = ShapeKind::kSphere;
+    ball.radius = 0.6f;
+    ball.rgba = Eigen::Vector4f(0.9f, 0.1f, 0.9f, 1.0f);
+    scene.visuals.push_back(ball);
+    const Overlay overlay = TrajectoryOverlay(LTrajectory(), 30, 0.05f);
+    for (int frame = 0; frame < 12; ++frame) {
+      Scene s = scene;
+      s.visuals[1].pose.translation() = Eigen::Vector3f(-4.0f + 0.7f * frame, 0.5f, 0.6f);
+      if (frame >= 6) s.visuals[0].rgba = Eigen::Vector4f(0.3f, 0.5f, 0.9f, 1.0f);
+      if (frame == 8) s.visuals.push_back(s.visuals[0]);
+      Camera camera = MakeCamera(CameraKind::kTop, s, layered.width, layered.height);
+      if (frame >= 10) camera = MakeCamera(CameraKind::kFollow, s, layered.width, layered.height);
+      ASSERT_EQ(a.Render(s, camera, &overlay).rgb, b.Render(s, camera, &overlay).rgb)
+          << "frame " << frame << ", " << samples << " samples";
+    }
+  }
+}
+
 TEST(SceneRenderer, FollowAndFixedCamerasLookAtTheirTargets) {
   RenderOptions options = SmallOptions();
   options.draw_goal = false;

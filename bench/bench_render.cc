@@ -6,6 +6,7 @@
 // and the robot's visuals move along it, so consecutive frames differ and the encoder has real
 // work. The comparator, in the same run, is the renderer with the settings that were the
 // defaults before (4x MSAA, encoding in the rendering thread, everything drawn every frame).
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -51,6 +52,14 @@ Trajectory SyntheticTrajectory(const Scene& scene, int steps) {
   return t;
 }
 
+// User and system time of this process, every thread, s.
+double ProcessCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 // One configuration of the renderer and the video writer.
 struct Setting {
   std::string name;
@@ -63,6 +72,10 @@ struct Setting {
 struct Rates {
   double render_fps = 0.0;
   double encode_fps = 0.0;
+  // Processor time of the whole process (every thread: llvmpipe's, the encoder's) per frame,
+  // ms; less sensitive to other load on a shared machine than the frame rates.
+  double render_cpu_ms = 0.0;
+  double encode_cpu_ms = 0.0;
   double kib_per_frame = 0.0;
   std::string codec;
 };
@@ -107,12 +120,14 @@ Rates Measure(const Setting& setting, const Scene& scene, const Trajectory& traj
   renderer.Render(scene_of(0), camera, &overlay, &frame);
   int frames = 0;
   double start = NowSeconds();
+  double cpu = ProcessCpuSeconds();
   while (NowSeconds() - start < seconds || frames < 5) {
     overlay = overlay_of(frames);
     renderer.Render(scene_of(frames), camera, &overlay, &frame);
     ++frames;
   }
   rates.render_fps = frames / (NowSeconds() - start);
+  rates.render_cpu_ms = 1000.0 * (ProcessCpuSeconds() - cpu) / frames;
 
   // Rendering and encoding into a video file, closing included.
   const std::string path = (std::filesystem::temp_directory_path() /
@@ -122,6 +137,7 @@ Rates Measure(const Setting& setting, const Scene& scene, const Trajectory& traj
     render::VideoWriter video(path, width, height, 30.0, setting.background_encoding);
     frames = 0;
     start = NowSeconds();
+    cpu = ProcessCpuSeconds();
     while (NowSeconds() - start < seconds || frames < 5) {
       overlay = overlay_of(frames);
       renderer.Render(scene_of(frames), camera, &overlay, &frame);
@@ -130,6 +146,7 @@ Rates Measure(const Setting& setting, const Scene& scene, const Trajectory& traj
     }
     video.Close();
     rates.encode_fps = frames / (NowSeconds() - start);
+    rates.encode_cpu_ms = 1000.0 * (ProcessCpuSeconds() - cpu) / frames;
     rates.codec = video.codec();
     rates.kib_per_frame = static_cast<double>(std::filesystem::file_size(path)) / 1024.0 / frames;
   }
@@ -169,19 +186,27 @@ void RunRenderBenchmark(const Options& opt, Report& report) {
   report.Line("render: " + world + " (" + std::to_string(scene.visuals.size()) + " visuals) at " +
               std::to_string(width) + "x" + std::to_string(height) + ", top camera, " +
               std::to_string(kSteps) + "-step path with map legend");
-  const Rates old_rates =
-      Measure(before, scene, trajectory, kSteps, width, height, opt.seconds, legend, &gl_renderer);
+  // --set compare=0 skips the comparator (to profile the defaults alone).
+  const bool compare = opt.Param("compare", 1.0) != 0.0;
+  const Rates old_rates = compare ? Measure(before, scene, trajectory, kSteps, width, height,
+                                            opt.seconds, legend, &gl_renderer)
+                                  : Rates{};
   const Rates new_rates =
       Measure(now, scene, trajectory, kSteps, width, height, opt.seconds, legend, &gl_renderer);
   report.Line("  comparator: " + before.name);
   report.Figure("before_render_fps", old_rates.render_fps, "frames/s");
   report.Figure("before_render_encode_fps", old_rates.encode_fps, "frames/s");
+  report.Figure("before_render_cpu_ms", old_rates.render_cpu_ms, "ms/frame");
+  report.Figure("before_render_encode_cpu_ms", old_rates.encode_cpu_ms, "ms/frame");
   report.Line("  defaults: " + now.name);
   report.Figure("render_fps", new_rates.render_fps, "frames/s");
   report.Figure("render_encode_fps", new_rates.encode_fps, "frames/s");
+  report.Figure("render_cpu_ms", new_rates.render_cpu_ms, "ms/frame");
+  report.Figure("render_encode_cpu_ms", new_rates.encode_cpu_ms, "ms/frame");
   report.Figure("video_kib_per_frame", new_rates.kib_per_frame, "KiB");
   report.Figure("render_speedup", new_rates.render_fps / old_rates.render_fps, "x");
   report.Figure("render_encode_speedup", new_rates.encode_fps / old_rates.encode_fps, "x");
+  report.Figure("render_encode_cpu_ratio", old_rates.encode_cpu_ms / new_rates.encode_cpu_ms, "x");
   report.Note("gl_renderer", gl_renderer);
   report.Note("codec", new_rates.codec);
   report.Note("world", world);
@@ -192,7 +217,8 @@ void RunRenderBenchmark(const Options& opt, Report& report) {
 void RegisterRenderBenchmarks() {
   Register(Benchmark{"render",
                      "frames/s of the OSMesa renderer at 640x480 on a task scene, alone and with "
-                     "video encoding (--world, --set width=/height=/msaa=)",
+                     "video encoding, against the old settings (--world, --set "
+                     "width=/height=/msaa=/compare=0)",
                      RunRenderBenchmark});
 }
 

@@ -61,6 +61,47 @@ TEST(RenderCli, WorldPreviewWritesAPicture) {
   EXPECT_NE(run.output.find("pointmaze.png"), std::string::npos);
 }
 
+// A maze written as a new user would, start at the top left of the grid and goal at the bottom
+// right: the picture shows them there (row 0 at the top), with or without grid labels.
+TEST(RenderCli, WorldPreviewShowsTheGridAsWritten) {
+  const fs::path dir = TempDir("orientation");
+  WriteText(dir / "corner.yaml",
+            "cell_size: 4\nlayout: |\n  #######\n  #S....#\n  #.###.#\n  #.#..G#\n  #######\n");
+  for (const std::string flags : {"", " --grid-labels"}) {
+    SCOPED_TRACE(flags);
+    const fs::path out = dir / "corner.png";
+    const CliRun run = Brhpo("world preview " + (dir / "corner.yaml").string() +
+                             " --size 350x350 -o " + out.string() + flags);
+    ASSERT_EQ(run.code, 0) << run.output;
+    const cv::Mat image = cv::imread(out.string());  // BGR
+    ASSERT_EQ(image.cols, 350);
+    // Centres of the yellow start pad and of the green goal (pad and marker), in pixels.
+    cv::Point2d start(0, 0), goal(0, 0);
+    int n_start = 0, n_goal = 0;
+    for (int y = 0; y < image.rows; ++y) {
+      for (int x = 0; x < image.cols; ++x) {
+        const cv::Vec3b c = image.at<cv::Vec3b>(y, x);
+        const int b = c[0], g = c[1], r = c[2];
+        if (r > 180 && g > 150 && b < 90) {
+          start += cv::Point2d(x, y);
+          ++n_start;
+        } else if (g > r + 40 && g > b + 40) {
+          goal += cv::Point2d(x, y);
+          ++n_goal;
+        }
+      }
+    }
+    ASSERT_GT(n_start, 20);
+    ASSERT_GT(n_goal, 20);
+    start /= n_start;
+    goal /= n_goal;
+    // Four columns and two rows apart, as in the file: right of and below the start.
+    EXPECT_GT(goal.x - start.x, 100) << start << " " << goal;
+    EXPECT_GT(goal.y - start.y, 50) << start << " " << goal;
+    EXPECT_NEAR((goal.x - start.x) / (goal.y - start.y), 2.0, 0.2) << start << " " << goal;
+  }
+}
+
 TEST(RenderCli, WorldPreviewOfAMissingFileIsOneClearError) {
   const CliRun run = Brhpo("world preview /nonexistent/maze.yaml -o /tmp/x.png");
   EXPECT_EQ(run.code, 1);

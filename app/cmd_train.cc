@@ -1,4 +1,4 @@
-// `brhpo train` and `brhpo eval` (issue 6): argument parsing and wiring of MakeEnv, the
+// `brhpo train` and `brhpo eval`: argument parsing and wiring of MakeEnv, the
 // trainer (agent/brhpo/trainer.h) and the run directory (agent/brhpo/run_directory.h).
 #include <unistd.h>
 
@@ -28,16 +28,6 @@ std::atomic<bool> g_stop{false};
 extern "C" void OnStopSignal(int sig) {
   // First signal: finish the episode, checkpoint, exit. Second: leave at once.
   if (g_stop.exchange(true)) _exit(128 + sig);
-}
-
-// The world file's `agent:` block (shared/spec/brhpo.md's table, as the world declares it).
-void ApplyWorldDefaults(const AgentDefaults& a, BrhpoConfig* c) {
-  if (a.k) c->k = *a.k;
-  if (a.lambda1) c->lambda1 = static_cast<float>(*a.lambda1);
-  if (a.lambda2) c->lambda2 = static_cast<float>(*a.lambda2);
-  if (a.high_auto_entropy) c->high_auto_entropy = *a.high_auto_entropy;  // a world may say
-  if (a.start_steps) c->start_steps = *a.start_steps;
-  if (a.eval_every) c->eval_every = *a.eval_every;
 }
 
 std::string Duration(double s) {
@@ -74,26 +64,17 @@ struct TrainArgs {
   std::string preset = "default";
 };
 
-// Defaults of the world < its file's agent block < --preset < --config < flags < --set.
 BrhpoConfig ResolveConfig(const TrainArgs& a) {
-  std::string world = a.world;
-  if (world.empty() && !a.config_file.empty()) {
-    BrhpoConfig probe;
-    ApplyConfigFile(&probe, a.config_file);
-    world = probe.world;
-  }
-  if (world.empty()) world = "AntMaze";
-  BrhpoConfig c = DefaultConfigFor(world);
-  ApplyWorldDefaults(LoadWorldByNameOrPath(world).agent, &c);
-  ApplyPreset(&c, a.preset);
-  if (!a.config_file.empty()) ApplyConfigFile(&c, a.config_file);
-  c.world = world;
-  if (!a.algo.empty()) SetConfigValue(&c, "algo", a.algo, Location{"--algo", 0, 0, ""});
-  if (a.steps > 0) c.steps = a.steps;
-  if (a.seed >= 0) c.seed = static_cast<uint64_t>(a.seed);
-  for (const std::string& s : a.sets) ApplyConfigAssignment(&c, s);
-  c.Validate();
-  return c;
+  ConfigSources sources;
+  sources.world = a.world;
+  sources.preset = a.preset;
+  sources.config_file = a.config_file;
+  sources.algo = a.algo;
+  sources.steps = a.steps;
+  sources.seed = a.seed;
+  sources.sets = a.sets;
+  return brhpo::ResolveConfig(
+      sources, [](const std::string& w) { return LoadWorldByNameOrPath(w).agent.Assignments(); });
 }
 
 void RunTrain(const TrainArgs& a) {
@@ -200,23 +181,22 @@ struct EvalArgs {
   int episodes = 0;
   bool json = false;
   bool record = false;
+  bool stochastic = false;
 };
 
 void RunEval(const EvalArgs& a) {
   RunDirectory dir = RunDirectory::Open(a.run);
   const BrhpoConfig& config = dir.config();
   const std::string path = ResolveCheckpoint(a.run, a.checkpoint);
-  const Checkpoint ckpt = Checkpoint::Load(path);
-  CheckCheckpointBelongsTo(ckpt, config);
   auto env = MakeEnv(config.world);
-  Rng init(0);
-  BrhpoAgent agent(config, EnvSpec::Of(*env), init);
-  agent.Load(ckpt);
-  const int64_t step = CheckpointEnvSteps(ckpt);
+  const TrainedPolicy policy = LoadTrainedPolicy(Checkpoint::Load(path), config, EnvSpec::Of(*env));
+  const int64_t step = policy.env_steps;
   const int episodes = a.episodes > 0 ? a.episodes : config.eval_episodes;
   env->set_eval_episode(0);
   Rng rng = EvalRng(config.seed);
-  const EvalResult result = Evaluate(*env, agent, episodes, a.record ? episodes : 0, rng, step);
+  Rng explore(config.seed + 1);  // --stochastic only
+  const EvalResult result = Evaluate(*env, *policy.agent, episodes, a.record ? episodes : 0, rng,
+                                     step, nullptr, a.stochastic ? &explore : nullptr);
   if (a.record) dir.WriteTrajectories(result);
   if (a.json) {
     nlohmann::json j;
@@ -228,10 +208,11 @@ void RunEval(const EvalArgs& a) {
     j["final_distance"] = result.metrics.final_distance;
     j["return"] = result.metrics.episode_return;
     j["reachability"] = result.metrics.reachability;
+    j["stochastic"] = a.stochastic;
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("%s\n", path.c_str());
-    PrintEval("eval", result);
+    PrintEval(a.stochastic ? "eval (stochastic actions)" : "eval", result);
   }
 }
 
@@ -268,6 +249,9 @@ void RegisterTrainCommands(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   eval->add_flag("--json", eargs->json, "print one JSON object");
   eval->add_flag("--record", eargs->record, "also write the episodes under <run>/trajectories/");
+  eval->add_flag("--stochastic", eargs->stochastic,
+                 "sample actions at both levels as in training, not the policies' means (a "
+                 "diagnostic; the run's eval.csv is always deterministic)");
   eval->callback([eargs] { RunEval(*eargs); });
 }
 

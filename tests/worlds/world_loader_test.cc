@@ -62,6 +62,7 @@ TEST(WorldLoader, MinimalFileGetsTheDocumentedDefaults) {
   EXPECT_EQ(w.noise_sigma, 0.0);
   EXPECT_FALSE(w.agent.k.has_value());
   EXPECT_FALSE(w.agent.lambda1.has_value());
+  EXPECT_TRUE(w.agent.Assignments().empty());
 }
 
 TEST(WorldLoader, ArmDefaults) {
@@ -78,6 +79,35 @@ TEST(WorldLoader, ArmDefaults) {
   EXPECT_EQ(w.subgoal_high, Eigen::Vector3d(1, 1, 1));
   EXPECT_EQ(w.train_goals.sigma, Eigen::Vector3d(0.1, 0.1, 0.1));
   EXPECT_FALSE(w.table.present);
+}
+
+TEST(WorldLoader, ArmRobotTipAndEffortOverrides) {
+  const std::string arm =
+      "kind: arm\n"
+      "train_goals: {sample: normal, mean: [0, 0.25, 0], sigma: 0.1}\n"
+      "eval_goals: [[0, 0.25, 0]]\n";
+  const WorldSpec w = LoadWorldFromString(
+      arm + "robot:\n  urdf: kuka/model.urdf\n  tip: lbr_iiwa_link_7\n  effort: {j1: 50, j7: 0}\n",
+      "a.yaml");
+  EXPECT_EQ(w.robot.tip, "lbr_iiwa_link_7");
+  EXPECT_EQ(w.robot.tip_line, 6);
+  ASSERT_EQ(w.robot.effort.size(), 2u);
+  EXPECT_EQ(w.robot.effort[0].joint, "j1");
+  EXPECT_EQ(w.robot.effort[0].effort, 50.0);
+  EXPECT_EQ(w.robot.effort[1].joint, "j7");
+  EXPECT_EQ(w.robot.effort[1].effort, 0.0);
+  const WorldSpec all =
+      LoadWorldFromString(arm + "robot: {urdf: kuka/model.urdf, effort: 100}\n", "a.yaml");
+  ASSERT_EQ(all.robot.effort.size(), 1u);
+  EXPECT_EQ(all.robot.effort[0].joint, "");
+  EXPECT_EQ(ErrorOf(arm + "robot: {urdf: k.urdf, effort: 0}\n"),
+            "w.yaml:4:31: error: robot.effort: must be > 0 (the limit of every actuator), got 0");
+  EXPECT_EQ(ErrorOf(arm + "robot: {urdf: k.urdf, effort: {j1: -1}}\n"),
+            "w.yaml:4:36: error: robot.effort.j1: must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf(arm + "robot: {urdf: k.urdf, tip: \"\"}\n"),
+            "w.yaml:4:28: error: robot.tip: the name is empty");
+  EXPECT_EQ(ErrorOf(kGrid + "robot: {urdf: k.urdf, tip: foot}\n"),
+            "w.yaml:5:23: error: robot.tip: only for arm worlds (kind is maze)");
 }
 
 TEST(WorldLoader, ListLayoutAndExplicitKeys) {
@@ -105,6 +135,14 @@ TEST(WorldLoader, ListLayoutAndExplicitKeys) {
   EXPECT_EQ(w.agent.high_auto_entropy, true);
   EXPECT_EQ(w.agent.start_steps, 0);
   EXPECT_EQ(w.agent.eval_every, 100);
+  // As the trainer applies it: config keys and values, in this order.
+  using Pairs = std::vector<std::pair<std::string, std::string>>;
+  EXPECT_EQ(w.agent.Assignments(), (Pairs{{"k", "5"},
+                                          {"lambda1", "0.5"},
+                                          {"lambda2", "3"},
+                                          {"high_auto_entropy", "true"},
+                                          {"start_steps", "0"},
+                                          {"eval_every", "100"}}));
 }
 
 // ---- Grid checks ----------------------------------------------------------------------------
@@ -542,12 +580,13 @@ TEST(WorldLoader, ReadmeExamplesLoad) {
       ++blocks;
       SCOPED_TRACE(block);
       const WorldSpec w = LoadWorldFromString(block, "README.md");
-      EXPECT_EQ(w.kind, WorldKind::kMaze);
+      const bool arm = block.find("\nkind: arm\n") != std::string::npos;
+      EXPECT_EQ(w.kind, arm ? WorldKind::kArm : WorldKind::kMaze);
     } else if (inside) {
       block += line + "\n";
     }
   }
-  EXPECT_EQ(blocks, 2);
+  EXPECT_EQ(blocks, 3);
 }
 
 }  // namespace

@@ -238,7 +238,7 @@ struct RenderArgs {
   bool recorded = false;
   int64_t step = -1;
   std::string size = "640x480";
-  int msaa = -1;  // -1: 1 for the top camera, 4 for the others (RenderAntiAliasing)
+  int msaa = -1;  // -1: render::DefaultMsaa of the camera (1 for top, 4 for the others)
   int supersample = 1;
   double fps = 25.0;
   int stride = 1;

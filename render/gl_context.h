@@ -26,6 +26,7 @@ struct GlApi {
   X(PFNGLGENBUFFERSPROC, GenBuffers)                                         \
   X(PFNGLBINDBUFFERPROC, BindBuffer)                                         \
   X(PFNGLBUFFERDATAPROC, BufferData)                                         \
+  X(PFNGLBUFFERSUBDATAPROC, BufferSubData)                                   \
   X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                   \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                       \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)               \
@@ -59,7 +60,8 @@ struct GlApi {
   X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample) \
   X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)               \
   X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)                 \
-  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)
+  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                               \
+  X(PFNGLCOPYIMAGESUBDATAPROC, CopyImageSubData)
 #define BRHPO_GL_DECLARE(type, name) type name = nullptr;
   BRHPO_GL_FUNCTIONS(BRHPO_GL_DECLARE)
 #undef BRHPO_GL_DECLARE

@@ -21,18 +21,38 @@ struct RenderOptions {
   int width = 640;   // output size, px (1..8192)
   int height = 480;  // px
   // Anti-aliasing: a multisample framebuffer of this many samples (1 = off) and/or rendering
-  // at supersample x the size and averaging down (1 = off). Both may be combined.
-  int msaa_samples = 4;
+  // at supersample x the size and averaging down (1 = off). Both may be combined. Overlays
+  // (paths, subgoals, legend) are anti-aliased analytically either way; a top-down map's
+  // walls are axis-aligned, so 1 sample is the video default (DefaultMsaa).
+  int msaa_samples = 1;
   int supersample = 1;
   Eigen::Vector3f background{0.93f, 0.94f, 0.96f};  // RGB [0, 1], where nothing is drawn
   bool draw_floor = true;
   Eigen::Vector3f floor_color{0.86f, 0.85f, 0.82f};  // RGB [0, 1]
   Eigen::Vector3f grid_color{0.66f, 0.66f, 0.64f};   // RGB [0, 1]
   float grid_spacing = 0.0f;  // m between grid lines; 0 = auto (a round number, ~30 lines)
-  bool draw_goal = true;      // a sphere at Scene::goal when Scene::has_goal
+  Eigen::Vector2f grid_origin{0.0f, 0.0f};  // m, (x, y) a grid line of each direction crosses
+  // Draw the floor only under Scene::bounds (x-y), the background elsewhere: top-down maps,
+  // where the outside of the maze should not look like floor.
+  bool floor_within_bounds = false;
+  bool draw_goal = true;  // a sphere at Scene::goal when Scene::has_goal
   Eigen::Vector4f goal_color{0.10f, 0.78f, 0.22f, 1.0f};  // RGBA [0, 1]
   float goal_radius = 0.0f;  // m; 0 = auto (2 % of the bounds' larger side, at least 0.03)
+  // Keep the trajectory's geometry between frames and add only the new points when a frame's
+  // path extends the last one (same points, colours, camera): a video's frames. false = rebuild
+  // it every frame (the benchmark's comparator); the picture is the same either way.
+  bool cache_path = true;
+  // Draw the floor, the goal marker and the opaque visuals that did not change since the
+  // previous frame once, into a static layer, and copy it into the following frames before
+  // drawing what moved (a video's walls and floor under a walking robot). false = draw
+  // everything every frame (the benchmark's comparator). The pictures are the same either way.
+  bool cache_static = true;
 };
+
+// The multisample count videos use by default: 1 for the top camera (axis-aligned walls,
+// analytically smoothed overlays; 3x the frame rate of 4 samples), 4 for the perspective
+// cameras, where slanted edges would show their steps.
+int DefaultMsaa(CameraKind camera);
 
 // The lighting model, exposed so tests can predict colours: a face with unit normal n and
 // colour c is drawn as c * (kAmbient + (1 - kAmbient) * max(0, n . LightDirection())).
@@ -66,8 +86,9 @@ class SceneRenderer {
   std::unique_ptr<Impl> impl_;
 };
 
-// Burns caption lines into an image (top-left, white text on a dark band); used by the
-// renderer for Overlay::caption and by plots. Lines are drawn in order, one per row.
-void DrawCaption(const std::vector<std::string>& lines, Image* image);
+// Burns caption lines into an image (top-left, or bottom-left with `bottom`; white text on a
+// dark band); used by the renderer for Overlay::caption and by plots. Lines are drawn in order,
+// one per row.
+void DrawCaption(const std::vector<std::string>& lines, Image* image, bool bottom = false);
 
 }  // namespace brhpo::render

@@ -4,14 +4,32 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "common/error.h"
 
 namespace brhpo {
+namespace {
+
+// BRHPO_TEST_SLOW_WRITE_MS, read once (atomic_file.h); 0 when unset or not a number in range.
+int SlowWriteMs() {
+  static const int ms = [] {
+    const char* v = std::getenv("BRHPO_TEST_SLOW_WRITE_MS");
+    if (v == nullptr) return 0;
+    char* end = nullptr;
+    const long n = std::strtol(v, &end, 10);
+    return end != v && *end == '\0' && n > 0 && n <= 10000 ? static_cast<int>(n) : 0;
+  }();
+  return ms;
+}
+
+}  // namespace
 
 void WriteFileAtomically(const std::string& path, std::string_view contents) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
@@ -20,17 +38,28 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
     throw Error(Location{path, 0, 0, ""},
                 std::string("cannot create temporary file: ") + std::strerror(errno));
   }
-  size_t written = 0;
-  while (written < contents.size()) {
-    const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string reason = std::strerror(errno);
-      ::close(fd);
-      std::remove(tmp.c_str());
-      throw Error(Location{path, 0, 0, ""}, "write failed: " + reason);
+  // Writes contents[from, to) in full (write(2) may take fewer bytes at a time).
+  const auto write_range = [&](size_t from, size_t to) {
+    while (from < to) {
+      const ssize_t n = ::write(fd, contents.data() + from, to - from);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        const std::string reason = std::strerror(errno);
+        ::close(fd);
+        std::remove(tmp.c_str());
+        throw Error(Location{path, 0, 0, ""}, "write failed: " + reason);
+      }
+      from += static_cast<size_t>(n);
     }
-    written += static_cast<size_t>(n);
+  };
+  const int pause_ms = SlowWriteMs();
+  if (pause_ms > 0) {
+    const size_t half = contents.size() / 2;
+    write_range(0, half);
+    std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
+    write_range(half, contents.size());
+  } else {
+    write_range(0, contents.size());
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const std::string reason = std::strerror(errno);

@@ -89,16 +89,20 @@ void ExpectSameRun(const std::string& reference, const std::string& run) {
 }
 
 // Starts `brhpo train ARGS` in a child process (output to LOG), with RLIMIT_FSIZE set to
-// fsize_limit bytes when it is > 0.
-pid_t Start(const std::string& args, const std::string& log, rlim_t fsize_limit = 0) {
+// fsize_limit bytes when it is > 0, and each atomic write paused slow_write_ms halfway.
+pid_t Start(const std::string& args, const std::string& log, rlim_t fsize_limit = 0,
+            int slow_write_ms = 0) {
   const pid_t pid = fork();
   if (pid == 0) {
     if (fsize_limit > 0) {
       const rlimit limit{fsize_limit, fsize_limit};
       setrlimit(RLIMIT_FSIZE, &limit);
     }
-    const std::string cmd =
-        "exec " + std::string(BRHPO_BINARY) + " train " + args + " >> " + log + " 2>&1";
+    // env execs the binary in the same process; slow_write_ms > 0 stretches each atomic write
+    // (BRHPO_TEST_SLOW_WRITE_MS, common/atomic_file.h) so a kill can land inside it.
+    const std::string cmd = "exec env BRHPO_TEST_SLOW_WRITE_MS=" + std::to_string(slow_write_ms) +
+                            " " + std::string(BRHPO_BINARY) + " train " + args + " >> " + log +
+                            " 2>&1";
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -120,16 +124,34 @@ bool HasTemporaryFile(const std::string& folder) {
   return false;
 }
 
-// Blocks until a file whose name holds ".tmp." is created in folder (a checkpoint write has
-// begun) or the timeout passes; true on such a file.
-bool WaitForCheckpointWrite(const std::string& folder, double timeout_s) {
+bool HasWholeCheckpoint(const std::string& folder) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    if (e.path().extension() == ".ckpt") return true;
+  }
+  return false;
+}
+
+// Blocks until folder holds a whole checkpoint file (*.ckpt) or the timeout passes.
+bool WaitForWholeCheckpoint(const std::string& folder, double timeout_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!HasWholeCheckpoint(folder)) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+// Blocks until `count` files whose names hold ".tmp." have been created in folder (checkpoint
+// writes have begun) or the timeout passes; true when they were.
+bool WaitForCheckpointWrites(const std::string& folder, int count, double timeout_s) {
   const int fd = inotify_init1(IN_CLOEXEC | IN_NONBLOCK);
   if (fd < 0) return false;
   const int wd = inotify_add_watch(fd, folder.c_str(), IN_CREATE);
-  bool seen = false;
+  int seen = 0;
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   alignas(inotify_event) char buf[4096];
-  while (wd >= 0 && !seen && std::chrono::steady_clock::now() < until) {
+  while (wd >= 0 && seen < count && std::chrono::steady_clock::now() < until) {
     const ssize_t n = read(fd, buf, sizeof(buf));
     if (n <= 0) {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -137,12 +159,12 @@ bool WaitForCheckpointWrite(const std::string& folder, double timeout_s) {
     }
     for (ssize_t off = 0; off < n;) {
       const auto* ev = reinterpret_cast<const inotify_event*>(buf + off);
-      if (ev->len > 0 && std::string(ev->name).find(".tmp.") != std::string::npos) seen = true;
+      if (ev->len > 0 && std::string(ev->name).find(".tmp.") != std::string::npos) ++seen;
       off += static_cast<ssize_t>(sizeof(inotify_event) + ev->len);
     }
   }
   close(fd);
-  return seen;
+  return seen >= count;
 }
 
 class CrashResume : public ::testing::Test {
@@ -150,7 +172,10 @@ class CrashResume : public ::testing::Test {
   static void SetUpTestSuite() {
     reference_ = new std::string(testing::UniqueTempPath("crash_reference"));
     fs::remove_all(*reference_);
+    const auto start = std::chrono::steady_clock::now();
     const CliRun r = Brhpo("train " + kFull + " --out " + *reference_);
+    reference_seconds_ =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ASSERT_EQ(r.code, 0) << r.output;
   }
   static void TearDownTestSuite() {
@@ -158,8 +183,10 @@ class CrashResume : public ::testing::Test {
     delete reference_;
   }
   static std::string* reference_;
+  static double reference_seconds_;  // the uninterrupted run's wall time on this machine
 };
 std::string* CrashResume::reference_ = nullptr;
+double CrashResume::reference_seconds_ = 1.0;
 
 // kill -9 at random moments (and at the start of checkpoint writes), resume after each.
 TEST_F(CrashResume, KilledAtRandomMomentsAndResumedEqualsUninterrupted) {
@@ -170,34 +197,43 @@ TEST_F(CrashResume, KilledAtRandomMomentsAndResumedEqualsUninterrupted) {
   int kills = 0, during_writes = 0, fresh_starts = 0;
   bool finished = false;
   for (int attempt = 0; attempt < 12 && !finished; ++attempt) {
-    bool resumable = false;  // a whole checkpoint file (not only a temporary one) is there
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(run + "/checkpoints", ec)) {
-      resumable = resumable || e.path().extension() == ".ckpt";
-    }
+    const std::string folder = run + "/checkpoints";
+    const bool resumable = HasWholeCheckpoint(folder);
     if (!resumable) {
-      // Killed before its first checkpoint: nothing to resume, so it starts again.
+      // Nothing to resume (only the first attempt): it starts afresh.
       fs::remove_all(run);
       ++fresh_starts;
     }
-    const pid_t pid = Start(resumable ? "--resume " + run : kFull + " --out " + run, log);
+    // Odd attempts kill inside a checkpoint write, which a 150 ms pause halfway through every
+    // write makes wide enough on any machine.
+    const bool in_write = attempt % 2 == 1;
+    const pid_t pid =
+        Start(resumable ? "--resume " + run : kFull + " --out " + run, log, 0, in_write ? 150 : 0);
     if (attempt >= 8) {  // enough kills: let it finish
       const int code = Wait(pid);
       ASSERT_EQ(code, 0) << Read(log);
       finished = true;
       break;
     }
-    if (attempt % 2 == 1) {
-      // In the middle of a checkpoint write: the moment its temporary file appears.
-      for (int i = 0; i < 200 && !fs::exists(run + "/checkpoints"); ++i) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      }
-      if (WaitForCheckpointWrite(run + "/checkpoints", 20.0)) {
+    // A fresh run first reaches its first whole checkpoint, so that every kill below leaves
+    // something to resume from.
+    if (!resumable) {
+      ASSERT_TRUE(WaitForWholeCheckpoint(folder, 60.0)) << Read(log);
+    }
+    if (in_write) {
+      // Inside one of the next three checkpoint writes (a numbered checkpoint or latest.ckpt),
+      // at the moment its temporary file appears.
+      const int writes = 1 + static_cast<int>(rng.UniformInt(3));
+      if (WaitForCheckpointWrites(folder, writes, 60.0)) {
         kill(pid, SIGKILL);
-        if (HasTemporaryFile(run + "/checkpoints")) ++during_writes;
+        if (HasTemporaryFile(folder)) ++during_writes;
       }
     } else {
-      std::this_thread::sleep_for(std::chrono::duration<double>(rng.Uniform(0.05, 2.5)));
+      // A random moment within a fifth of a whole run's time on this machine (the
+      // uninterrupted run's wall time): a fast machine does not finish the run before the
+      // kills are done, a slow one still gets past its start.
+      std::this_thread::sleep_for(
+          std::chrono::duration<double>(rng.Uniform(0.02, 0.2) * reference_seconds_));
     }
     kill(pid, SIGKILL);
     const int code = Wait(pid);

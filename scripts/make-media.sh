@@ -65,12 +65,15 @@ for part in $parts; do
         --title "BrHPO on PointMaze (${#dirs[@]} seeds, mean +- s.e.)"
       ;;
     antmazesmall)
-      runs=${AMS_RUNS:-runs/learning/AntMazeSmall-brhpo-s1 runs/learning/AntMazeSmall-sac-s1}
+      # Default: the suite's seed-1 runs that exist (BrHPO first; flat SAC when it has run).
+      default_runs=runs/learning/AntMazeSmall-brhpo-s1
+      [[ -d runs/learning/AntMazeSmall-sac-s1 ]] && default_runs+=" runs/learning/AntMazeSmall-sac-s1"
+      runs=${AMS_RUNS:-$default_runs}
       read -r -a dirs <<< "$runs"
       "$brhpo" render "${dirs[0]}" --checkpoint best --camera top --size 480x480 --until-success \
         --fps 25 -o media/antmazesmall-trajectory.mp4
       "$brhpo" plot "${dirs[@]}" -o media/antmazesmall-curves.png --size 900x360 --right final_distance \
-        --title "AntMazeSmall, seed 1: BrHPO and flat SAC"
+        --title "AntMazeSmall, seed 1"
       ;;
     *)
       echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall)" >&2

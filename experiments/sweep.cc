@@ -344,9 +344,11 @@ Sweep Parse(const Ctx& ctx, const YAML::Node& root, const std::string& out_overr
           run.steps = b.steps;
           run.sets = b.sets;
           std::string name = NamePart(Stem(world)) + "-" + NamePart(algo);
-          for (const auto& [k, v] : combo) {
+          for (const auto& kv_combo : combo) {
+            const std::string& k = kv_combo.first;
+            const std::string& v = kv_combo.second;
             auto old = std::find_if(run.sets.begin(), run.sets.end(),
-                                    [&](const auto& kv) { return kv.first == k; });
+                                    [&k](const auto& kv) { return kv.first == k; });
             if (old != run.sets.end()) {
               old->second = v;
             } else {

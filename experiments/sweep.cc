@@ -193,11 +193,13 @@ void ReadGrid(const Ctx& ctx, const YAML::Node& node, const std::string& field,
                "is a sweep dimension: give it as worlds/algos/seeds/steps, not in " + field);
     }
     GridAxis axis{key, {}};
-    if (!it->second.IsSequence() || it->second.size() == 0) {
-      ctx.Fail(it->second, field + "." + key,
-               "expected a non-empty list of values, got " + Describe(it->second));
+    // A copy: it-> yields a temporary proxy, and a range-for over its member would outlive it.
+    const YAML::Node values = it->second;
+    if (!values.IsSequence() || values.size() == 0) {
+      ctx.Fail(values, field + "." + key,
+               "expected a non-empty list of values, got " + Describe(values));
     }
-    for (const YAML::Node& v : it->second) {
+    for (const YAML::Node& v : values) {
       const std::string value = ReadString(ctx, v, field + "." + key);
       if (std::find(axis.values.begin(), axis.values.end(), value) != axis.values.end()) {
         ctx.Fail(v, field + "." + key, "value '" + value + "' is given twice");

@@ -58,8 +58,10 @@ grep -q "sweep fail: 0 of 1 runs done, 1 failed" <<< "$out" || fail "failing run
 status=$("$brhpo" sweep status fail.yaml --no-squeue 2>&1)
 grep -q "PointMaze-brhpo-s1 *failed (exit 1)" <<< "$status" || fail "failed status: $status"
 
-# ---- run, stopped by SIGTERM once both runs have a checkpoint
-"$brhpo" sweep run sweep.yaml --jobs 2 > run1.log 2>&1 &
+# ---- run, stopped by SIGTERM once both runs have a checkpoint. Each atomic write pauses 300 ms
+# (BRHPO_TEST_SLOW_WRITE_MS, common/atomic_file.h), so that on a fast machine neither run can
+# finish between the second one's first checkpoint and the signal.
+BRHPO_TEST_SLOW_WRITE_MS=300 "$brhpo" sweep run sweep.yaml --jobs 2 > run1.log 2>&1 &
 runner=$!
 for _ in $(seq 1 600); do
   n=0

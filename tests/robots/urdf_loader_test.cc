@@ -328,6 +328,83 @@ TEST(UrdfLoaderErrorTest, ColladaNumberListWithAWordInItIsRefused) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }
 
+// Sets an environment variable for one scope.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (old_.empty()) {
+      ::unsetenv(name_);
+    } else {
+      ::setenv(name_, old_.c_str(), 1);
+    }
+  }
+
+ private:
+  const char* name_;
+  std::string old_;
+};
+
+// A COLLADA file on which Debian's assimp 5.2 allocates without bound (found by fuzzing). assimp
+// runs in a child process, and the parent refuses the file once the child passes its memory or
+// time limit; the loading process itself stays small and alive.
+TEST(UrdfLoaderErrorTest, MeshOnWhichAssimpRunsAwayIsStoppedAtItsLimits) {
+  TempDir dir;
+  std::ifstream in(
+      std::string(BRHPO_SOURCE_DIR) + "/tests/fuzz/urdf_loader/collada-runaway-memory.bin",
+      std::ios::binary);
+  ASSERT_TRUE(in.good());
+  std::string dae((std::istreambuf_iterator<char>(in)), {});
+  dae.erase(0, 1);  // the fuzz target's mode byte
+  dir.Write("meshes/runaway.dae", dae);
+  const std::string urdf = dir.Write("r.urdf", R"(<robot name="r">
+  <link name="a"><visual><geometry><mesh filename="meshes/runaway.dae"/></geometry></visual></link>
+</robot>)");
+  const std::string prefix = urdf + ":2: error: link 'a' <visual> <mesh>: cannot read mesh '" +
+                             (dir.path() / "meshes/runaway.dae").string() + "': ";
+  {
+    ScopedEnv memory("BRHPO_MESH_MEMORY_MB", "200");
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      LoadRobot(urdf);
+      ADD_FAILURE() << "loaded";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                prefix +
+                    "assimp used over 200 MiB of memory on it (BRHPO_MESH_MEMORY_MB raises "
+                    "the limit)");
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+              60.0);
+  }
+  {
+    ScopedEnv memory("BRHPO_MESH_MEMORY_MB", "20000");
+    ScopedEnv seconds("BRHPO_MESH_SECONDS", "1");
+    try {
+      LoadRobot(urdf);
+      ADD_FAILURE() << "loaded";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                prefix + "assimp took over 1 s on it (BRHPO_MESH_SECONDS raises the limit)");
+    }
+  }
+  {
+    ScopedEnv seconds("BRHPO_MESH_SECONDS", "soon");
+    try {
+      LoadRobot(urdf);
+      ADD_FAILURE() << "loaded";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                prefix +
+                    "environment variable BRHPO_MESH_SECONDS='soon' is not a positive whole "
+                    "number");
+    }
+  }
+}
+
 TEST(UrdfLoaderErrorTest, FileProblems) {
   try {
     LoadRobot("/nonexistent/robot.urdf");

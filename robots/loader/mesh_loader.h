@@ -15,7 +15,9 @@ namespace brhpo {
 // RViz), then multiplied component-wise by `scale`. Vertices are
 // indexed (identical vertices joined) and faces triangulated. Throws brhpo::Error at `where`
 // (with the path in the message) if the file is missing, assimp cannot read it, or it holds no
-// triangle.
+// triangle. assimp runs in a forked child process, so that a malformed file on which it
+// crashes, hangs or allocates without bound is refused too; the child's limits are
+// BRHPO_MESH_MEMORY_MB (default 4096 MiB resident) and BRHPO_MESH_SECONDS (default 120 s).
 std::shared_ptr<const TriangleMesh> LoadTriangleMesh(const std::string& path,
                                                      const Eigen::Vector3d& scale,
                                                      const Location& where);

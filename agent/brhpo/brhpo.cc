@@ -31,6 +31,7 @@ SacConfig LevelConfig(const BrhpoConfig& c, int obs_dim, int goal_dim, const Box
   s.action_low = box.low;
   s.action_high = box.high;
   s.threads = c.threads;
+  if (c.value_cap) s.reward_max = 0.0f;  // task rewards and r_l - lambda2 R are all <= 0
   return s;
 }
 
@@ -406,6 +407,7 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
     totals_.low_alpha += s.alpha;
     totals_.low_entropy += s.entropy;
     totals_.low_mean_q += s.mean_q;
+    totals_.low_value_capped += s.value_capped;
   }
   if (!hierarchical()) return;
   if (env_step % config_.HighUpdateEvery() == 0 && high_replay_->size() >= config_.batch_size) {
@@ -421,6 +423,7 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
     totals_.high_mean_q += s.mean_q;
     totals_.high_q_grad += s.q_grad_norm;
     totals_.high_reg_grad += s.extra_grad_norm;
+    totals_.high_value_capped += s.value_capped;
   }
 }
 

@@ -77,6 +77,8 @@ struct UpdateTotals {
   // High level: mean per-sample norms of dQ/da and of the lambda1 term's d/da at the policy
   // sample (in the high SAC's action units), to compare the two pulls on the subgoal.
   double high_q_grad = 0, high_reg_grad = 0;
+  // Fraction of the critic targets' bootstrapped values above Q_max (value_cap; 0 when off).
+  double low_value_capped = 0, high_value_capped = 0;
 };
 
 class BrhpoAgent {

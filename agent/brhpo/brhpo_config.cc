@@ -152,6 +152,7 @@ const std::vector<Key>& Keys() {
     k.push_back(BoolKey("observe_achieved", &BrhpoConfig::observe_achieved));
     k.push_back(BoolKey("failure_terminal", &BrhpoConfig::failure_terminal));
     k.push_back(IntKey("high_relabel", &BrhpoConfig::high_relabel, 0));
+    k.push_back(BoolKey("value_cap", &BrhpoConfig::value_cap));
     k.push_back(IntKey("batch_size", &BrhpoConfig::batch_size, 1));
     k.push_back(Int64Key("high_replay", &BrhpoConfig::high_replay, 1));
     k.push_back(Int64Key("low_replay", &BrhpoConfig::low_replay, 1));
@@ -228,6 +229,10 @@ void BrhpoConfig::Validate() const {
   if (steps < 1) fail("steps", "must be >= 1");
   if (!(high_reward_scale > 0)) fail("high_reward_scale", "must be > 0");
   if (!(low_reward_scale > 0)) fail("low_reward_scale", "must be > 0");
+  if (value_cap && algo == Algo::kReleased) {
+    fail("value_cap", "cannot be used with algo=released (its coded low reward is positive)");
+  }
+  if (value_cap && !(gamma < 1)) fail("value_cap", "needs gamma < 1");
 }
 
 float BrhpoConfig::EffectiveLambda1() const {

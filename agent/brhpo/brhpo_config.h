@@ -83,6 +83,12 @@ struct BrhpoConfig {
   // reached at or after the subtask's end, and r_h recomputed with the task's reward for that
   // goal (GoalEnv::TaskReward). 0 = off.
   int high_relabel = 4;  //  0       4
+  // Both levels' critic targets bootstrap from min(min_j Q'_j, Q_max), the most a policy could
+  // earn when no reward is above 0 (every reward of this project's tasks and of Eq. 8's shaped
+  // low reward; SacConfig::reward_max). Off by default until measured on every task (the
+  // Reacher3D runs' high critics diverged to Q = +1,900 for rewards <= 0: agent/brhpo/README.md).
+  // Not with algo=released, whose coded bonus is positive.
+  bool value_cap = false;  //  false   false
 
   // ---- SAC, both levels (paper appendix) ----
   int batch_size = 128;            // samples per update (paper)

@@ -192,7 +192,9 @@ void RunDirectory::AppendTrain(const EpisodeMetrics& m, double wall_s, double st
              << Num(m.saturation) << ',' << Num(m.subgoal_norm) << ',' << Num(m.reach) << ','
              << Num(m.subgoal_free) << ',' << Num(m.subgoal_clipped) << ','
              << Num(Mean(u.high_q_grad, u.high_updates)) << ','
-             << Num(Mean(u.high_reg_grad, u.high_updates)) << ',' << Num(wall_s) << ','
+             << Num(Mean(u.high_reg_grad, u.high_updates)) << ','
+             << Num(Mean(u.low_value_capped, u.low_updates)) << ','
+             << Num(Mean(u.high_value_capped, u.high_updates)) << ',' << Num(wall_s) << ','
              << Num(steps_per_s) << '\n';
   train_csv_.flush();
   if (!train_csv_) throw Error(Location{path_ + "/train.csv", 0, 0, ""}, "write failed");

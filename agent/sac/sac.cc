@@ -33,6 +33,10 @@ void SacConfig::Validate() const {
   if (!(alpha > 0)) ConfigError("alpha", "must be > 0 (it is also log alpha's starting point)");
   if (!(alpha_lr > 0)) ConfigError("alpha_lr", "must be > 0");
   if (!(log_std_min < log_std_max)) ConfigError("log_std_min", "must be < log_std_max");
+  if (reward_max && !std::isfinite(*reward_max)) ConfigError("reward_max", "must be finite");
+  if (reward_max && !(gamma < 1)) {
+    ConfigError("reward_max", "needs gamma < 1 (the value cap divides by 1 - gamma)");
+  }
   if (action_low.size() != action_high.size()) {
     ConfigError("action_low", "action_low and action_high must both be empty or both be set");
   }
@@ -70,6 +74,7 @@ SacImpl::SacImpl(const SacConfig& cfg, Rng& init_rng) : config(cfg) {
     shape.center = 0.5f * (config.action_high + config.action_low);
     shape.half_range = 0.5f * (config.action_high - config.action_low);
   }
+  max_entropy = (2.0f * shape.half_range.array()).log().sum();
 
   // Networks: Xavier-uniform weights, zero biases, in the order policy, critic 1, critic 2;
   // the targets start as copies of the critics.
@@ -182,6 +187,17 @@ void SacImpl::TargetPhase(const Batch& b, float alpha) {
   }
   const auto q1 = target_work[0].output().row(0).array();
   const auto q2 = target_work[1].output().row(0).array();
+  if (config.reward_max) {
+    // With reward_max: min_j Q'_j capped at Q_max (SacConfig::reward_max).
+    const float q_max =
+        (*config.reward_max + config.gamma * alpha * max_entropy) / (1.0f - config.gamma);
+    value_capped = static_cast<float>((q1.min(q2) > q_max).count()) / static_cast<float>(batch);
+    y = (b.reward.array() + config.gamma * b.mask.array() *
+                                (q1.min(q2).min(q_max) - alpha * sample_next.log_prob.array()))
+            .matrix();
+    return;
+  }
+  value_capped = 0.0f;
   y = (b.reward.array() +
        config.gamma * b.mask.array() * (q1.min(q2) - alpha * sample_next.log_prob.array()))
           .matrix();
@@ -289,6 +305,7 @@ SacUpdateStats SacImpl::Step(const Batch& b, ActorExtraTerm* extra, bool apply, 
   pair->Run([&] { CriticPhase(0, apply); }, [&] { CriticPhase(1, apply); });  // phase 2
   stats.critic_loss = critic_loss[0] + critic_loss[1];
   stats.mean_q = (q_sum[0] + q_sum[1]) / (2.0f * batch);
+  stats.value_capped = value_capped;
 
   ActorPhase(b, alpha, extra, &stats);  // phase 3
   if (!apply) return stats;

@@ -53,7 +53,14 @@ struct SacConfig {
   bool auto_entropy = false;             // tune alpha towards target_entropy (paper: per task)
   float alpha_lr = 3e-4f;                // Adam learning rate of log alpha (paper)
   std::optional<float> target_entropy;   // unset = -action_dim (paper)
-  float log_std_min = -20.0f;            // log-std clamp (paper)
+  // When set, no reward exceeds it, and the bootstrapped value min_j Q'_j(s', a') in the critic
+  // target is capped at the most any policy in the action box could earn from there:
+  //   Q_max = (reward_max + gamma * alpha * H_max) / (1 - gamma),
+  // H_max = sum_i log(2 h_i), the entropy of the uniform policy on the box (h_i its half-widths,
+  // the units log pi is in). Like HER's target clipping to [-1/(1 - gamma), 0]: an overestimated
+  // critic cannot lift itself above what the rewards allow. Unset: no cap (the paper).
+  std::optional<float> reward_max;
+  float log_std_min = -20.0f;  // log-std clamp (paper)
   float log_std_max = 2.0f;
   // Env action box (action_dim each); both empty means [-1, 1]^action_dim. high > low.
   Eigen::VectorXf action_low;
@@ -72,13 +79,14 @@ struct SacConfig {
 
 // What one Update did (losses of the batch before the step).
 struct SacUpdateStats {
-  float critic_loss = 0;  // L_Q: sum over the two critics of the mean squared TD error
-  float actor_loss = 0;   // L_pi including the extra term
-  float extra_term = 0;   // the extra term's value alone (0 without one)
-  float alpha = 0;        // temperature used in this update
-  float alpha_loss = 0;   // L_alpha (0 unless auto_entropy)
-  float entropy = 0;      // -mean log pi(a~|s) of the policy sample
-  float mean_q = 0;       // mean over the batch and both critics of Q_j(s, a)
+  float critic_loss = 0;   // L_Q: sum over the two critics of the mean squared TD error
+  float actor_loss = 0;    // L_pi including the extra term
+  float extra_term = 0;    // the extra term's value alone (0 without one)
+  float alpha = 0;         // temperature used in this update
+  float alpha_loss = 0;    // L_alpha (0 unless auto_entropy)
+  float entropy = 0;       // -mean log pi(a~|s) of the policy sample
+  float mean_q = 0;        // mean over the batch and both critics of Q_j(s, a)
+  float value_capped = 0;  // fraction of the batch whose min_j Q'_j was above Q_max (reward_max)
   // Mean over the batch of the per-sample norms ||d min_j Q_j / da~|| and ||d extra / da~|| * B
   // (the extra term's pull on one sample, undoing its 1/B), in the SAC's action units.
   float q_grad_norm = 0;

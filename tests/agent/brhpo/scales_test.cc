@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "agent/brhpo/brhpo.h"
 #include "agent/brhpo/brhpo_config.h"
+#include "common/error.h"
 #include "tests/agent/brhpo/point_env.h"
 
 namespace brhpo {
@@ -191,6 +193,35 @@ TEST_F(ScalesTest, ObserveAchievedAppendsPsiToBothLevelsObservations) {
   agent.high_replay()->Sample(rng_, &h);
   EXPECT_NEAR(h.obs(4, 0), ag0[0], 1e-6);
   EXPECT_NEAR(h.next_obs(5, 0), path[4][1], 1e-6);
+}
+
+// value_cap gives both levels' SACs reward_max = 0 (every reward here is <= 0), and the
+// released variant, whose coded bonus is positive, refuses it.
+TEST_F(ScalesTest, ValueCapSetsRewardMaxZeroOnBothLevels) {
+  for (bool cap : {false, true}) {
+    BrhpoConfig c = Paper();
+    c.value_cap = cap;
+    BrhpoAgent agent(c, spec_, init_);
+    ASSERT_NE(agent.high(), nullptr);
+    const std::vector<const Sac*> levels = {&agent.low(), agent.high()};
+    for (const Sac* sac : levels) {
+      EXPECT_EQ(sac->config().reward_max.has_value(), cap);
+      if (cap) {
+        EXPECT_EQ(*sac->config().reward_max, 0.0f);
+      }
+    }
+  }
+  BrhpoConfig released = Paper();
+  released.algo = Algo::kReleased;
+  released.value_cap = true;
+  try {
+    released.Validate();
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "error: value_cap: cannot be used with algo=released (its coded low reward is "
+              "positive)");
+  }
 }
 
 TEST_F(ScalesTest, PhysicsFailureBootstrapsUnlessFailureTerminal) {

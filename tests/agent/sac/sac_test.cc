@@ -6,11 +6,13 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "agent/sac/detail_sac.h"
 #include "agent/sac/replay_buffer.h"
@@ -203,6 +205,65 @@ TEST(SacTest, MaskZeroStopsTheBootstrapAndMaskOneBootstraps) {
       EXPECT_NE(m.y[s], y0[s]) << s;
     }
   }
+}
+
+// reward_max caps the bootstrapped min_j Q'_j at (reward_max + gamma alpha H_max) / (1 - gamma)
+// with H_max = sum_i log(2 h_i); the fraction capped is reported. Placing the cap between the
+// batch's smallest and largest Q' values must cap exactly those above it, and leave the rest.
+TEST(SacTest, RewardMaxCapsTheBootstrappedValueAndCountsTheCappedShare) {
+  Rng rng(21);
+  SacConfig c = SmallConfig();  // box [-1, 1] x [0, 4]: H_max = log 2 + log 4
+  c.threads = 1;
+  Sac plain(c, rng);
+  auto& p = plain.impl();
+  Scramble(p, rng);
+  const Batch batch = RandomBatch(c, rng);
+  Rng noise(5);
+  p.DrawNoise(noise);
+  const SacUpdateStats uncapped = p.Step(batch, nullptr, /*apply=*/false);
+  EXPECT_EQ(uncapped.value_capped, 0.0f);
+  std::vector<float> boot(batch.size());
+  for (int s = 0; s < batch.size(); ++s) {
+    boot[s] = std::min(p.target_work[0].output()(0, s), p.target_work[1].output()(0, s));
+  }
+  std::vector<float> sorted = boot;
+  std::sort(sorted.begin(), sorted.end());
+  const float q_max = 0.5f * (sorted[2] + sorted[3]);  // 3 of the 6 samples lie above it
+  const float alpha = plain.alpha();
+  const float h_max = std::log(2.0f) + std::log(4.0f);
+  // reward_max such that Q_max lands at q_max.
+  SacConfig capped_config = c;
+  capped_config.reward_max = q_max * (1.0f - c.gamma) - c.gamma * alpha * h_max;
+  Rng same(21);
+  Sac capped(capped_config, same);
+  auto& q = capped.impl();
+  q.critic[0] = p.critic[0];
+  q.critic[1] = p.critic[1];
+  q.target[0] = p.target[0];
+  q.target[1] = p.target[1];
+  q.policy = p.policy;
+  Rng noise2(5);
+  q.DrawNoise(noise2);
+  const SacUpdateStats stats = q.Step(batch, nullptr, /*apply=*/false);
+  EXPECT_NEAR(stats.value_capped, 0.5f, 1e-6f);
+  for (int s = 0; s < batch.size(); ++s) {
+    const float entropy_part = -alpha * q.sample_next.log_prob[s];
+    const float expect =
+        batch.reward[s] + c.gamma * batch.mask[s] * (std::min(boot[s], q_max) + entropy_part);
+    EXPECT_NEAR(q.y[s], expect, 2e-4f * (1.0f + std::abs(expect))) << s;
+    if (batch.mask[s] == 1.0f && boot[s] > q_max) {
+      EXPECT_LT(q.y[s], p.y[s]) << s;
+    }
+    if (boot[s] <= q_max) {
+      EXPECT_EQ(q.y[s], p.y[s]) << s;
+    }
+  }
+  SacConfig bad = c;
+  bad.reward_max = std::nanf("");
+  EXPECT_THROW(bad.Validate(), Error);
+  bad.reward_max = 0.0f;
+  bad.gamma = 1.0f;
+  EXPECT_THROW(bad.Validate(), Error);
 }
 
 // The targets move on updates 2, 4, 6 (interval 2, the paper) or 3, 6 (interval 3) only.

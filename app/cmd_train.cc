@@ -17,6 +17,7 @@
 #include "agent/brhpo/trainer.h"
 #include "app/commands.h"
 #include "common/error.h"
+#include "common/text.h"
 #include "sim/tasks/make_env.h"
 #include "worlds/loader/world_loader.h"
 
@@ -28,18 +29,6 @@ std::atomic<bool> g_stop{false};
 extern "C" void OnStopSignal(int sig) {
   // First signal: finish the episode, checkpoint, exit. Second: leave at once.
   if (g_stop.exchange(true)) _exit(128 + sig);
-}
-
-std::string Duration(double s) {
-  if (!(s >= 0) || s > 1e7) return "?";
-  char buf[32];
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) {
-    std::snprintf(buf, sizeof(buf), "%ldh%02ldm", t / 3600, (t / 60) % 60);
-  } else {
-    std::snprintf(buf, sizeof(buf), "%ldm%02lds", t / 60, t % 60);
-  }
-  return buf;
 }
 
 void PrintEval(const std::string& label, const EvalResult& e) {
@@ -142,7 +131,7 @@ void RunTrain(const TrainArgs& a) {
     std::snprintf(line, sizeof(line),
                   "step %lld/%lld  %.0f steps/s  ETA %s  last success_final %s  mean R %.3f",
                   static_cast<long long>(t.env_steps()), static_cast<long long>(t.config().steps),
-                  rate, Duration(eta).c_str(), success, t.last_episode().reachability);
+                  rate, FormatDuration(eta).c_str(), success, t.last_episode().reachability);
     if (tty) {
       std::fprintf(stderr, "\r%-100s", line);
     } else {
@@ -170,7 +159,7 @@ void RunTrain(const TrainArgs& a) {
                 dir->path().c_str());
   } else {
     std::printf("done: %lld steps in %s; checkpoint %s\n",
-                static_cast<long long>(trainer.env_steps()), Duration(result.wall_s).c_str(),
+                static_cast<long long>(trainer.env_steps()), FormatDuration(result.wall_s).c_str(),
                 result.last_checkpoint.c_str());
   }
 }

@@ -60,4 +60,16 @@ std::string FormatNumber(double value, int significant) {
   return buffer;
 }
 
+std::string FormatDuration(double s) {
+  if (!(s >= 0) || s > 1e8) return "?";
+  char buf[32];
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof(buf), "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  } else {
+    std::snprintf(buf, sizeof(buf), "%ldm%02lds", t / 60, t % 60);
+  }
+  return buf;
+}
+
 }  // namespace brhpo

@@ -1,5 +1,6 @@
 // Small text helpers shared by the loaders, the reports and the benchmarks: one "did you mean"
-// rule for unknown names, and one way to print a number in a message.
+// rule for unknown names, one way to print a number in a message, and one way to print a
+// duration (an ETA, a run's wall time).
 #pragma once
 
 #include <string>
@@ -21,5 +22,10 @@ std::string DidYouMean(const std::string& word, const std::vector<std::string>& 
 // A number as messages and reports print it: printf's %g with `significant` digits (6 by
 // default, the same text as a default std::ostream), "inf" / "-inf", and "nan" for every NaN.
 std::string FormatNumber(double value, int significant = 6);
+
+// Seconds as progress lines print them, rounded to the second: "4m10s" under an hour,
+// "1h05m" from an hour on; "?" for a negative or NaN value and for one above 1e8 s (about three
+// years: an ETA at a rate that is still nearly 0). `brhpo train` and `brhpo sweep run` use it.
+std::string FormatDuration(double seconds);
 
 }  // namespace brhpo

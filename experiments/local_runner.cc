@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/error.h"
+#include "common/text.h"
 #include "experiments/run_state.h"
 
 namespace brhpo::experiments {
@@ -90,18 +91,6 @@ struct Slot {
 };
 
 }  // namespace
-
-std::string FormatDuration(double s) {
-  if (!(s >= 0) || s > 1e8) return "?";
-  char buf[32];
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) {
-    std::snprintf(buf, sizeof(buf), "%ldh%02ldm", t / 3600, (t / 60) % 60);
-  } else {
-    std::snprintf(buf, sizeof(buf), "%ldm%02lds", t / 60, t % 60);
-  }
-  return buf;
-}
 
 LocalRunSummary RunSweepLocally(const Sweep& sweep, const LocalRunOptions& options) {
   if (options.jobs < 1) throw Error(Location{"", 0, 0, "--jobs"}, "must be at least 1");

@@ -43,7 +43,4 @@ struct LocalRunSummary {
 // is not executable, or the log folder cannot be made.
 LocalRunSummary RunSweepLocally(const Sweep& sweep, const LocalRunOptions& options);
 
-// "1h05m", "4m10s"; "?" for a negative or huge value.
-std::string FormatDuration(double seconds);
-
 }  // namespace brhpo::experiments

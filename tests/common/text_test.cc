@@ -1,4 +1,5 @@
-// common/text.h: the one did-you-mean rule of the loaders and the config, and FormatNumber.
+// common/text.h: the one did-you-mean rule of the loaders and the config, FormatNumber and
+// FormatDuration.
 #include "common/text.h"
 
 #include <gtest/gtest.h>
@@ -65,6 +66,25 @@ TEST(FormatNumber, NamesTheSpecialValues) {
   EXPECT_EQ(FormatNumber(-inf), "-inf");
   EXPECT_EQ(FormatNumber(std::nan("")), "nan");
   EXPECT_EQ(FormatNumber(-std::nan("")), "nan");
+}
+
+TEST(FormatDuration, MinutesAndSecondsUnderAnHourHoursAndMinutesFromThere) {
+  EXPECT_EQ(FormatDuration(0), "0m00s");
+  EXPECT_EQ(FormatDuration(9.4), "0m09s");
+  EXPECT_EQ(FormatDuration(9.5), "0m10s");  // rounded to the second
+  EXPECT_EQ(FormatDuration(250), "4m10s");
+  EXPECT_EQ(FormatDuration(3599.4), "59m59s");
+  EXPECT_EQ(FormatDuration(3599.5), "1h00m");
+  EXPECT_EQ(FormatDuration(3900), "1h05m");
+  EXPECT_EQ(FormatDuration(1e7), "2777h46m");  // beyond the bound the app's copy had
+  EXPECT_EQ(FormatDuration(1e8), "27777h46m");
+}
+
+TEST(FormatDuration, UnknownForNegativeNanAndHugeValues) {
+  EXPECT_EQ(FormatDuration(-1), "?");
+  EXPECT_EQ(FormatDuration(std::nan("")), "?");
+  EXPECT_EQ(FormatDuration(1e8 + 1), "?");
+  EXPECT_EQ(FormatDuration(std::numeric_limits<double>::infinity()), "?");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 # common: the error type with a location, the seeded RNG, the logger, atomic files, trajectories,
-# the CSV line splitter of train.csv / eval.csv, and the shared text helpers (did-you-mean, numbers).
+# the CSV line splitter of train.csv / eval.csv, the shared text helpers (did-you-mean, numbers,
+# durations), the progress line of long commands and SIGINT/SIGTERM as a request to stop.
 add_library(brhpo_common STATIC
   atomic_file.cc
   check.cc
@@ -7,7 +8,9 @@ add_library(brhpo_common STATIC
   error.cc
   file_util.cc
   log.cc
+  progress.cc
   rng.cc
+  stop_signal.cc
   text.cc
   trajectory.cc
 )

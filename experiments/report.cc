@@ -161,6 +161,60 @@ bool SeedLikeKey(const std::string& key) {
          key == "record_episodes";
 }
 
+std::vector<SettingsGroup> GroupBySettings(const std::vector<SettingsRun>& runs) {
+  std::vector<std::string> keys;
+  std::vector<SettingsGroup> groups;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    std::string key;
+    for (const auto& kv : runs[i].settings) {
+      if (!SeedLikeKey(kv.first)) key += kv.first + "=" + kv.second + "\n";
+    }
+    if (runs[i].settings.empty()) key = "file:" + runs[i].world;
+    size_t g = 0;
+    while (g < keys.size() && keys[g] != key) ++g;
+    if (g == keys.size()) {
+      keys.push_back(key);
+      groups.emplace_back();
+    }
+    groups[g].runs.push_back(i);
+  }
+  auto value_of = [](const SettingsRun& run, const std::string& key) -> std::string {
+    for (const auto& kv : run.settings) {
+      if (kv.first == key) return kv.second;
+    }
+    return "";
+  };
+  for (SettingsGroup& g : groups) {
+    const SettingsRun& first = runs[g.runs.front()];
+    if (first.settings.empty()) {
+      g.label = first.world;
+      continue;
+    }
+    g.variant = first.algo;
+    for (const auto& kv : first.settings) {
+      const std::string& k = kv.first;
+      if (SeedLikeKey(k) || k == "world" || k == "algo") continue;
+      bool differs = false;
+      for (const SettingsGroup& o : groups) {
+        const SettingsRun& other = runs[o.runs.front()];
+        if (&o == &g || other.settings.empty() || other.world != first.world ||
+            other.algo != first.algo) {
+          continue;
+        }
+        differs = differs || value_of(other, k) != kv.second;
+      }
+      if (differs) g.variant += " " + k + "=" + kv.second;
+    }
+    g.label = first.world + " " + g.variant;
+  }
+  return groups;
+}
+
+std::string PlotLabel(const SettingsGroup& group) {
+  if (group.runs.size() < 2) return group.label;
+  return group.label + " (" + std::to_string(group.runs.size()) + " seeds)";
+}
+
 RunScore ScoreRun(const RunResult& run, int last_evals) {
   RunScore s;
   const size_t n = run.step.size();
@@ -195,39 +249,25 @@ Report BuildReport(std::vector<RunResult> runs, const ReportOptions& options) {
     report.scores.push_back(ScoreRun(r, options.last_evals));
   }
 
-  // ---- Groups: world, algo and every config key except the seed-like ones, in order seen.
-  std::vector<std::string> keys;
+  // ---- Groups: world, algo and every config key except the seed-like ones, in order seen
+  // (the world as its file stem); the variant names what tells a group from the others of its
+  // world and algo.
+  std::vector<SettingsRun> settings;
   for (const RunResult& r : report.runs) {
-    std::string key;
-    for (const auto& [k, v] : r.config) {
-      if (!SeedLikeKey(k)) key += k + "=" + (k == "world" ? r.world : v) + "\n";
+    SettingsRun s{r.world, r.algo, r.config};
+    for (auto& kv : s.settings) {
+      if (kv.first == "world") kv.second = r.world;
     }
-    size_t g = 0;
-    while (g < keys.size() && keys[g] != key) ++g;
-    if (g == keys.size()) {
-      keys.push_back(key);
-      GroupSummary summary;
-      summary.world = r.world;
-      summary.algo = r.algo;
-      report.groups.push_back(summary);
-    }
-    report.groups[g].runs.push_back(static_cast<size_t>(&r - report.runs.data()));
+    settings.push_back(std::move(s));
   }
-  // The variant: the algo plus each setting that differs from another group of the same world
-  // and algo (as `brhpo plot` labels its lines).
-  for (GroupSummary& g : report.groups) {
-    const RunResult& first = report.runs[g.runs.front()];
-    g.variant = g.algo;
-    for (const auto& [k, v] : first.config) {
-      if (SeedLikeKey(k) || k == "world" || k == "algo") continue;
-      bool differs = false;
-      for (const GroupSummary& o : report.groups) {
-        if (&o == &g || o.world != g.world || o.algo != g.algo) continue;
-        differs = differs || report.runs[o.runs.front()].Get(k) != v;
-      }
-      if (differs) g.variant += " " + k + "=" + v;
-    }
-    g.label = g.world + " " + g.variant;
+  for (const SettingsGroup& sg : GroupBySettings(settings)) {
+    GroupSummary g;
+    g.world = report.runs[sg.runs.front()].world;
+    g.algo = report.runs[sg.runs.front()].algo;
+    g.runs = sg.runs;
+    g.variant = sg.variant;
+    g.label = sg.label;
+    report.groups.push_back(std::move(g));
   }
 
   // ---- Per group: the statistics over seeds and the curve.

@@ -53,6 +53,28 @@ std::vector<std::string> FindRunDirs(const std::vector<std::string>& paths);
 // differ only in these are seeds of one config.
 bool SeedLikeKey(const std::string& key);
 
+// Grouping runs by their config, for `brhpo report` and `brhpo plot` alike. A run as plain
+// data: the world and algorithm its label starts with, and its settings (config.txt's keys and
+// values; none for a run known only by its eval.csv file, whose path is then its world).
+struct SettingsRun {
+  std::string world;
+  std::string algo;
+  std::vector<std::pair<std::string, std::string>> settings;
+};
+struct SettingsGroup {
+  std::vector<size_t> runs;  // indices into the runs given, in order
+  // The algo plus " key=value" for each setting (not seed-like, not world or algo) in which
+  // the group's first run differs from the first run of another group of the same world and
+  // algorithm (a key a run lacks has the value ""): what tells the group from its neighbours.
+  std::string variant;
+  std::string label;  // world + " " + variant; a run without settings: its world (the file)
+};
+// Runs whose settings are equal apart from the seed-like keys (SeedLikeKey) form one group,
+// in the order first seen; a run without settings groups only with the same world (file).
+std::vector<SettingsGroup> GroupBySettings(const std::vector<SettingsRun>& runs);
+// A group's label as `brhpo plot` writes it: label, then " (N seeds)" when N > 1 runs.
+std::string PlotLabel(const SettingsGroup& group);
+
 // Per-run figures over the last `last_evals` evaluations.
 struct RunScore {
   double final_success = 0;  // mean success_final

@@ -148,6 +148,49 @@ TEST_F(ReportTest, GroupsByConfigMinusSeedAndComputesTheFigures) {
   EXPECT_NE(md, FormatMarkdown(BuildReport(runs, other)));
 }
 
+// GroupBySettings on plain data, as `brhpo plot` hands it over: seeds together, the settings
+// that tell groups of one world and algorithm apart in their labels, files on their own.
+TEST(GroupBySettings, SeedsOfOneConfigTogetherOtherConfigsNamed) {
+  using Settings = std::vector<std::pair<std::string, std::string>>;
+  auto run = [](const std::string& k, const std::string& seed, const std::string& steps) {
+    return SettingsRun{"PointMaze", "brhpo",
+                       Settings{{"world", "PointMaze"},
+                                {"algo", "brhpo"},
+                                {"seed", seed},
+                                {"steps", steps},
+                                {"k", k},
+                                {"lambda1", "1"}}};
+  };
+  std::vector<SettingsRun> runs = {
+      run("20", "1", "1000"),
+      run("20", "2", "20000"),
+      run("10", "1", "1000"),
+      SettingsRun{"runs/a/eval.csv", "", {}},
+      SettingsRun{"AntMaze", "sac",
+                  Settings{{"world", "AntMaze"}, {"algo", "sac"}, {"k", "20"}, {"lambda1", "1"}}},
+      SettingsRun{"runs/a/eval.csv", "", {}}};
+  const std::vector<SettingsGroup> groups = GroupBySettings(runs);
+  ASSERT_EQ(groups.size(), 4u);
+  EXPECT_EQ(groups[0].runs, (std::vector<size_t>{0, 1}));  // seed and steps are seed-like
+  EXPECT_EQ(groups[0].variant, "brhpo k=20");              // lambda1 is the same everywhere
+  EXPECT_EQ(groups[0].label, "PointMaze brhpo k=20");
+  EXPECT_EQ(PlotLabel(groups[0]), "PointMaze brhpo k=20 (2 seeds)");
+  EXPECT_EQ(groups[1].runs, (std::vector<size_t>{2}));
+  EXPECT_EQ(PlotLabel(groups[1]), "PointMaze brhpo k=10");
+  EXPECT_EQ(groups[2].runs, (std::vector<size_t>{3, 5}));  // the same file twice
+  EXPECT_EQ(groups[2].variant, "");
+  EXPECT_EQ(PlotLabel(groups[2]), "runs/a/eval.csv (2 seeds)");
+  // Alone in its world and algorithm: nothing to tell it from, whatever its settings.
+  EXPECT_EQ(groups[3].label, "AntMaze sac");
+  // A setting one group lacks differs from one that has it.
+  runs = {run("20", "1", "1000"), run("20", "2", "1000")};
+  runs[1].settings.pop_back();  // no lambda1
+  const std::vector<SettingsGroup> apart = GroupBySettings(runs);
+  ASSERT_EQ(apart.size(), 2u);
+  EXPECT_EQ(apart[0].label, "PointMaze brhpo lambda1=1");
+  EXPECT_EQ(apart[1].label, "PointMaze brhpo");
+}
+
 TEST_F(ReportTest, BadRunDirectoriesAreNamed) {
   const std::string dir = Run("x", "PointMaze", "brhpo", 1, {{100, 1, 1}});
   std::ofstream(dir + "/config.txt") << "world = PointMaze\nalgo brhpo\n";

@@ -338,6 +338,12 @@ std::vector<std::string> ConfigKeys() {
   return names;
 }
 
+std::vector<std::pair<std::string, std::string>> ConfigValues(const BrhpoConfig& config) {
+  std::vector<std::pair<std::string, std::string>> values;
+  for (const std::string& k : ConfigKeys()) values.emplace_back(k, GetConfigValue(config, k));
+  return values;
+}
+
 void ApplyConfigAssignment(BrhpoConfig* config, const std::string& assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos) {

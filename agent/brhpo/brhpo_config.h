@@ -142,6 +142,9 @@ void SetConfigValue(BrhpoConfig* config, const std::string& key, const std::stri
 std::string GetConfigValue(const BrhpoConfig& config, const std::string& key);
 // Every key, in file order.
 std::vector<std::string> ConfigKeys();
+// Every key with its value as text (GetConfigValue), in file order: the config as plain data
+// for code that must not see BrhpoConfig (experiments/ groups runs by it).
+std::vector<std::pair<std::string, std::string>> ConfigValues(const BrhpoConfig& config);
 
 // "key=value" (as given to --set). Throws brhpo::Error naming the text if there is no '='.
 void ApplyConfigAssignment(BrhpoConfig* config, const std::string& assignment);

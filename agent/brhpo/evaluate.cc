@@ -1,5 +1,7 @@
 #include "agent/brhpo/evaluate.h"
 
+#include <cstdio>
+
 #include "agent/brhpo/subtask_stats.h"
 
 namespace brhpo {
@@ -20,6 +22,11 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   for (int e = 0; e < episodes; ++e) {
     env.Reset(rng, GoalMode::kEval, &reset);
     agent.BeginEpisode(reset);
+    if (callback) {
+      EvalStepInfo info;
+      info.episode = e;
+      callback(env, info);
+    }
     const bool recording = e < record;
     Trajectory traj;
     if (recording) {
@@ -96,6 +103,17 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   out.metrics.saturation = stats.Saturation();
   out.metrics.subgoal_free = stats.FreeShare();
   return out;
+}
+
+std::string FormatEvalLine(const std::string& label, const EvalResult& e) {
+  const EvalMetrics& m = e.metrics;
+  char line[512];
+  std::snprintf(line, sizeof(line),
+                "%s step %lld: success_final %.2f  (any step %.2f)  final_distance %.3f  return "
+                "%.2f  reachability %.3f  (%d episodes)",
+                label.c_str(), static_cast<long long>(e.train_step), m.success_final, m.success,
+                m.final_distance, m.episode_return, m.reachability, m.episodes);
+  return line;
 }
 
 }  // namespace brhpo

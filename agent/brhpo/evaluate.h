@@ -23,15 +23,17 @@
 
 namespace brhpo {
 
-// What the callback sees after every evaluation step.
+// What the callback sees after every Reset and every evaluation step.
 struct EvalStepInfo {
   int episode = 0;                           // index within this evaluation
-  int step = 0;                              // 1-based step within the episode
-  const StepResult* result = nullptr;        // the step's result
-  const Eigen::VectorXf* subgoal = nullptr;  // absolute subgoal in force (task goal if flat)
+  int step = 0;                              // 1-based step within the episode; 0 after Reset
+  const StepResult* result = nullptr;        // the step's result (null after Reset)
+  const Eigen::VectorXf* subgoal = nullptr;  // absolute subgoal in force (task goal if flat;
+                                             // null after Reset)
   bool subtask_ended = false;                // this step ended a subtask
 };
-// Called after each Step with the environment (for Snapshot()) and the step's information.
+// Called after each episode's Reset (step 0: the state a trajectory's first point records) and
+// after each Step, with the environment (for Snapshot()) and the step's information.
 using EvalStepCallback = std::function<void(const GoalEnv& env, const EvalStepInfo& info)>;
 
 struct EvalMetrics {
@@ -62,5 +64,10 @@ struct EvalResult {
 EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, Rng& rng,
                     int64_t train_step, const EvalStepCallback& callback = nullptr,
                     Rng* explore_rng = nullptr);
+
+// One line of an evaluation's metrics, as `brhpo train` and `brhpo eval` print it:
+// "<label> step N: success_final S  (any step A)  final_distance D  return G  reachability R
+// (E episodes)".
+std::string FormatEvalLine(const std::string& label, const EvalResult& eval);
 
 }  // namespace brhpo

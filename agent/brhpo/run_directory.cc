@@ -259,6 +259,71 @@ std::string ResolveCheckpoint(const std::string& run_path, const std::string& op
   return option;
 }
 
+BrhpoConfig ReadRunConfig(const std::string& run) {
+  if (!fs::is_directory(run)) throw Error(Location{run, 0, 0, ""}, "no such run directory");
+  const std::string path = (fs::path(run) / "config.txt").string();
+  if (!fs::exists(path))
+    throw Error(Location{run, 0, 0, ""}, "not a run directory (no config.txt)");
+  BrhpoConfig config;
+  ApplyConfigFile(&config, path);
+  return config;
+}
+
+std::vector<Trajectory> ReadRecordedTrajectories(const std::string& run, int64_t step,
+                                                 int episodes) {
+  const fs::path dir = fs::path(run) / "trajectories";
+  if (!fs::is_directory(dir)) {
+    throw Error(Location{dir.string(), 0, 0, ""},
+                "no recorded trajectories (train records them at each evaluation)");
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<Trajectory> all;
+  for (const std::string& f : files) all.push_back(ReadTrajectory(f));
+  if (all.empty()) throw Error(Location{dir.string(), 0, 0, ""}, "no *.json trajectories");
+  int64_t chosen = step;
+  if (chosen < 0) {
+    for (const Trajectory& t : all) chosen = std::max(chosen, t.train_step);
+  }
+  std::vector<Trajectory> picked;
+  for (Trajectory& t : all) {
+    if (t.train_step == chosen) picked.push_back(std::move(t));
+  }
+  if (picked.empty()) {
+    throw Error(Location{dir.string(), 0, 0, "--step"},
+                "no trajectory recorded at step " + std::to_string(step));
+  }
+  std::sort(picked.begin(), picked.end(),
+            [](const Trajectory& x, const Trajectory& y) { return x.episode < y.episode; });
+  if (episodes > 0 && static_cast<int>(picked.size()) > episodes) picked.resize(episodes);
+  return picked;
+}
+
+EvalLog FindEvalLog(const std::string& path) {
+  EvalLog log;
+  log.eval_csv = path;
+  if (fs::is_directory(path)) {
+    log.eval_csv = (fs::path(path) / "eval.csv").string();
+    if (!fs::exists(log.eval_csv)) {
+      throw Error(Location{path, 0, 0, ""}, "no eval.csv (is this a run directory?)");
+    }
+    if (fs::exists(fs::path(path) / "config.txt")) {
+      const BrhpoConfig config = ReadRunConfig(path);
+      log.world = fs::path(config.world).stem().string();
+      log.algo = AlgoName(config.algo);
+      log.config = ConfigValues(config);
+      return log;
+    }
+  } else if (!fs::exists(path)) {
+    throw Error(Location{path, 0, 0, ""}, "no such run directory or eval.csv file");
+  }
+  log.world = fs::path(path).lexically_normal().string();
+  return log;
+}
+
 std::string RunDirectory::LatestCheckpoint() const { return ResolveCheckpoint(path_, ""); }
 
 std::string RunDirectory::SaveCheckpoint(const Trainer& trainer, double wall_s,

@@ -20,12 +20,14 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agent/brhpo/brhpo_config.h"
 #include "agent/brhpo/evaluate.h"
 #include "agent/brhpo/trainer.h"
 #include "agent/sac/checkpoint.h"
+#include "common/trajectory.h"
 
 namespace brhpo {
 
@@ -69,6 +71,33 @@ std::string BestCheckpoint(const std::string& run_path);
 // The checkpoint a command option names: "" is the run's latest.ckpt, "best" is
 // BestCheckpoint(run_path), anything else is a file path, as given.
 std::string ResolveCheckpoint(const std::string& run_path, const std::string& option);
+
+// The resolved config of a run directory, read from its config.txt alone (no log is opened),
+// onto BrhpoConfig's defaults: what `brhpo render` and `brhpo plot` read of a run. Throws
+// brhpo::Error naming the run: "no such run directory", "not a run directory (no
+// config.txt)", or the file's own errors.
+BrhpoConfig ReadRunConfig(const std::string& run_path);
+
+// The trajectories recorded in <run>/trajectories/ (WriteTrajectories) at one training step,
+// `step` or, when step < 0, the newest recorded; ordered by episode, at most `episodes` of
+// them (0 = all). Throws brhpo::Error naming the folder when it is missing, holds no *.json
+// trajectory, or holds none at `step` (field --step); and ReadTrajectory's errors.
+std::vector<Trajectory> ReadRecordedTrajectories(const std::string& run_path, int64_t step,
+                                                 int episodes = 0);
+
+// What `brhpo plot` reads of a path it is given: a run directory's eval.csv with the run's
+// world, algorithm and config (ConfigValues) when it holds a config.txt, or an eval.csv file
+// (or a folder without config.txt) known only by its path.
+struct EvalLog {
+  std::string eval_csv;  // the file to read
+  // With a config: the world's file stem and AlgoName; without: the path, lexically normal,
+  // and "".
+  std::string world, algo;
+  std::vector<std::pair<std::string, std::string>> config;  // empty without a config.txt
+};
+// Throws brhpo::Error naming the path: "no eval.csv (is this a run directory?)" for a folder
+// without one, "no such run directory or eval.csv file", or ReadRunConfig's errors.
+EvalLog FindEvalLog(const std::string& path);
 
 // The checkpoint `--resume` continues from: latest.ckpt when it is intact, otherwise the newest
 // intact numbered checkpoint (a file that Checkpoint::Load reads without error: magic, version,

@@ -12,7 +12,7 @@
 // boundary: Save() there captures the whole state (both levels, both replays, every RNG and
 // counter), and a Trainer that Load()s it continues bit for bit like the uninterrupted run.
 // Evaluations draw from their own generator, seeded from (seed, env_steps), so they never
-// perturb training. No files, logging or CLI here (app/cmd_train.cc and run_directory.h).
+// perturb training. No files, logging or CLI here (train_run.h and run_directory.h).
 #pragma once
 
 #include <cstdint>

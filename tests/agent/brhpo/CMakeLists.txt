@@ -18,3 +18,6 @@ target_compile_definitions(agent_brhpo_crash_resume_test PRIVATE BRHPO_BINARY="$
 brhpo_add_test(agent_brhpo_run_directory_test SOURCES run_directory_test.cc LIBS brhpo_agent)
 brhpo_add_test(agent_brhpo_scales_test SOURCES scales_test.cc LIBS brhpo_agent)
 brhpo_add_test(agent_brhpo_evaluate_test SOURCES evaluate_test.cc LIBS brhpo_agent)
+# EvaluateCheckpoint, EvalJson and TrainRun on the analytic PointEnv (a few hundred steps).
+brhpo_add_test(agent_brhpo_checkpoint_eval_test SOURCES checkpoint_eval_test.cc
+               LIBS brhpo_agent nlohmann_json::nlohmann_json)

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "agent/brhpo/brhpo.h"
 #include "agent/brhpo/brhpo_config.h"
@@ -150,6 +152,47 @@ TEST(Evaluate, StochasticActingSamplesFromTheGivenRngOnly) {
   const auto again = first_subgoals(&explore_b);
   EXPECT_EQ(sto.first, again.first);
   EXPECT_EQ(sto.second, again.second);
+}
+
+// The callback sees each episode's Reset (step 0, no result) and then each step, with the
+// environment and the subgoal in force; it is what `brhpo render` records poses from.
+TEST(Evaluate, TheCallbackSeesEachResetAndEachStep) {
+  ScriptedEnv env(false);
+  Rng init(1), rng(2);
+  BrhpoAgent agent(Config(Algo::kBrhpo), EnvSpec::Of(env), init);
+  std::vector<std::pair<int, int>> calls;  // (episode, step)
+  int with_result = 0, ended = 0;
+  const EvalStepCallback callback = [&](const GoalEnv& e, const EvalStepInfo& info) {
+    EXPECT_EQ(&e, &env);
+    calls.emplace_back(info.episode, info.step);
+    EXPECT_EQ(info.result == nullptr, info.step == 0);
+    EXPECT_EQ(info.subgoal == nullptr, info.step == 0);
+    with_result += info.result != nullptr;
+    ended += info.subtask_ended;
+  };
+  Evaluate(env, agent, 2, 0, rng, 0, callback);
+  ASSERT_EQ(calls.size(), 22u);  // 2 episodes: the reset and 10 steps each
+  for (int e = 0; e < 2; ++e) {
+    for (int t = 0; t <= 10; ++t) {
+      EXPECT_EQ(calls[static_cast<size_t>(11 * e + t)], std::make_pair(e, t));
+    }
+  }
+  EXPECT_EQ(with_result, 20);
+  EXPECT_EQ(ended, 6);  // k = 4: subtasks end at steps 4, 8 and 10 of each episode
+}
+
+TEST(Evaluate, FormatEvalLineIsTheCommandsLine) {
+  EvalResult r;
+  r.train_step = 5000;
+  r.metrics.episodes = 10;
+  r.metrics.success_final = 0.5f;
+  r.metrics.success = 0.75f;
+  r.metrics.final_distance = 1.25f;
+  r.metrics.episode_return = -42.5f;
+  r.metrics.reachability = 0.875f;
+  EXPECT_EQ(FormatEvalLine("eval", r),
+            "eval step 5000: success_final 0.50  (any step 0.75)  final_distance 1.250  return "
+            "-42.50  reachability 0.875  (10 episodes)");
 }
 
 }  // namespace

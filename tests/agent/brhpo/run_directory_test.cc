@@ -1,5 +1,6 @@
 // BestCheckpoint / ResolveCheckpoint: which checkpoint `--checkpoint best` picks from eval.csv,
-// and the refusals of a run directory that cannot answer.
+// and the refusals of a run directory that cannot answer. ReadRunConfig,
+// ReadRecordedTrajectories and FindEvalLog: what `brhpo render` and `brhpo plot` read of a run.
 #include "agent/brhpo/run_directory.h"
 
 #include <gtest/gtest.h>
@@ -7,9 +8,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/error.h"
+#include "common/trajectory.h"
 
 namespace brhpo {
 namespace {
@@ -87,6 +92,94 @@ TEST_F(BestCheckpointTest, RefusalsNameTheFileAndLine) {
   EXPECT_EQ(Message(), csv +
                            ": error: no numbered checkpoint at an evaluated step "
                            "(checkpoints/step_N.ckpt are written every checkpoint_every steps)");
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST_F(BestCheckpointTest, ReadRunConfigReadsConfigTxtOntoTheDefaults) {
+  const std::string run = dir_.string();
+  EXPECT_EQ(ErrorOf([&] { ReadRunConfig(run + "/missing"); }),
+            run + "/missing: error: no such run directory");
+  EXPECT_EQ(ErrorOf([&] { ReadRunConfig(run); }),
+            run + ": error: not a run directory (no config.txt)");
+  std::ofstream(dir_ / "config.txt") << "world = PointMaze\nalgo = sac\nseed = 7\nk = 12\n";
+  const BrhpoConfig c = ReadRunConfig(run);
+  EXPECT_EQ(c.world, "PointMaze");
+  EXPECT_EQ(c.algo, Algo::kSac);
+  EXPECT_EQ(c.seed, 7u);
+  EXPECT_EQ(c.k, 12);
+  EXPECT_EQ(c.batch_size, BrhpoConfig{}.batch_size);  // not in the file: the default
+  std::ofstream(dir_ / "config.txt") << "k = ten\n";
+  EXPECT_NE(ErrorOf([&] { ReadRunConfig(run); }).find("config.txt:1"), std::string::npos);
+}
+
+TEST_F(BestCheckpointTest, RecordedTrajectoriesOfTheNewestOrAGivenStepByEpisode) {
+  const std::string run = dir_.string();
+  const std::string folder = run + "/trajectories";
+  EXPECT_EQ(ErrorOf([&] { ReadRecordedTrajectories(run, -1); }),
+            folder + ": error: no recorded trajectories (train records them at each evaluation)");
+  fs::create_directories(folder);
+  EXPECT_EQ(ErrorOf([&] { ReadRecordedTrajectories(run, -1); }),
+            folder + ": error: no *.json trajectories");
+  // Written as the trainer names them; episode 10 sorts before 2 by name, not by episode.
+  for (int64_t step : {100, 200}) {
+    for (int ep : {2, 10, 0}) {
+      Trajectory t;
+      t.train_step = step;
+      t.episode = ep;
+      t.goal_dim = 2;
+      t.desired_goal = Eigen::Vector2f(1, 1);
+      t.achieved = {Eigen::Vector2f(0, 0)};
+      WriteTrajectory(
+          t, folder + "/step_" + std::to_string(step) + "_ep" + std::to_string(ep) + ".json");
+    }
+  }
+  std::ofstream(folder + "/notes.txt") << "not a trajectory";
+  std::vector<Trajectory> newest = ReadRecordedTrajectories(run, -1);
+  ASSERT_EQ(newest.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(newest[i].train_step, 200);
+  EXPECT_EQ(newest[0].episode, 0);
+  EXPECT_EQ(newest[1].episode, 2);
+  EXPECT_EQ(newest[2].episode, 10);
+  const std::vector<Trajectory> older = ReadRecordedTrajectories(run, 100, 2);
+  ASSERT_EQ(older.size(), 2u);  // at most 2, the first episodes
+  EXPECT_EQ(older[0].train_step, 100);
+  EXPECT_EQ(older[1].episode, 2);
+  EXPECT_EQ(ErrorOf([&] { ReadRecordedTrajectories(run, 150); }),
+            folder + ": error: --step: no trajectory recorded at step 150");
+}
+
+TEST_F(BestCheckpointTest, FindEvalLogOfARunAFileAndNeither) {
+  const std::string run = dir_.string();
+  EXPECT_EQ(ErrorOf([&] { FindEvalLog(run); }),
+            run + ": error: no eval.csv (is this a run directory?)");
+  EXPECT_EQ(ErrorOf([&] { FindEvalLog(run + "/none.csv"); }),
+            run + "/none.csv: error: no such run directory or eval.csv file");
+  Eval(kHeader);
+  // A folder with eval.csv and no config.txt, and the file itself: known by the path alone.
+  EvalLog bare = FindEvalLog(run + "/");
+  EXPECT_EQ(bare.eval_csv, run + "/eval.csv");
+  EXPECT_EQ(bare.world, run + "/");
+  EXPECT_TRUE(bare.algo.empty());
+  EXPECT_TRUE(bare.config.empty());
+  EXPECT_EQ(FindEvalLog(run + "/./eval.csv").world, run + "/eval.csv");  // lexically normal
+  // A run: its world's stem, algo name and every config key.
+  std::ofstream(dir_ / "config.txt") << "world = worlds/PointMaze.yaml\nalgo = noreg\n";
+  const EvalLog log = FindEvalLog(run);
+  EXPECT_EQ(log.eval_csv, run + "/eval.csv");
+  EXPECT_EQ(log.world, "PointMaze");
+  EXPECT_EQ(log.algo, "noreg");
+  ASSERT_EQ(log.config.size(), ConfigKeys().size());
+  EXPECT_EQ(log.config.front(),
+            std::make_pair(ConfigKeys().front(),
+                           GetConfigValue(ReadRunConfig(run), ConfigKeys().front())));
 }
 
 }  // namespace

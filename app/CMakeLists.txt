@@ -9,7 +9,7 @@ set(BRHPO_APP_SOURCES
   cmd_world.cc
 )
 if(BRHPO_WITH_RENDER)
-  list(APPEND BRHPO_APP_SOURCES cmd_render.cc)
+  list(APPEND BRHPO_APP_SOURCES cmd_plot.cc cmd_render.cc)
 else()
   list(APPEND BRHPO_APP_SOURCES cmd_render_disabled.cc)
 endif()

@@ -11,13 +11,16 @@ void Unavailable(CLI::App* cmd) {
       [] { throw brhpo::Error("this brhpo was built without rendering (BRHPO_WITH_RENDER=OFF)"); });
 }
 
+const char* const kWhy = "(unavailable: built with BRHPO_WITH_RENDER=OFF)";
+
 }  // namespace
 
-void RegisterRenderCommands(CLI::App& app) {
-  const char* why = "(unavailable: built with BRHPO_WITH_RENDER=OFF)";
-  for (const char* name : {"render", "plot"}) Unavailable(app.add_subcommand(name, why));
+void RegisterRenderCommands(CLI::App& app) { Unavailable(app.add_subcommand("render", kWhy)); }
+
+void RegisterPlotCommands(CLI::App& app) {
+  Unavailable(app.add_subcommand("plot", kWhy));
   // `world preview` joins the `world` group.
-  Unavailable(WorldGroup(app)->add_subcommand("preview", why));
+  Unavailable(WorldGroup(app)->add_subcommand("preview", kWhy));
 }
 
 }  // namespace brhpo::app

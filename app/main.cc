@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
 
   brhpo::app::RegisterTrainCommands(app);
   brhpo::app::RegisterWorldCommands(app);
-  brhpo::app::RegisterRenderCommands(app);  // adds `world preview` to the group above
+  brhpo::app::RegisterRenderCommands(app);
+  brhpo::app::RegisterPlotCommands(app);  // adds `world preview` to the group above
   brhpo::app::RegisterRobotCommands(app);
   brhpo::app::RegisterBenchCommand(app);
   brhpo::app::RegisterSweepCommands(app);

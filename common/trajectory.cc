@@ -1,6 +1,8 @@
 #include "common/trajectory.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -149,6 +151,29 @@ Trajectory ReadTrajectory(const std::string& path) {
     }
   }
   return t;
+}
+
+void TruncateTrajectory(int last, Trajectory* t) {
+  if (last <= 0 || static_cast<int>(t->achieved.size()) <= last + 1) return;
+  t->achieved.resize(static_cast<size_t>(last) + 1);
+  if (t->poses.size() > t->achieved.size()) t->poses.resize(t->achieved.size());
+  std::vector<SubtaskRecord> kept;
+  for (SubtaskRecord s : t->subtasks) {
+    if (s.start_step > last) continue;
+    s.end_step = std::min(s.end_step, last);
+    kept.push_back(std::move(s));
+  }
+  t->subtasks = std::move(kept);
+}
+
+int FirstSuccessStep(const Trajectory& t, double radius) {
+  if (t.desired_goal.size() != t.goal_dim) return -1;
+  for (size_t i = 0; i < t.achieved.size(); ++i) {
+    if (t.achieved[i].size() == t.goal_dim && (t.achieved[i] - t.desired_goal).norm() <= radius) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
 }
 
 }  // namespace brhpo

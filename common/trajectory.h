@@ -43,4 +43,15 @@ void WriteTrajectory(const Trajectory& trajectory, const std::string& path);
 // Reads a trajectory. Throws brhpo::Error naming the file and the field on malformed input.
 Trajectory ReadTrajectory(const std::string& path);
 
+// Keeps steps 0..last of a trajectory (`brhpo render --first`, `--until-success`): the achieved
+// points and poses after `last` are dropped, the subtasks that started by then are kept with
+// their ends clamped to `last`, the others dropped. last <= 0, or a trajectory no longer than
+// last + 1 points, is left as it is (so FirstSuccessStep's -1 keeps the whole episode). The
+// episode's summary (success, final distance, return) is left as recorded.
+void TruncateTrajectory(int last, Trajectory* trajectory);
+
+// The first step whose achieved goal is within `radius` of the desired goal (the tasks'
+// success test, distance <= radius), or -1 when none is, or the goals' sizes are not goal_dim.
+int FirstSuccessStep(const Trajectory& trajectory, double radius);
+
 }  // namespace brhpo

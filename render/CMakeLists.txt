@@ -5,6 +5,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 add_library(brhpo_render STATIC
   camera.cc
+  episode_render.cc
   gl_context.cc
   image.cc
   map_legend.cc

@@ -1,6 +1,7 @@
 #include "render/image.h"
 
 #include <cassert>
+#include <cstdio>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -46,6 +47,19 @@ Image ReadImage(const std::string& path) {
   cv::Mat rgb(image.height, image.width, CV_8UC3, image.rgb.data());
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
   return image;
+}
+
+void ParseImageSize(const std::string& text, const std::string& option, int* width, int* height) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < kMinImageSide || h < kMinImageSide || w > kMaxImageSide || h > kMaxImageSide) {
+    throw Error(Location{"", 0, 0, option},
+                "expected WIDTHxHEIGHT (" + std::to_string(kMinImageSide) + ".." +
+                    std::to_string(kMaxImageSide) + "), got '" + text + "'");
+  }
+  *width = w;
+  *height = h;
 }
 
 }  // namespace brhpo::render

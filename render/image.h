@@ -1,4 +1,4 @@
-// An 8-bit RGB image in memory, and PNG files.
+// An 8-bit RGB image in memory, PNG files, and image sizes as the commands take them.
 //
 // Plain data, no OpenCV type, so app/ and bench/ can hold frames without the OpenCV headers.
 #pragma once
@@ -29,5 +29,15 @@ struct Image {
 void WritePng(const Image& image, const std::string& path);
 // Reads a PNG (or any format OpenCV reads) as RGB. Throws brhpo::Error naming the file.
 Image ReadImage(const std::string& path);
+
+// The largest side of a picture SceneRenderer draws, px.
+inline constexpr int kMaxImageSide = 8192;
+// The smallest side ParseImageSize takes: nothing readable (a caption, a plot's axes) fits in
+// less.
+inline constexpr int kMinImageSide = 16;
+// "640x480" (or "640X480") -> *width, *height, each in kMinImageSide..kMaxImageSide (the
+// --size flags). Throws brhpo::Error naming `option` otherwise:
+// "--size: expected WIDTHxHEIGHT (16..8192), got '640'".
+void ParseImageSize(const std::string& text, const std::string& option, int* width, int* height);
 
 }  // namespace brhpo::render

@@ -16,7 +16,6 @@ namespace brhpo::render {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-constexpr int kMaxSize = 8192;
 
 // ---- Shaders: one lit program for geometry (with an optional procedural grid), one flat
 // program for 2-D overlays given in pixels.
@@ -941,11 +940,13 @@ SceneRenderer::SceneRenderer(const RenderOptions& options) : options_(options) {
   auto check = [](bool ok, const std::string& field, const std::string& what) {
     if (!ok) throw Error(Location{"", 0, 0, field}, what);
   };
-  check(options.width >= 1 && options.width <= kMaxSize, "width", "must be in 1..8192");
-  check(options.height >= 1 && options.height <= kMaxSize, "height", "must be in 1..8192");
-  check(options.msaa_samples >= 1 && options.msaa_samples <= 64, "msaa_samples",
-        "must be in 1..64");
-  check(options.supersample >= 1 && options.supersample <= 8, "supersample", "must be in 1..8");
+  auto in = [](int max) { return "must be in 1.." + std::to_string(max); };
+  check(options.width >= 1 && options.width <= kMaxImageSide, "width", in(kMaxImageSide));
+  check(options.height >= 1 && options.height <= kMaxImageSide, "height", in(kMaxImageSide));
+  check(options.msaa_samples >= 1 && options.msaa_samples <= kMaxMsaaSamples, "msaa_samples",
+        in(kMaxMsaaSamples));
+  check(options.supersample >= 1 && options.supersample <= kMaxSupersample, "supersample",
+        in(kMaxSupersample));
   check(options.grid_spacing >= 0.0f, "grid_spacing", "must be >= 0");
   check(options.goal_radius >= 0.0f, "goal_radius", "must be >= 0");
 

@@ -17,8 +17,14 @@
 
 namespace brhpo::render {
 
+// What SceneRenderer accepts (it throws brhpo::Error naming the field otherwise), for the
+// commands' own checks of their flags: sides of 1..kMaxImageSide px (image.h),
+// 1..kMaxMsaaSamples samples per pixel, supersampling 1..kMaxSupersample.
+inline constexpr int kMaxMsaaSamples = 64;
+inline constexpr int kMaxSupersample = 8;
+
 struct RenderOptions {
-  int width = 640;   // output size, px (1..8192)
+  int width = 640;   // output size, px (1..kMaxImageSide)
   int height = 480;  // px
   // Anti-aliasing: a multisample framebuffer of this many samples (1 = off) and/or rendering
   // at supersample x the size and averaging down (1 = off). Both may be combined. Overlays

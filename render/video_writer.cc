@@ -15,6 +15,7 @@
 
 #include "common/error.h"
 #include "common/log.h"
+#include "common/text.h"
 
 namespace brhpo::render {
 
@@ -74,7 +75,9 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
     throw Error(where, "video size must be even and at least 2x2, got " + std::to_string(width) +
                            "x" + std::to_string(height));
   }
-  if (!(fps > 0.0 && fps <= 1000.0)) throw Error(where, "fps must be in (0, 1000]");
+  if (!(fps > 0.0 && fps <= kMaxFps)) {
+    throw Error(where, "fps must be in (0, " + FormatNumber(kMaxFps) + "]");
+  }
   const std::filesystem::path p(path);
   const std::string ext = p.extension().string();
   std::vector<std::string> codecs;

@@ -18,6 +18,9 @@
 
 namespace brhpo::render {
 
+// The frame rates VideoWriter takes: (0, kMaxFps] frames per second.
+inline constexpr double kMaxFps = 1000.0;
+
 class VideoWriter {
  public:
   // Opens a width x height video at fps frames per second. Throws brhpo::Error naming the file

@@ -21,6 +21,7 @@ target_include_directories(render_video_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIR
 brhpo_add_test(render_plot_test SOURCES plot_test.cc LIBS brhpo_render)
 brhpo_add_test(render_world_preview_test SOURCES world_preview_test.cc LIBS brhpo_render brhpo_worlds)
 brhpo_add_test(render_map_test SOURCES map_test.cc LIBS brhpo_render brhpo_worlds)
+brhpo_add_test(render_episode_test SOURCES episode_render_test.cc LIBS brhpo_render brhpo_worlds)
 
 # The commands, run through the `brhpo` binary (the last test trains a few hundred steps).
 brhpo_add_test(render_cli_test SOURCES render_cli_test.cc LIBS brhpo_common

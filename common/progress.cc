@@ -9,9 +9,9 @@
 namespace brhpo {
 
 ProgressLine::ProgressLine(std::FILE* out, std::string plain_prefix)
-    : ProgressLine(out, isatty(fileno(out)) != 0, std::move(plain_prefix)) {}
+    : ProgressLine(out, std::move(plain_prefix), isatty(fileno(out)) != 0) {}
 
-ProgressLine::ProgressLine(std::FILE* out, bool rewrite, std::string plain_prefix)
+ProgressLine::ProgressLine(std::FILE* out, std::string plain_prefix, bool rewrite)
     : out_(out), rewrite_(rewrite), prefix_(std::move(plain_prefix)) {}
 
 void ProgressLine::Show(const std::string& text) {

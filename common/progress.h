@@ -16,8 +16,9 @@ class ProgressLine {
   // On `out`, rewritten in place when `out` is a terminal. plain_prefix starts every plain
   // line (never a rewritten one): a tag for logs that mix several sources, e.g. "[train] ".
   explicit ProgressLine(std::FILE* out = stderr, std::string plain_prefix = "");
-  // The same with the choice made by the caller (tests; a terminal that is not `out`).
-  ProgressLine(std::FILE* out, bool rewrite, std::string plain_prefix = "");
+  // The same with the choice made by the caller (tests; a terminal that is not `out`). The
+  // flag comes last so that ProgressLine(out, "[tag] ") cannot mean a bool.
+  ProgressLine(std::FILE* out, std::string plain_prefix, bool rewrite);
 
   bool rewrite() const { return rewrite_; }
   // Rewriting: "\r" + text, padded with spaces over the rest of the previous text, the line

@@ -38,7 +38,7 @@ class Capture {
 
 TEST(ProgressLine, PlainLinesCarryThePrefix) {
   Capture out;
-  ProgressLine line(out.file(), /*rewrite=*/false, "[train] ");
+  ProgressLine line(out.file(), "[train] ", /*rewrite=*/false);
   EXPECT_FALSE(line.rewrite());
   line.Show("step 10/100");
   line.Break();  // nothing open: nothing written
@@ -48,7 +48,7 @@ TEST(ProgressLine, PlainLinesCarryThePrefix) {
 
 TEST(ProgressLine, ATerminalLineIsRewrittenAndPaddedOverTheLongerText) {
   Capture out;
-  ProgressLine line(out.file(), /*rewrite=*/true, "[train] ");
+  ProgressLine line(out.file(), "[train] ", /*rewrite=*/true);
   line.Show("step 100");
   line.Show("step 9");  // shorter: spaces cover the rest of the previous text
   line.Break();
@@ -59,14 +59,19 @@ TEST(ProgressLine, ATerminalLineIsRewrittenAndPaddedOverTheLongerText) {
 
 TEST(ProgressLine, ANonTerminalStreamGetsPlainLines) {
   Capture out;  // a memory stream is no terminal
-  ProgressLine line(out.file());
+  EXPECT_FALSE(ProgressLine(out.file()).rewrite());
+  // The prefix alone (as `brhpo train` passes it) is a prefix, not the choice to rewrite.
+  ProgressLine line(out.file(), "[train] ");
   EXPECT_FALSE(line.rewrite());
+  line.Show("step 1000/1000");
+  EXPECT_EQ(out.text(), "[train] step 1000/1000\n");
 }
 
 TEST(ProgressCounter, ALogGetsALineAtEachTenthAndTheLast) {
   Capture out;
   double now = 100.0;
-  ProgressCounter count("render", "frame", ProgressLine(out.file(), false), [&] { return now; });
+  ProgressCounter count("render", "frame", ProgressLine(out.file(), "", false),
+                        [&] { return now; });
   for (int done = 1; done <= 21; ++done) {
     now += 0.1;  // 10 frames/s
     count(done, 21);
@@ -88,7 +93,8 @@ TEST(ProgressCounter, ALogGetsALineAtEachTenthAndTheLast) {
 TEST(ProgressCounter, ATerminalIsRewrittenAtMostFourTimesASecondAndEndsOnTheLast) {
   Capture out;
   double now = 0.0;
-  ProgressCounter count("evaluate", "step", ProgressLine(out.file(), true), [&] { return now; });
+  ProgressCounter count("evaluate", "step", ProgressLine(out.file(), "", true),
+                        [&] { return now; });
   for (int done = 1; done <= 10; ++done) {
     now += 0.1;
     count(done, 20);
@@ -105,7 +111,7 @@ TEST(ProgressCounter, ATerminalIsRewrittenAtMostFourTimesASecondAndEndsOnTheLast
   EXPECT_EQ(out.text().back(), '\n');
   // The last count is shown at once and ends the line.
   Capture out2;
-  ProgressCounter done("render", "frame", ProgressLine(out2.file(), true), [&] { return now; });
+  ProgressCounter done("render", "frame", ProgressLine(out2.file(), "", true), [&] { return now; });
   now += 0.5;
   done(5, 5);
   EXPECT_EQ(out2.text(), "\rrender: frame 5/5 (10 frames/s)\n");

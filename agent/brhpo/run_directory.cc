@@ -147,11 +147,7 @@ RunDirectory RunDirectory::Open(const std::string& path) {
   if (!fs::exists(config_path)) {
     throw Error(Location{path, 0, 0, ""}, "not a run directory (no config.txt)");
   }
-  // A key missing from an older config.txt takes the value it had before the key existed:
-  // the paper's (every key that predates the presets is written in every config.txt).
-  dir.config_ = BrhpoConfig{};
-  ApplyPreset(&dir.config_, "paper");
-  ApplyConfigFile(&dir.config_, config_path);
+  dir.config_ = ReadRunConfig(path);
   dir.config_.Validate();
   dir.OpenCsvs();
   return dir;
@@ -266,7 +262,11 @@ BrhpoConfig ReadRunConfig(const std::string& run) {
   const std::string path = (fs::path(run) / "config.txt").string();
   if (!fs::exists(path))
     throw Error(Location{run, 0, 0, ""}, "not a run directory (no config.txt)");
+  // A key missing from an older config.txt takes the value it had before the key existed:
+  // the paper's (every key that predates the presets is written in every config.txt). Resume,
+  // eval, render and plot all read a run this way.
   BrhpoConfig config;
+  ApplyPreset(&config, "paper");
   ApplyConfigFile(&config, path);
   return config;
 }

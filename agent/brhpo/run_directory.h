@@ -74,7 +74,8 @@ std::string BestCheckpoint(const std::string& run_path);
 std::string ResolveCheckpoint(const std::string& run_path, const std::string& option);
 
 // The resolved config of a run directory, read from its config.txt alone (no log is opened),
-// onto BrhpoConfig's defaults: what `brhpo render` and `brhpo plot` read of a run. Throws
+// onto the paper preset (a key an older config.txt lacks takes the value it had before the key
+// existed): what resume, `brhpo eval`, `brhpo render` and `brhpo plot` read of a run. Throws
 // brhpo::Error naming the run: "no such run directory", "not a run directory (no
 // config.txt)", or the file's own errors.
 BrhpoConfig ReadRunConfig(const std::string& run_path);

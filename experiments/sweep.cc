@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/text.h"
+#include "common/yaml_file.h"
 
 namespace brhpo::experiments {
 namespace {
@@ -17,29 +18,7 @@ namespace fs = std::filesystem;
 
 using Settings = std::vector<std::pair<std::string, std::string>>;
 
-struct Ctx {
-  std::string file;
-
-  Location At(const YAML::Node& node, const std::string& field) const {
-    Location loc{file, 0, 0, field};
-    if (node.IsDefined() && !node.Mark().is_null()) {
-      loc.line = node.Mark().line + 1;
-      loc.column = node.Mark().column + 1;
-    }
-    return loc;
-  }
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
-                         const std::string& message) const {
-    throw Error(At(node, field), message);
-  }
-};
-
-std::string Describe(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  if (node.IsSequence()) return "a list";
-  if (node.IsMap()) return "a mapping";
-  return "nothing";
-}
+using Ctx = YamlFile;
 
 // The keys of a mapping, each checked against the allowed ones (a did-you-mean for an unknown
 // one) and refused when given twice.
@@ -62,7 +41,7 @@ void CheckKeys(const Ctx& ctx, const YAML::Node& map, const std::string& where,
 
 std::string ReadString(const Ctx& ctx, const YAML::Node& node, const std::string& field) {
   if (!node.IsScalar() || node.Scalar().empty()) {
-    ctx.Fail(node, field, "expected a non-empty text, got " + Describe(node));
+    ctx.Fail(node, field, "expected a non-empty text, got " + DescribeYaml(node));
   }
   return node.Scalar();
 }
@@ -70,7 +49,7 @@ std::string ReadString(const Ctx& ctx, const YAML::Node& node, const std::string
 // A whole number in [lo, hi]; "200k" and "2M" are allowed for step budgets.
 int64_t ReadInt(const Ctx& ctx, const YAML::Node& node, const std::string& field, int64_t lo,
                 int64_t hi, bool suffixes = false) {
-  if (!node.IsScalar()) ctx.Fail(node, field, "expected a whole number, got " + Describe(node));
+  if (!node.IsScalar()) ctx.Fail(node, field, "expected a whole number, got " + DescribeYaml(node));
   std::string text = node.Scalar();
   int64_t scale = 1;
   if (suffixes && !text.empty() && (text.back() == 'k' || text.back() == 'M')) {
@@ -105,7 +84,7 @@ std::vector<std::string> ReadNames(const Ctx& ctx, const YAML::Node& node,
   } else if (node.IsSequence()) {
     for (const YAML::Node& item : node) out.push_back(ReadString(ctx, item, field));
   } else {
-    ctx.Fail(node, field, "expected a name or a list of names, got " + Describe(node));
+    ctx.Fail(node, field, "expected a name or a list of names, got " + DescribeYaml(node));
   }
   if (out.empty()) ctx.Fail(node, field, "the list is empty");
   return out;
@@ -143,34 +122,49 @@ std::vector<uint64_t> ReadSeeds(const Ctx& ctx, const YAML::Node& node, const st
       seeds.push_back(s);
     }
   } else {
-    ctx.Fail(node, field, "expected a list of seeds or a range like '1-5', got " + Describe(node));
+    ctx.Fail(node, field,
+             "expected a list of seeds or a range like '1-5', got " + DescribeYaml(node));
   }
   if (seeds.empty()) ctx.Fail(node, field, "the list is empty");
   return seeds;
 }
 
+// A key of `set:` or `grid:` (`field`): a text, given once, and not one of the sweep's
+// dimensions.
+std::string ReadSettingKey(const Ctx& ctx, const YAML::Node& key_node, const std::string& field,
+                           std::set<std::string>* seen) {
+  const std::string key = ReadString(ctx, key_node, field);
+  if (!seen->insert(key).second) ctx.Fail(key_node, field + "." + key, "given twice");
+  if (key == "world" || key == "algo" || key == "seed" || key == "steps") {
+    ctx.Fail(key_node, field + "." + key,
+             "is a sweep dimension: give it as worlds/algos/seeds/steps, not in " + field);
+  }
+  return key;
+}
+
+// Sets key to value: in place where the key is already there, else at the end.
+void SetValue(Settings* settings, const std::string& key, const std::string& value) {
+  auto old = std::find_if(settings->begin(), settings->end(),
+                          [&key](const auto& kv) { return kv.first == key; });
+  if (old != settings->end()) {
+    old->second = value;
+  } else {
+    settings->emplace_back(key, value);
+  }
+}
+
 // `set:` a mapping of config keys to values; later entries (a world's) replace earlier ones.
 void ReadSettings(const Ctx& ctx, const YAML::Node& node, const std::string& field,
                   const SweepChecks& checks, Settings* out) {
-  if (!node.IsMap())
-    ctx.Fail(node, field, "expected a mapping of key: value, got " + Describe(node));
+  if (!node.IsMap()) {
+    ctx.Fail(node, field, "expected a mapping of key: value, got " + DescribeYaml(node));
+  }
   std::set<std::string> seen;
   for (auto it = node.begin(); it != node.end(); ++it) {
-    const std::string key = ReadString(ctx, it->first, field);
-    if (!seen.insert(key).second) ctx.Fail(it->first, field + "." + key, "given twice");
-    if (key == "world" || key == "algo" || key == "seed" || key == "steps") {
-      ctx.Fail(it->first, field + "." + key,
-               "is a sweep dimension: give it as worlds/algos/seeds/steps, not in " + field);
-    }
+    const std::string key = ReadSettingKey(ctx, it->first, field, &seen);
     const std::string value = ReadString(ctx, it->second, field + "." + key);
     if (checks.setting) checks.setting(key, value, ctx.At(it->second, field + "." + key));
-    auto old =
-        std::find_if(out->begin(), out->end(), [&](const auto& kv) { return kv.first == key; });
-    if (old != out->end()) {
-      old->second = value;
-    } else {
-      out->emplace_back(key, value);
-    }
+    SetValue(out, key, value);
   }
 }
 
@@ -182,22 +176,17 @@ struct GridAxis {
 void ReadGrid(const Ctx& ctx, const YAML::Node& node, const std::string& field,
               const SweepChecks& checks, std::vector<GridAxis>* axes) {
   if (!node.IsMap()) {
-    ctx.Fail(node, field, "expected a mapping of key: [values], got " + Describe(node));
+    ctx.Fail(node, field, "expected a mapping of key: [values], got " + DescribeYaml(node));
   }
   std::set<std::string> seen;
   for (auto it = node.begin(); it != node.end(); ++it) {
-    const std::string key = ReadString(ctx, it->first, field);
-    if (!seen.insert(key).second) ctx.Fail(it->first, field + "." + key, "given twice");
-    if (key == "world" || key == "algo" || key == "seed" || key == "steps") {
-      ctx.Fail(it->first, field + "." + key,
-               "is a sweep dimension: give it as worlds/algos/seeds/steps, not in " + field);
-    }
+    const std::string key = ReadSettingKey(ctx, it->first, field, &seen);
     GridAxis axis{key, {}};
     // A copy: it-> yields a temporary proxy, and a range-for over its member would outlive it.
     const YAML::Node values = it->second;
     if (!values.IsSequence() || values.size() == 0) {
       ctx.Fail(values, field + "." + key,
-               "expected a non-empty list of values, got " + Describe(values));
+               "expected a non-empty list of values, got " + DescribeYaml(values));
     }
     for (const YAML::Node& v : values) {
       const std::string value = ReadString(ctx, v, field + "." + key);
@@ -268,6 +257,138 @@ void ReadBlock(const Ctx& ctx, const YAML::Node& map, const std::string& where,
   if (map["grid"]) ReadGrid(ctx, map["grid"], where + "grid", checks, &b->grid);
 }
 
+// The sweep's name (it names the Slurm job) and its output root.
+void ReadNameAndOut(const Ctx& ctx, const YAML::Node& root, const std::string& out_override,
+                    Sweep* sweep) {
+  sweep->name = root["name"] ? ReadString(ctx, root["name"], "name") : Stem(ctx.file);
+  if (sweep->name.empty()) sweep->name = "sweep";
+  if (NamePart(sweep->name) != sweep->name) {
+    ctx.Fail(root["name"], "name", "use only letters, digits and . _ + - (it names the Slurm job)");
+  }
+  if (!out_override.empty()) {
+    sweep->out = out_override;
+  } else if (root["out"]) {
+    sweep->out = ReadString(ctx, root["out"], "out");
+  } else {
+    sweep->out = "runs/" + sweep->name;
+  }
+}
+
+// Every combination of the grid's values, the first axis slowest ({{}} for no grid).
+std::vector<Settings> GridCombinations(const std::vector<GridAxis>& grid) {
+  std::vector<Settings> combos{{}};
+  for (const GridAxis& axis : grid) {
+    std::vector<Settings> next;
+    for (const Settings& c : combos) {
+      for (const std::string& v : axis.values) {
+        Settings s = c;
+        s.emplace_back(axis.key, v);
+        next.push_back(s);
+      }
+    }
+    combos = next;
+  }
+  return combos;
+}
+
+// One world's cells: every grid combination, then algos, then seeds. A name planned twice (in
+// `names`, over the whole file) is refused at the world's node.
+void PlanWorldRuns(const Ctx& ctx, const std::string& world, const Block& b,
+                   const YAML::Node& world_node, const std::string& where,
+                   std::set<std::string>* names, Sweep* sweep) {
+  for (const Settings& combo : GridCombinations(b.grid)) {
+    for (const std::string& algo : b.algos) {
+      for (uint64_t seed : b.seeds) {
+        PlannedRun run;
+        run.world = world;
+        run.algo = algo;
+        run.seed = seed;
+        run.steps = b.steps;
+        run.sets = b.sets;
+        std::string name = NamePart(Stem(world)) + "-" + NamePart(algo);
+        for (const auto& kv : combo) {
+          SetValue(&run.sets, kv.first, kv.second);
+          name += "-" + NamePart(kv.first) + "=" + NamePart(kv.second);
+        }
+        name += "-s" + std::to_string(seed);
+        run.name = name;
+        run.dir = (fs::path(sweep->out) / name).string();
+        if (!names->insert(name).second) {
+          ctx.Fail(world_node, where + "world",
+                   "run '" + name + "' is planned twice (the same world, algo, settings and seed)");
+        }
+        sweep->runs.push_back(std::move(run));
+      }
+    }
+  }
+}
+
+// Entry `w` of `worlds:`: a name, or a mapping with world: and overrides of the top block.
+void ReadWorld(const Ctx& ctx, const YAML::Node& entry, size_t w, const Block& top,
+               const SweepChecks& checks, std::set<std::string>* names, Sweep* sweep) {
+  Block b = top;
+  std::string world;
+  // (yaml-cpp nodes are references: assigning one to another would overwrite the file's
+  // node, so each is bound once.)
+  const YAML::Node world_node = entry.IsMap() ? entry["world"] : entry;
+  const std::string where = "worlds[" + std::to_string(w) + "].";
+  if (entry.IsScalar()) {
+    world = ReadString(ctx, entry, "worlds");
+  } else if (entry.IsMap()) {
+    CheckKeys(ctx, entry, "worlds[" + std::to_string(w) + "]",
+              {"world", "steps", "algos", "seeds", "set", "grid"});
+    if (!world_node) ctx.Fail(entry, where + "world", "missing: the world's name or file");
+    world = ReadString(ctx, world_node, where + "world");
+    ReadBlock(ctx, entry, where, checks, &b);
+  } else {
+    ctx.Fail(entry, "worlds",
+             "expected a world name or a mapping with world:, got " + DescribeYaml(entry));
+  }
+  if (checks.world) checks.world(world, ctx.At(world_node, where + "world"));
+  if (b.steps <= 0) {
+    ctx.Fail(entry, where + "steps", "no budget: give steps: here or at the top of the file");
+  }
+  PlanWorldRuns(ctx, world, b, world_node, where, names, sweep);
+}
+
+// `slurm:` what the sbatch script asks for.
+void ReadSlurm(const Ctx& ctx, const YAML::Node& s, SlurmOptions* o) {
+  if (!s.IsMap()) ctx.Fail(s, "slurm", "expected a mapping, got " + DescribeYaml(s));
+  CheckKeys(ctx, s, "slurm",
+            {"partition", "account", "time", "mem", "cpus_per_task", "signal_seconds",
+             "max_parallel", "extra"});
+  if (s["partition"]) o->partition = ReadString(ctx, s["partition"], "slurm.partition");
+  if (s["account"]) o->account = ReadString(ctx, s["account"], "slurm.account");
+  if (s["time"]) o->time = ReadString(ctx, s["time"], "slurm.time");
+  if (s["mem"]) o->mem = ReadString(ctx, s["mem"], "slurm.mem");
+  if (s["cpus_per_task"]) {
+    o->cpus_per_task =
+        static_cast<int>(ReadInt(ctx, s["cpus_per_task"], "slurm.cpus_per_task", 1, 1024));
+  }
+  if (s["signal_seconds"]) {
+    o->signal_seconds =
+        static_cast<int>(ReadInt(ctx, s["signal_seconds"], "slurm.signal_seconds", 1, 65535));
+  }
+  if (s["max_parallel"]) {
+    o->max_parallel =
+        static_cast<int>(ReadInt(ctx, s["max_parallel"], "slurm.max_parallel", 0, 1000000));
+  }
+  if (s["extra"]) {
+    o->extra = ReadNames(ctx, s["extra"], "slurm.extra");
+    for (const std::string& e : o->extra) {
+      if (e.rfind("--", 0) != 0) {
+        ctx.Fail(s["extra"], "slurm.extra",
+                 "each entry is an sbatch option like '--qos=long', got '" + e + "'");
+      }
+    }
+  }
+  for (const std::string* text : {&o->partition, &o->account, &o->time, &o->mem}) {
+    if (text->find_first_of(" \t\n'\"$`\\") != std::string::npos) {
+      ctx.Fail(s, "slurm", "'" + *text + "': no blanks, quotes or $ in Slurm values");
+    }
+  }
+}
+
 Sweep Parse(const Ctx& ctx, const YAML::Node& root, const std::string& out_override,
             const SweepChecks& checks) {
   if (!root.IsMap()) ctx.Fail(root, "", "a sweep file is a mapping (name, out, worlds, ...)");
@@ -275,142 +396,27 @@ Sweep Parse(const Ctx& ctx, const YAML::Node& root, const std::string& out_overr
             {"name", "out", "steps", "algos", "seeds", "set", "grid", "worlds", "slurm"});
   Sweep sweep;
   sweep.file = ctx.file;
-  sweep.name = root["name"] ? ReadString(ctx, root["name"], "name") : Stem(ctx.file);
-  if (sweep.name.empty()) sweep.name = "sweep";
-  if (NamePart(sweep.name) != sweep.name) {
-    ctx.Fail(root["name"], "name", "use only letters, digits and . _ + - (it names the Slurm job)");
-  }
-  if (!out_override.empty()) {
-    sweep.out = out_override;
-  } else if (root["out"]) {
-    sweep.out = ReadString(ctx, root["out"], "out");
-  } else {
-    sweep.out = "runs/" + sweep.name;
-  }
+  ReadNameAndOut(ctx, root, out_override, &sweep);
 
+  // ---- The top-level block: the defaults of every world.
   Block top;
   top.algos = {"brhpo"};
   top.seeds = {1};
   ReadBlock(ctx, root, "", checks, &top);
 
+  // ---- worlds: the cells of each, in order.
   if (!root["worlds"]) ctx.Fail(root, "worlds", "missing: the list of worlds to train on");
   const YAML::Node& worlds = root["worlds"];
   if (!worlds.IsSequence() || worlds.size() == 0) {
-    ctx.Fail(worlds, "worlds", "expected a non-empty list of worlds, got " + Describe(worlds));
+    ctx.Fail(worlds, "worlds", "expected a non-empty list of worlds, got " + DescribeYaml(worlds));
   }
   std::set<std::string> names;
   for (size_t w = 0; w < worlds.size(); ++w) {
-    const YAML::Node& entry = worlds[w];
-    Block b = top;
-    std::string world;
-    // (yaml-cpp nodes are references: assigning one to another would overwrite the file's
-    // node, so each is bound once.)
-    const YAML::Node world_node = entry.IsMap() ? entry["world"] : entry;
-    const std::string where = "worlds[" + std::to_string(w) + "].";
-    if (entry.IsScalar()) {
-      world = ReadString(ctx, entry, "worlds");
-    } else if (entry.IsMap()) {
-      CheckKeys(ctx, entry, "worlds[" + std::to_string(w) + "]",
-                {"world", "steps", "algos", "seeds", "set", "grid"});
-      if (!world_node) ctx.Fail(entry, where + "world", "missing: the world's name or file");
-      world = ReadString(ctx, world_node, where + "world");
-      ReadBlock(ctx, entry, where, checks, &b);
-    } else {
-      ctx.Fail(entry, "worlds",
-               "expected a world name or a mapping with world:, got " + Describe(entry));
-    }
-    if (checks.world) checks.world(world, ctx.At(world_node, where + "world"));
-    if (b.steps <= 0) {
-      ctx.Fail(entry, where + "steps", "no budget: give steps: here or at the top of the file");
-    }
-    // Every grid combination (the first axis slowest), then algos, then seeds.
-    std::vector<Settings> combos{{}};
-    for (const GridAxis& axis : b.grid) {
-      std::vector<Settings> next;
-      for (const Settings& c : combos) {
-        for (const std::string& v : axis.values) {
-          Settings s = c;
-          s.emplace_back(axis.key, v);
-          next.push_back(s);
-        }
-      }
-      combos = next;
-    }
-    for (const Settings& combo : combos) {
-      for (const std::string& algo : b.algos) {
-        for (uint64_t seed : b.seeds) {
-          PlannedRun run;
-          run.world = world;
-          run.algo = algo;
-          run.seed = seed;
-          run.steps = b.steps;
-          run.sets = b.sets;
-          std::string name = NamePart(Stem(world)) + "-" + NamePart(algo);
-          for (const auto& kv_combo : combo) {
-            const std::string& k = kv_combo.first;
-            const std::string& v = kv_combo.second;
-            auto old = std::find_if(run.sets.begin(), run.sets.end(),
-                                    [&k](const auto& kv) { return kv.first == k; });
-            if (old != run.sets.end()) {
-              old->second = v;
-            } else {
-              run.sets.emplace_back(k, v);
-            }
-            name += "-" + NamePart(k) + "=" + NamePart(v);
-          }
-          name += "-s" + std::to_string(seed);
-          run.name = name;
-          run.dir = (fs::path(sweep.out) / name).string();
-          if (!names.insert(name).second) {
-            ctx.Fail(
-                world_node, where + "world",
-                "run '" + name + "' is planned twice (the same world, algo, settings and seed)");
-          }
-          sweep.runs.push_back(std::move(run));
-        }
-      }
-    }
+    ReadWorld(ctx, worlds[w], w, top, checks, &names, &sweep);
   }
 
   // ---- slurm: what the sbatch script asks for.
-  if (root["slurm"]) {
-    const YAML::Node& s = root["slurm"];
-    if (!s.IsMap()) ctx.Fail(s, "slurm", "expected a mapping, got " + Describe(s));
-    CheckKeys(ctx, s, "slurm",
-              {"partition", "account", "time", "mem", "cpus_per_task", "signal_seconds",
-               "max_parallel", "extra"});
-    SlurmOptions& o = sweep.slurm;
-    if (s["partition"]) o.partition = ReadString(ctx, s["partition"], "slurm.partition");
-    if (s["account"]) o.account = ReadString(ctx, s["account"], "slurm.account");
-    if (s["time"]) o.time = ReadString(ctx, s["time"], "slurm.time");
-    if (s["mem"]) o.mem = ReadString(ctx, s["mem"], "slurm.mem");
-    if (s["cpus_per_task"]) {
-      o.cpus_per_task =
-          static_cast<int>(ReadInt(ctx, s["cpus_per_task"], "slurm.cpus_per_task", 1, 1024));
-    }
-    if (s["signal_seconds"]) {
-      o.signal_seconds =
-          static_cast<int>(ReadInt(ctx, s["signal_seconds"], "slurm.signal_seconds", 1, 65535));
-    }
-    if (s["max_parallel"]) {
-      o.max_parallel =
-          static_cast<int>(ReadInt(ctx, s["max_parallel"], "slurm.max_parallel", 0, 1000000));
-    }
-    if (s["extra"]) {
-      o.extra = ReadNames(ctx, s["extra"], "slurm.extra");
-      for (const std::string& e : o.extra) {
-        if (e.rfind("--", 0) != 0) {
-          ctx.Fail(s["extra"], "slurm.extra",
-                   "each entry is an sbatch option like '--qos=long', got '" + e + "'");
-        }
-      }
-    }
-    for (const std::string* text : {&o.partition, &o.account, &o.time, &o.mem}) {
-      if (text->find_first_of(" \t\n'\"$`\\") != std::string::npos) {
-        ctx.Fail(s, "slurm", "'" + *text + "': no blanks, quotes or $ in Slurm values");
-      }
-    }
-  }
+  if (root["slurm"]) ReadSlurm(ctx, root["slurm"], &sweep.slurm);
   return sweep;
 }
 
@@ -445,21 +451,12 @@ std::vector<std::string> PlannedRun::ResumeArgs() const {
 
 Sweep LoadSweepFromString(const std::string& text, const std::string& file_name,
                           const std::string& out_override, const SweepChecks& checks) {
-  Ctx ctx{file_name};
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(Location{file_name, e.mark.is_null() ? 0 : e.mark.line + 1,
-                         e.mark.is_null() ? 0 : e.mark.column + 1, ""},
-                "not valid YAML: " + e.msg);
-  }
+  const Ctx ctx{file_name};
+  const YAML::Node root = ctx.Load(text);
   try {
     return Parse(ctx, root, out_override, checks);
   } catch (const YAML::Exception& e) {  // defensive: a yaml-cpp conversion we did not foresee
-    throw Error(Location{file_name, e.mark.is_null() ? 0 : e.mark.line + 1,
-                         e.mark.is_null() ? 0 : e.mark.column + 1, ""},
-                e.msg);
+    ctx.FailAtMark(e.mark, e.msg);
   }
 }
 

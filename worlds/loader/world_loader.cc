@@ -17,6 +17,7 @@
 #include "common/file_util.h"
 #include "common/rng.h"
 #include "common/text.h"
+#include "common/yaml_file.h"
 #include "worlds/loader/world_geometry.h"
 
 #ifndef BRHPO_SOURCE_ROOT
@@ -63,35 +64,17 @@ std::string JoinQuoted(const std::vector<std::string>& words) {
 
 // ---- Context: the file and how to make located errors -----------------------------------
 
-struct Ctx {
-  std::string file;                // as given, for messages
+// The file's located errors (common/yaml_file.h), plus what the world format needs: the base
+// folder of relative robot paths and the text's lines for layout positions.
+struct Ctx : YamlFile {
   std::string base_dir;            // to resolve relative robot paths
   std::vector<std::string> lines;  // the file's text, for layout positions
 
-  Location At(const YAML::Node& node, const std::string& field) const {
-    Location loc{file, 0, 0, field};
-    if (node.IsDefined() && !node.Mark().is_null()) {
-      loc.line = node.Mark().line + 1;
-      loc.column = node.Mark().column + 1;
-    }
-    return loc;
-  }
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
-                         const std::string& message) const {
-    throw Error(At(node, field), message);
-  }
   [[noreturn]] void FailAt(int line, int column, const std::string& field,
                            const std::string& message) const {
     throw Error(Location{file, line, column, field}, message);
   }
 };
-
-std::string Describe(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  if (node.IsSequence()) return "a list";
-  if (node.IsMap()) return "a mapping";
-  return "nothing";
-}
 
 // A mapping whose keys are checked against an allowed list (unknown keys get a did-you-mean,
 // duplicates are refused).
@@ -101,7 +84,7 @@ class MapReader {
             std::vector<std::string> allowed)
       : node_(node), path_(std::move(path)), allowed_(std::move(allowed)) {
     if (!node.IsMap()) {
-      ctx.Fail(node, path_, "expected a mapping of keys, got " + Describe(node));
+      ctx.Fail(node, path_, "expected a mapping of keys, got " + DescribeYaml(node));
     }
     for (auto it = node.begin(); it != node.end(); ++it) {
       const YAML::Node key = it->first;  // a copy: it-> yields a temporary proxy
@@ -137,7 +120,7 @@ class MapReader {
 // ---- Typed values ---------------------------------------------------------------------------
 
 double ParseNumber(const Ctx& ctx, const YAML::Node& node, const std::string& field) {
-  if (!node.IsScalar()) ctx.Fail(node, field, "expected a number, got " + Describe(node));
+  if (!node.IsScalar()) ctx.Fail(node, field, "expected a number, got " + DescribeYaml(node));
   const std::string& s = node.Scalar();
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
@@ -158,11 +141,11 @@ int ParseInt(const Ctx& ctx, const YAML::Node& node, const std::string& field) {
 bool ParseBool(const Ctx& ctx, const YAML::Node& node, const std::string& field) {
   if (node.IsScalar() && node.Scalar() == "true") return true;
   if (node.IsScalar() && node.Scalar() == "false") return false;
-  ctx.Fail(node, field, "expected true or false, got " + Describe(node));
+  ctx.Fail(node, field, "expected true or false, got " + DescribeYaml(node));
 }
 
 std::string ParseString(const Ctx& ctx, const YAML::Node& node, const std::string& field) {
-  if (!node.IsScalar()) ctx.Fail(node, field, "expected text, got " + Describe(node));
+  if (!node.IsScalar()) ctx.Fail(node, field, "expected text, got " + DescribeYaml(node));
   return node.Scalar();
 }
 
@@ -180,9 +163,10 @@ std::string ParseChoice(const Ctx& ctx, const YAML::Node& node, const std::strin
 Eigen::VectorXd ParseVector(const Ctx& ctx, const YAML::Node& node, const std::string& field,
                             int n) {
   if (!node.IsSequence() || static_cast<int>(node.size()) != n) {
-    ctx.Fail(node, field,
-             "expected a list of " + std::to_string(n) + " numbers, got " +
-                 (node.IsSequence() ? "a list of " + std::to_string(node.size()) : Describe(node)));
+    ctx.Fail(
+        node, field,
+        "expected a list of " + std::to_string(n) + " numbers, got " +
+            (node.IsSequence() ? "a list of " + std::to_string(node.size()) : DescribeYaml(node)));
   }
   Eigen::VectorXd v(n);
   for (int i = 0; i < n; ++i) v[i] = ParseNumber(ctx, node[i], field);
@@ -258,7 +242,7 @@ std::vector<LayoutRow> ReadLayoutRows(const Ctx& ctx, const YAML::Node& node) {
     return rows;
   } else {
     ctx.Fail(node, "layout",
-             "expected the grid as a block of text (layout: |), got " + Describe(node));
+             "expected the grid as a block of text (layout: |), got " + DescribeYaml(node));
   }
   // Locate each row in the file text.
   size_t search = node.Mark().is_null() ? 0 : static_cast<size_t>(node.Mark().line);
@@ -372,7 +356,7 @@ std::map<char, BlockTemplate> ParseBlockTemplates(const Ctx& ctx, const YAML::No
           continue;  // travel[a] stays empty = unlimited
         }
         if (!v.IsSequence()) {
-          ctx.Fail(v, f, "expected [low, high] in m or 'unlimited', got " + Describe(v));
+          ctx.Fail(v, f, "expected [low, high] in m or 'unlimited', got " + DescribeYaml(v));
         }
         const Eigen::VectorXd lh = ParseVector(ctx, v, f, 2);
         if (!(lh[0] <= 0 && lh[1] >= 0 && lh[0] < lh[1])) {
@@ -421,7 +405,7 @@ std::vector<Eigen::VectorXd> ParsePointList(const Ctx& ctx, const WorldSpec& spe
                                             const YAML::Node& node, const std::string& field,
                                             std::vector<YAML::Node>* nodes) {
   if (!node.IsSequence() || node.size() == 0) {
-    ctx.Fail(node, field, "expected a non-empty list of points, got " + Describe(node));
+    ctx.Fail(node, field, "expected a non-empty list of points, got " + DescribeYaml(node));
   }
   std::vector<Eigen::VectorXd> points;
   for (size_t i = 0; i < node.size(); ++i) {
@@ -1113,20 +1097,13 @@ std::string SourceRoot() { return BRHPO_SOURCE_ROOT; }
 
 WorldSpec LoadWorldFromString(const std::string& text, const std::string& file_name,
                               const std::string& base_dir) {
-  Ctx ctx{file_name, base_dir, SplitLines(text)};
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    ctx.FailAt(e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1, "",
-               "not valid YAML: " + e.msg);
-  }
+  const Ctx ctx{{file_name}, base_dir, SplitLines(text)};
+  const YAML::Node root = ctx.Load(text);
   const std::string stem = file_name.empty() ? "" : Stem(file_name);
   try {
     return Parse(ctx, root, stem);
   } catch (const YAML::Exception& e) {  // defensive: yaml-cpp conversions we did not foresee
-    ctx.FailAt(e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1, "",
-               e.msg);
+    ctx.FailAtMark(e.mark, e.msg);
   }
 }
 

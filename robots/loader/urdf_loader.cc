@@ -160,9 +160,34 @@ class UrdfReader {
   std::vector<Geometry> ReadGeometry(const XMLElement* parent, const std::string& field);
   Geometry ReadShape(const XMLElement* shape, const std::string& field);
   Joint ReadJoint(const XMLElement* e, const RobotModel& model);
+  JointType ReadJointType(const XMLElement* e, const std::string& field, const std::string& type);
+  void ReadJointLinks(const XMLElement* e, const std::string& field, const RobotModel& model,
+                      Joint& joint);
+  void ReadJointLimits(const XMLElement* e, const std::string& field, const std::string& type,
+                       bool moving_1dof, Joint& joint);
+  void ReadJointDynamics(const XMLElement* e, const std::string& field, bool moving_1dof,
+                         Joint& joint);
   void ReadActuators(const XMLElement* e, RobotModel& model);
   void BuildTree(RobotModel& model, const std::vector<const XMLElement*>& link_elements,
                  const std::vector<const XMLElement*>& joint_elements);
+
+  // ---- the whole file, phase by phase (Read) -------------------------------------------------
+  // The children of <robot> that Read handles after the links.
+  struct RobotChildren {
+    std::vector<const XMLElement*> links, joints;  // in file order
+    const XMLElement* actuators = nullptr;         // <brhpo:actuators>
+    const XMLElement* initial_base = nullptr;      // <brhpo:initial_base>
+  };
+  // The document's <robot> element; malformed XML is a located error.
+  const XMLElement* ParseRobotElement(tinyxml2::XMLDocument& doc, const std::string& xml) const;
+  void ReadRobotName(const XMLElement* robot, RobotModel& model);
+  void ReadTopLevelMaterials(const XMLElement* robot);
+  RobotChildren ReadLinksAndSortChildren(const XMLElement* robot, RobotModel& model);
+  void AddJoints(RobotModel& model, const std::vector<const XMLElement*>& joint_elements);
+  void ChooseBase(RobotModel& model) const;
+  void ReadOrDefaultActuators(const XMLElement* actuators, RobotModel& model);
+  void CollectWarnings(RobotModel& model);
+  void CrossCheckWithRos(const std::string& xml, RobotModel& model) const;
 
   std::string file_;
   LoadOptions options_;
@@ -558,31 +583,55 @@ Joint UrdfReader::ReadJoint(const XMLElement* e, const RobotModel& model) {
   const std::string field = "joint " + Quote(joint.name);
   CheckOwnAttributes(e, field, {"brhpo:initial_position"});
   const std::string type = Attr(e, "type", field);
-  if (type == "revolute") {
-    joint.type = JointType::kRevolute;
-  } else if (type == "continuous") {
-    joint.type = JointType::kContinuous;
-  } else if (type == "prismatic") {
-    joint.type = JointType::kPrismatic;
-  } else if (type == "fixed") {
-    joint.type = JointType::kFixed;
-  } else if (type == "floating") {
-    joint.type = JointType::kFloating;
-  } else if (type == "planar") {
-    Fail(e, field,
-         "joint type 'planar' is not supported (supported: revolute, continuous, prismatic, "
-         "fixed, floating)");
-  } else {
-    Fail(e, field,
-         "unknown joint type " + Quote(type) +
-             " (expected revolute, continuous, prismatic, fixed or floating)");
-  }
+  joint.type = ReadJointType(e, field, type);
   const bool moving_1dof = joint.type == JointType::kRevolute ||
                            joint.type == JointType::kContinuous ||
                            joint.type == JointType::kPrismatic;
   joint.origin = Origin(e, field);
+  ReadJointLinks(e, field, model, joint);
 
-  // Parent and child links.
+  // Axis, in the joint frame.
+  if (const XMLElement* a = e->FirstChildElement("axis"); a != nullptr && moving_1dof) {
+    const Eigen::Vector3d axis = Numbers(a, "xyz", 3, field + " <axis>", Eigen::VectorXd());
+    if (!(axis.norm() > 1e-12)) Fail(a, field + " <axis>", "axis must not be zero");
+    joint.axis = axis.normalized();
+  }
+  ReadJointLimits(e, field, type, moving_1dof, joint);
+  ReadJointDynamics(e, field, moving_1dof, joint);
+  joint.initial_position = Number(e, "brhpo:initial_position", field, 0.0);
+
+  // Everything else is reported.
+  for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
+    const std::string tag = c->Name();
+    if (tag == "origin" || tag == "parent" || tag == "child" || tag == "axis" || tag == "limit" ||
+        tag == "dynamics") {
+      continue;
+    }
+    Unsupported(c, field + " <" + tag + ">", "<joint> <" + tag + ">");
+  }
+  return joint;
+}
+
+JointType UrdfReader::ReadJointType(const XMLElement* e, const std::string& field,
+                                    const std::string& type) {
+  if (type == "revolute") return JointType::kRevolute;
+  if (type == "continuous") return JointType::kContinuous;
+  if (type == "prismatic") return JointType::kPrismatic;
+  if (type == "fixed") return JointType::kFixed;
+  if (type == "floating") return JointType::kFloating;
+  if (type == "planar") {
+    Fail(e, field,
+         "joint type 'planar' is not supported (supported: revolute, continuous, prismatic, "
+         "fixed, floating)");
+  }
+  Fail(e, field,
+       "unknown joint type " + Quote(type) +
+           " (expected revolute, continuous, prismatic, fixed or floating)");
+}
+
+// Parent and child links: both exist, and they differ.
+void UrdfReader::ReadJointLinks(const XMLElement* e, const std::string& field,
+                                const RobotModel& model, Joint& joint) {
   for (const char* role : {"parent", "child"}) {
     const XMLElement* r = e->FirstChildElement(role);
     if (r == nullptr) Fail(e, field, std::string("missing <") + role + ">");
@@ -597,74 +646,60 @@ Joint UrdfReader::ReadJoint(const XMLElement* e, const RobotModel& model) {
         e, field,
         "joints form a cycle: " + Quote(model.links[joint.child_link].name) + " is its own parent");
   }
+}
 
-  // Axis, in the joint frame.
-  if (const XMLElement* a = e->FirstChildElement("axis"); a != nullptr && moving_1dof) {
-    const Eigen::Vector3d axis = Numbers(a, "xyz", 3, field + " <axis>", Eigen::VectorXd());
-    if (!(axis.norm() > 1e-12)) Fail(a, field + " <axis>", "axis must not be zero");
-    joint.axis = axis.normalized();
-  }
-
-  // Limits.
+// <limit>: required for revolute and prismatic joints; effort and velocity of every moving
+// joint, the range of all but continuous ones.
+void UrdfReader::ReadJointLimits(const XMLElement* e, const std::string& field,
+                                 const std::string& type, bool moving_1dof, Joint& joint) {
   const XMLElement* limit = e->FirstChildElement("limit");
   if (limit == nullptr &&
       (joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic)) {
     Fail(e, field, "a " + type + " joint needs <limit lower upper effort velocity>");
   }
-  if (limit != nullptr && moving_1dof) {
-    const std::string f = field + " <limit>";
-    joint.effort = Number(limit, "effort", f);
-    joint.velocity = Number(limit, "velocity", f);
-    if (joint.effort < 0.0)
-      Fail(limit, f, "effort must be >= 0, got " + FormatNumber(joint.effort));
-    // The largest motors of real robots give about 1e4 N m; beyond 1e6 the float networks'
-    // action box overflows their losses.
-    if (joint.effort > 1e6) {
+  if (limit == nullptr || !moving_1dof) return;
+  const std::string f = field + " <limit>";
+  joint.effort = Number(limit, "effort", f);
+  joint.velocity = Number(limit, "velocity", f);
+  if (joint.effort < 0.0) Fail(limit, f, "effort must be >= 0, got " + FormatNumber(joint.effort));
+  // The largest motors of real robots give about 1e4 N m; beyond 1e6 the float networks'
+  // action box overflows their losses.
+  if (joint.effort > 1e6) {
+    Fail(limit, f,
+         "effort " + FormatNumber(joint.effort) + " is beyond 1e6 (N or N m); is it in units?");
+  }
+  if (joint.velocity < 0.0) {
+    Fail(limit, f, "velocity must be >= 0, got " + FormatNumber(joint.velocity));
+  }
+  if (joint.type != JointType::kContinuous) {
+    joint.limited = true;
+    joint.lower = Number(limit, "lower", f, 0.0);
+    joint.upper = Number(limit, "upper", f, 0.0);
+    if (joint.lower > joint.upper) {
       Fail(limit, f,
-           "effort " + FormatNumber(joint.effort) + " is beyond 1e6 (N or N m); is it in units?");
-    }
-    if (joint.velocity < 0.0) {
-      Fail(limit, f, "velocity must be >= 0, got " + FormatNumber(joint.velocity));
-    }
-    if (joint.type != JointType::kContinuous) {
-      joint.limited = true;
-      joint.lower = Number(limit, "lower", f, 0.0);
-      joint.upper = Number(limit, "upper", f, 0.0);
-      if (joint.lower > joint.upper) {
-        Fail(limit, f,
-             "lower limit " + FormatNumber(joint.lower) + " is above upper limit " +
-                 FormatNumber(joint.upper));
-      }
+           "lower limit " + FormatNumber(joint.lower) + " is above upper limit " +
+               FormatNumber(joint.upper));
     }
   }
+}
 
-  // Dynamics, with our armature.
-  if (const XMLElement* d = e->FirstChildElement("dynamics"); d != nullptr && moving_1dof) {
-    const std::string f = field + " <dynamics>";
-    CheckOwnAttributes(d, f, {"brhpo:armature"});
-    joint.damping = Number(d, "damping", f, 0.0);
-    joint.friction = Number(d, "friction", f, 0.0);
-    joint.armature = Number(d, "brhpo:armature", f, 0.0);
-    if (joint.damping < 0.0) Fail(d, f, "damping must be >= 0, got " + FormatNumber(joint.damping));
-    if (joint.friction < 0.0) {
-      Fail(d, f, "friction must be >= 0, got " + FormatNumber(joint.friction));
-    }
-    if (joint.armature < 0.0) {
-      Fail(d, f, "brhpo:armature must be >= 0, got " + FormatNumber(joint.armature));
-    }
+// <dynamics> of a moving joint, with our armature.
+void UrdfReader::ReadJointDynamics(const XMLElement* e, const std::string& field, bool moving_1dof,
+                                   Joint& joint) {
+  const XMLElement* d = e->FirstChildElement("dynamics");
+  if (d == nullptr || !moving_1dof) return;
+  const std::string f = field + " <dynamics>";
+  CheckOwnAttributes(d, f, {"brhpo:armature"});
+  joint.damping = Number(d, "damping", f, 0.0);
+  joint.friction = Number(d, "friction", f, 0.0);
+  joint.armature = Number(d, "brhpo:armature", f, 0.0);
+  if (joint.damping < 0.0) Fail(d, f, "damping must be >= 0, got " + FormatNumber(joint.damping));
+  if (joint.friction < 0.0) {
+    Fail(d, f, "friction must be >= 0, got " + FormatNumber(joint.friction));
   }
-  joint.initial_position = Number(e, "brhpo:initial_position", field, 0.0);
-
-  // Everything else is reported.
-  for (const XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
-    const std::string tag = c->Name();
-    if (tag == "origin" || tag == "parent" || tag == "child" || tag == "axis" || tag == "limit" ||
-        tag == "dynamics") {
-      continue;
-    }
-    Unsupported(c, field + " <" + tag + ">", "<joint> <" + tag + ">");
+  if (joint.armature < 0.0) {
+    Fail(d, f, "brhpo:armature must be >= 0, got " + FormatNumber(joint.armature));
   }
-  return joint;
 }
 
 void UrdfReader::BuildTree(RobotModel& model, const std::vector<const XMLElement*>& link_elements,
@@ -746,6 +781,36 @@ void UrdfReader::ReadActuators(const XMLElement* e, RobotModel& model) {
 
 RobotModel UrdfReader::Read(const std::string& xml) {
   tinyxml2::XMLDocument doc;
+  const XMLElement* robot = ParseRobotElement(doc, xml);
+  RobotModel model;
+  ReadRobotName(robot, model);
+  model.source_file = file_;
+
+  // Top-level materials first: visuals may refer to materials defined after them.
+  ReadTopLevelMaterials(robot);
+
+  // Links, then joints (which name links), then our own elements.
+  const RobotChildren children = ReadLinksAndSortChildren(robot, model);
+  AddJoints(model, children.joints);
+  BuildTree(model, children.links, children.joints);
+
+  ChooseBase(model);
+  if (children.initial_base != nullptr) {
+    CheckOwnAttributes(children.initial_base, "<brhpo:initial_base>", {});
+    model.initial_base_pose = Pose(children.initial_base, "<brhpo:initial_base>");
+  }
+  ReadOrDefaultActuators(children.actuators, model);
+
+  CollectWarnings(model);
+  if (options_.cross_check_urdfdom) CrossCheckWithRos(xml, model);
+  if (options_.log_warnings) {
+    for (const std::string& w : model.warnings) LogWarn(w);
+  }
+  return model;
+}
+
+const XMLElement* UrdfReader::ParseRobotElement(tinyxml2::XMLDocument& doc,
+                                                const std::string& xml) const {
   if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
     // tinyxml2 names the element it was reading at the end of ErrorStr().
     const std::string detail = doc.ErrorStr() != nullptr ? doc.ErrorStr() : "";
@@ -768,8 +833,11 @@ RobotModel UrdfReader::Read(const std::string& xml) {
   if (std::string(robot->Name()) != "robot") {
     Fail(robot, "<" + std::string(robot->Name()) + ">", "the root element must be <robot>");
   }
-  RobotModel model;
-  // A <robot> without a name (xacro's output often has none) takes the file's stem.
+  return robot;
+}
+
+// A <robot> without a name (xacro's output often has none) takes the file's stem.
+void UrdfReader::ReadRobotName(const XMLElement* robot, RobotModel& model) {
   const char* robot_name = robot->Attribute("name");
   if (robot_name == nullptr || std::string(robot_name).empty()) {
     model.name = std::filesystem::path(file_).stem().string();
@@ -781,9 +849,9 @@ RobotModel UrdfReader::Read(const std::string& xml) {
   } else {
     model.name = robot_name;
   }
-  model.source_file = file_;
+}
 
-  // Top-level materials first: visuals may refer to materials defined after them.
+void UrdfReader::ReadTopLevelMaterials(const XMLElement* robot) {
   for (const XMLElement* e = robot->FirstChildElement("material"); e != nullptr;
        e = e->NextSiblingElement("material")) {
     Eigen::Vector4d unused;
@@ -792,11 +860,13 @@ RobotModel UrdfReader::Read(const std::string& xml) {
     ReadMaterial(e, name != nullptr ? "material " + Quote(name) : std::string("<material>"), true,
                  &unused, &unused_name);
   }
+}
 
-  // Links, then joints (which name links), then our own elements.
-  std::vector<const XMLElement*> link_elements, joint_elements;
-  const XMLElement* actuators = nullptr;
-  const XMLElement* initial_base = nullptr;
+// Reads the links into the model (names unique) and sorts out the other children of <robot>:
+// joints and our own elements are kept for later, anything else is reported.
+UrdfReader::RobotChildren UrdfReader::ReadLinksAndSortChildren(const XMLElement* robot,
+                                                               RobotModel& model) {
+  RobotChildren children;
   for (const XMLElement* e = robot->FirstChildElement(); e != nullptr;
        e = e->NextSiblingElement()) {
     const std::string tag = e->Name();
@@ -805,16 +875,17 @@ RobotModel UrdfReader::Read(const std::string& xml) {
       if (const int other = model.FindLink(link.name); other >= 0) {
         Fail(e, "link " + Quote(link.name),
              "duplicate link name (first at line " +
-                 std::to_string(link_elements[other]->GetLineNum()) + ")");
+                 std::to_string(children.links[other]->GetLineNum()) + ")");
       }
       model.links.push_back(std::move(link));
-      link_elements.push_back(e);
+      children.links.push_back(e);
     } else if (tag == "joint") {
-      joint_elements.push_back(e);
+      children.joints.push_back(e);
     } else if (tag == "material") {
       continue;
     } else if (tag == "brhpo:actuators" || tag == "brhpo:initial_base") {
-      const XMLElement*& slot = tag == "brhpo:actuators" ? actuators : initial_base;
+      const XMLElement*& slot =
+          tag == "brhpo:actuators" ? children.actuators : children.initial_base;
       if (slot != nullptr) {
         Fail(e, "<" + tag + ">",
              "appears twice (first at line " + std::to_string(slot->GetLineNum()) + ")");
@@ -829,7 +900,12 @@ RobotModel UrdfReader::Read(const std::string& xml) {
     }
   }
   if (model.links.empty()) Fail(robot, "<robot>", "no <link>");
+  return children;
+}
 
+// Reads the joints (names unique, each child link with one parent) and links them in.
+void UrdfReader::AddJoints(RobotModel& model,
+                           const std::vector<const XMLElement*>& joint_elements) {
   for (const XMLElement* e : joint_elements) {
     Joint joint = ReadJoint(e, model);
     const std::string field = "joint " + Quote(joint.name);
@@ -851,11 +927,12 @@ RobotModel UrdfReader::Read(const std::string& xml) {
     model.links[joint.parent_link].child_joints.push_back(index);
     model.joints.push_back(std::move(joint));
   }
-  BuildTree(model, link_elements, joint_elements);
+}
 
-  // Base: ROS convention (a root named "world" is the fixed world) unless told otherwise.
-  // PyBullet's convention: a root whose links (the root and those welded to it) declare mass 0
-  // and nothing more is a fixed, static base.
+// Base: ROS convention (a root named "world" is the fixed world) unless told otherwise.
+// PyBullet's convention: a root whose links (the root and those welded to it) declare mass 0
+// and nothing more is a fixed, static base.
+void UrdfReader::ChooseBase(RobotModel& model) const {
   const std::string root_name = Quote(model.links[model.root_link].name);
   bool massless_root = false;
   {
@@ -890,24 +967,24 @@ RobotModel UrdfReader::Read(const std::string& xml) {
       model.base_reason = "fixed: asked for (--base fixed)";
       break;
   }
-  if (initial_base != nullptr) {
-    CheckOwnAttributes(initial_base, "<brhpo:initial_base>", {});
-    model.initial_base_pose = Pose(initial_base, "<brhpo:initial_base>");
-  }
+}
 
-  // Actuators: as listed, or every moving joint with an effort limit, in joint order.
+// Actuators: as listed, or every moving joint with an effort limit, in joint order.
+void UrdfReader::ReadOrDefaultActuators(const XMLElement* actuators, RobotModel& model) {
   if (actuators != nullptr) {
     ReadActuators(actuators, model);
-  } else {
-    for (int j : model.MovableJoints()) {
-      const Joint& joint = model.joints[j];
-      if (joint.type != JointType::kFloating && joint.effort > 0.0) {
-        model.actuators.push_back(Actuator{joint.name, j, joint.effort});
-      }
+    return;
+  }
+  for (int j : model.MovableJoints()) {
+    const Joint& joint = model.joints[j];
+    if (joint.type != JointType::kFloating && joint.effort > 0.0) {
+      model.actuators.push_back(Actuator{joint.name, j, joint.effort});
     }
   }
+}
 
-  // One warning per kind of ignored element, and the notes, in the order of their lines.
+// One warning per kind of ignored element, and the notes, in the order of their lines.
+void UrdfReader::CollectWarnings(RobotModel& model) {
   std::vector<std::pair<int, std::string>> lines = notes_;
   for (const Ignored& ig : ignored_) {
     std::string w = file_ + ":" + std::to_string(ig.first_line) + ": warning: " + ig.what +
@@ -921,19 +998,15 @@ RobotModel UrdfReader::Read(const std::string& xml) {
   std::stable_sort(repairs_.begin(), repairs_.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& line : repairs_) model.repairs.push_back(std::move(line.second));
+}
 
-  // urdfdom's second opinion: a refusal is a warning (ROS tools would not load the file).
-  if (options_.cross_check_urdfdom) {
-    if (std::optional<std::string> reason = CrossCheckWithUrdfdom(xml, model)) {
-      const std::string what = "urdfdom (the ROS parser) refuses this file: " + *reason;
-      if (options_.strict) throw Error(Location{file_, 0, 0, ""}, what + " (strict mode)");
-      model.warnings.push_back(file_ + ": warning: " + what + "; ROS tools will not load it");
-    }
+// urdfdom's second opinion: a refusal is a warning (ROS tools would not load the file).
+void UrdfReader::CrossCheckWithRos(const std::string& xml, RobotModel& model) const {
+  if (std::optional<std::string> reason = CrossCheckWithUrdfdom(xml, model)) {
+    const std::string what = "urdfdom (the ROS parser) refuses this file: " + *reason;
+    if (options_.strict) throw Error(Location{file_, 0, 0, ""}, what + " (strict mode)");
+    model.warnings.push_back(file_ + ": warning: " + what + "; ROS tools will not load it");
   }
-  if (options_.log_warnings) {
-    for (const std::string& w : model.warnings) LogWarn(w);
-  }
-  return model;
 }
 
 }  // namespace

@@ -182,6 +182,180 @@ RunScore ScoreRun(const RunResult& run, int last_evals) {
   return s;
 }
 
+namespace {
+
+// Groups: world, algo and every config key except the seed-like ones, in the order seen.
+void FormGroups(Report* report) {
+  std::vector<std::string> keys;
+  for (size_t i = 0; i < report->runs.size(); ++i) {
+    const RunResult& r = report->runs[i];
+    std::string key;
+    for (const auto& [k, v] : r.config) {
+      if (!SeedLikeKey(k)) key += k + "=" + (k == "world" ? r.world : v) + "\n";
+    }
+    size_t g = 0;
+    while (g < keys.size() && keys[g] != key) ++g;
+    if (g == keys.size()) {
+      keys.push_back(key);
+      GroupSummary summary;
+      summary.world = r.world;
+      summary.algo = r.algo;
+      report->groups.push_back(summary);
+    }
+    report->groups[g].runs.push_back(i);
+  }
+}
+
+// The variant: the algo plus each setting that differs from another group of the same world
+// and algo (as `brhpo plot` labels its lines).
+void NameVariants(Report* report) {
+  for (GroupSummary& g : report->groups) {
+    const RunResult& first = report->runs[g.runs.front()];
+    g.variant = g.algo;
+    for (const auto& [k, v] : first.config) {
+      if (SeedLikeKey(k) || k == "world" || k == "algo") continue;
+      bool differs = false;
+      for (const GroupSummary& o : report->groups) {
+        if (&o == &g || o.world != g.world || o.algo != g.algo) continue;
+        differs = differs || report->runs[o.runs.front()].Get(k) != v;
+      }
+      if (differs) g.variant += " " + k + "=" + v;
+    }
+    g.label = g.world + " " + g.variant;
+  }
+}
+
+// The curve: the steps every run evaluated at, the IQM over runs and its interval.
+void FillGroupCurve(const Report& report, const ReportOptions& options, Rng& rng, GroupSummary* g) {
+  const RunResult& first = report.runs[g->runs.front()];
+  for (size_t e = 0; e < first.step.size(); ++e) {
+    const double x = first.step[e];
+    std::vector<double> at;
+    for (size_t i : g->runs) {
+      const RunResult& r = report.runs[i];
+      const auto it = std::find(r.step.begin(), r.step.end(), x);
+      if (it == r.step.end()) break;
+      const double v = r.success_final[static_cast<size_t>(it - r.step.begin())];
+      if (std::isfinite(v)) at.push_back(v);
+    }
+    if (at.size() != g->runs.size()) continue;
+    const Interval ci = StratifiedBootstrapCi(TaskScores{at}, PooledIqm, options.bootstrap_reps,
+                                              rng, options.confidence);
+    g->curve.step.push_back(x);
+    g->curve.iqm.push_back(ci.point);
+    g->curve.lo.push_back(ci.lo);
+    g->curve.hi.push_back(ci.hi);
+  }
+}
+
+// A group's statistics over its seeds, then its curve (one bootstrap stream per group).
+void SummarizeGroup(const Report& report, const ReportOptions& options, GroupSummary* g) {
+  Rng rng(options.seed ^ StableHash(g->label));
+  std::vector<double> final, any, dist, reach;
+  g->min_step = report.runs[g->runs.front()].last_step();
+  for (size_t i : g->runs) {
+    const RunScore& s = report.scores[i];
+    final.push_back(s.final_success);
+    any.push_back(s.any_success);
+    dist.push_back(s.final_distance);
+    if (std::isfinite(s.reachability)) reach.push_back(s.reachability);
+    g->finished += report.runs[i].finished() ? 1 : 0;
+    g->min_step = std::min(g->min_step, report.runs[i].last_step());
+  }
+  g->mean = Mean(final);
+  g->se = StandardError(final);
+  g->median = Median(final);
+  const TaskScores one{final};
+  g->iqm = StratifiedBootstrapCi(one, PooledIqm, options.bootstrap_reps, rng, options.confidence);
+  g->mean_ci =
+      StratifiedBootstrapCi(one, PooledMean, options.bootstrap_reps, rng, options.confidence);
+  g->median_ci =
+      StratifiedBootstrapCi(one, PooledMedian, options.bootstrap_reps, rng, options.confidence);
+  g->any_mean = Mean(any);
+  g->any_se = StandardError(any);
+  std::vector<double> finite_dist;
+  for (double d : dist) {
+    if (std::isfinite(d)) finite_dist.push_back(d);
+  }
+  g->distance_mean = finite_dist.empty() ? kNaN : Mean(finite_dist);
+  g->distance_se = finite_dist.empty() ? kNaN : StandardError(finite_dist);
+  g->reach_mean = reach.empty() ? kNaN : Mean(reach);
+  FillGroupCurve(report, options, rng, g);
+}
+
+// The distinct values of a group field (variant, world), in the order seen.
+std::vector<std::string> Distinct(const std::vector<GroupSummary>& groups,
+                                  std::string GroupSummary::*field) {
+  std::vector<std::string> out;
+  for (const GroupSummary& g : groups) {
+    if (std::find(out.begin(), out.end(), g.*field) == out.end()) out.push_back(g.*field);
+  }
+  return out;
+}
+
+// The final-success scores of a variant's runs on one world.
+std::vector<double> VariantScores(const Report& report, const std::string& variant,
+                                  const std::string& world) {
+  std::vector<double> s;
+  for (const GroupSummary& g : report.groups) {
+    if (g.variant != variant || g.world != world) continue;
+    for (size_t i : g.runs) s.push_back(report.scores[i].final_success);
+  }
+  return s;
+}
+
+// P(X > Y) for each pair of variants, over the worlds both were run on.
+void CompareVariants(const std::vector<std::string>& variants,
+                     const std::vector<std::string>& worlds, Report* report) {
+  const ReportOptions& options = report->options;
+  for (size_t a = 0; a < variants.size(); ++a) {
+    for (size_t b = a + 1; b < variants.size(); ++b) {
+      Comparison c;
+      c.x = variants[a];
+      c.y = variants[b];
+      TaskScores x, y;
+      for (const std::string& w : worlds) {
+        std::vector<double> sx = VariantScores(*report, c.x, w),
+                            sy = VariantScores(*report, c.y, w);
+        if (sx.empty() || sy.empty()) continue;
+        c.worlds.push_back(w);
+        x.push_back(sx);
+        y.push_back(sy);
+      }
+      if (c.worlds.empty()) continue;
+      Rng rng(options.seed ^ StableHash("P(" + c.x + " > " + c.y + ")"));
+      c.probability =
+          ProbabilityOfImprovementCi(x, y, options.bootstrap_reps, rng, options.confidence);
+      report->comparisons.push_back(c);
+    }
+  }
+}
+
+// Each variant's pooled IQM over the worlds it was run on (two or more).
+void AggregateVariants(const std::vector<std::string>& variants,
+                       const std::vector<std::string>& worlds, Report* report) {
+  const ReportOptions& options = report->options;
+  for (const std::string& v : variants) {
+    VariantAggregate agg;
+    agg.variant = v;
+    TaskScores tasks;
+    for (const std::string& w : worlds) {
+      std::vector<double> s = VariantScores(*report, v, w);
+      if (s.empty()) continue;
+      agg.worlds.push_back(w);
+      agg.runs += static_cast<int>(s.size());
+      tasks.push_back(s);
+    }
+    if (tasks.size() < 2) continue;
+    Rng rng(options.seed ^ StableHash("aggregate " + v));
+    agg.iqm =
+        StratifiedBootstrapCi(tasks, PooledIqm, options.bootstrap_reps, rng, options.confidence);
+    report->aggregates.push_back(agg);
+  }
+}
+
+}  // namespace
+
 Report BuildReport(std::vector<RunResult> runs, const ReportOptions& options) {
   if (runs.empty()) throw Error("report: no runs");
   Report report;
@@ -195,151 +369,18 @@ Report BuildReport(std::vector<RunResult> runs, const ReportOptions& options) {
     report.scores.push_back(ScoreRun(r, options.last_evals));
   }
 
-  // ---- Groups: world, algo and every config key except the seed-like ones, in order seen.
-  std::vector<std::string> keys;
-  for (const RunResult& r : report.runs) {
-    std::string key;
-    for (const auto& [k, v] : r.config) {
-      if (!SeedLikeKey(k)) key += k + "=" + (k == "world" ? r.world : v) + "\n";
-    }
-    size_t g = 0;
-    while (g < keys.size() && keys[g] != key) ++g;
-    if (g == keys.size()) {
-      keys.push_back(key);
-      GroupSummary summary;
-      summary.world = r.world;
-      summary.algo = r.algo;
-      report.groups.push_back(summary);
-    }
-    report.groups[g].runs.push_back(static_cast<size_t>(&r - report.runs.data()));
-  }
-  // The variant: the algo plus each setting that differs from another group of the same world
-  // and algo (as `brhpo plot` labels its lines).
-  for (GroupSummary& g : report.groups) {
-    const RunResult& first = report.runs[g.runs.front()];
-    g.variant = g.algo;
-    for (const auto& [k, v] : first.config) {
-      if (SeedLikeKey(k) || k == "world" || k == "algo") continue;
-      bool differs = false;
-      for (const GroupSummary& o : report.groups) {
-        if (&o == &g || o.world != g.world || o.algo != g.algo) continue;
-        differs = differs || report.runs[o.runs.front()].Get(k) != v;
-      }
-      if (differs) g.variant += " " + k + "=" + v;
-    }
-    g.label = g.world + " " + g.variant;
-  }
+  // ---- Groups and their variants.
+  FormGroups(&report);
+  NameVariants(&report);
 
   // ---- Per group: the statistics over seeds and the curve.
-  for (GroupSummary& g : report.groups) {
-    Rng rng(options.seed ^ StableHash(g.label));
-    std::vector<double> final, any, dist, reach;
-    g.min_step = report.runs[g.runs.front()].last_step();
-    for (size_t i : g.runs) {
-      const RunScore& s = report.scores[i];
-      final.push_back(s.final_success);
-      any.push_back(s.any_success);
-      dist.push_back(s.final_distance);
-      if (std::isfinite(s.reachability)) reach.push_back(s.reachability);
-      g.finished += report.runs[i].finished() ? 1 : 0;
-      g.min_step = std::min(g.min_step, report.runs[i].last_step());
-    }
-    g.mean = Mean(final);
-    g.se = StandardError(final);
-    g.median = Median(final);
-    const TaskScores one{final};
-    g.iqm = StratifiedBootstrapCi(one, PooledIqm, options.bootstrap_reps, rng, options.confidence);
-    g.mean_ci =
-        StratifiedBootstrapCi(one, PooledMean, options.bootstrap_reps, rng, options.confidence);
-    g.median_ci =
-        StratifiedBootstrapCi(one, PooledMedian, options.bootstrap_reps, rng, options.confidence);
-    g.any_mean = Mean(any);
-    g.any_se = StandardError(any);
-    std::vector<double> finite_dist;
-    for (double d : dist) {
-      if (std::isfinite(d)) finite_dist.push_back(d);
-    }
-    g.distance_mean = finite_dist.empty() ? kNaN : Mean(finite_dist);
-    g.distance_se = finite_dist.empty() ? kNaN : StandardError(finite_dist);
-    g.reach_mean = reach.empty() ? kNaN : Mean(reach);
-    // The curve: the steps every run evaluated at, the IQM over runs and its interval.
-    const RunResult& first = report.runs[g.runs.front()];
-    for (size_t e = 0; e < first.step.size(); ++e) {
-      const double x = first.step[e];
-      std::vector<double> at;
-      for (size_t i : g.runs) {
-        const RunResult& r = report.runs[i];
-        const auto it = std::find(r.step.begin(), r.step.end(), x);
-        if (it == r.step.end()) break;
-        const double v = r.success_final[static_cast<size_t>(it - r.step.begin())];
-        if (std::isfinite(v)) at.push_back(v);
-      }
-      if (at.size() != g.runs.size()) continue;
-      const Interval ci = StratifiedBootstrapCi(TaskScores{at}, PooledIqm, options.bootstrap_reps,
-                                                rng, options.confidence);
-      g.curve.step.push_back(x);
-      g.curve.iqm.push_back(ci.point);
-      g.curve.lo.push_back(ci.lo);
-      g.curve.hi.push_back(ci.hi);
-    }
-  }
+  for (GroupSummary& g : report.groups) SummarizeGroup(report, options, &g);
 
   // ---- Variants over worlds: comparisons and pooled aggregates.
-  std::vector<std::string> variants;
-  for (const GroupSummary& g : report.groups) {
-    if (std::find(variants.begin(), variants.end(), g.variant) == variants.end()) {
-      variants.push_back(g.variant);
-    }
-  }
-  auto scores_of = [&](const std::string& variant, const std::string& world) {
-    std::vector<double> s;
-    for (const GroupSummary& g : report.groups) {
-      if (g.variant != variant || g.world != world) continue;
-      for (size_t i : g.runs) s.push_back(report.scores[i].final_success);
-    }
-    return s;
-  };
-  std::vector<std::string> worlds;
-  for (const GroupSummary& g : report.groups) {
-    if (std::find(worlds.begin(), worlds.end(), g.world) == worlds.end()) worlds.push_back(g.world);
-  }
-  for (size_t a = 0; a < variants.size(); ++a) {
-    for (size_t b = a + 1; b < variants.size(); ++b) {
-      Comparison c;
-      c.x = variants[a];
-      c.y = variants[b];
-      TaskScores x, y;
-      for (const std::string& w : worlds) {
-        std::vector<double> sx = scores_of(c.x, w), sy = scores_of(c.y, w);
-        if (sx.empty() || sy.empty()) continue;
-        c.worlds.push_back(w);
-        x.push_back(sx);
-        y.push_back(sy);
-      }
-      if (c.worlds.empty()) continue;
-      Rng rng(options.seed ^ StableHash("P(" + c.x + " > " + c.y + ")"));
-      c.probability =
-          ProbabilityOfImprovementCi(x, y, options.bootstrap_reps, rng, options.confidence);
-      report.comparisons.push_back(c);
-    }
-  }
-  for (const std::string& v : variants) {
-    VariantAggregate agg;
-    agg.variant = v;
-    TaskScores tasks;
-    for (const std::string& w : worlds) {
-      std::vector<double> s = scores_of(v, w);
-      if (s.empty()) continue;
-      agg.worlds.push_back(w);
-      agg.runs += static_cast<int>(s.size());
-      tasks.push_back(s);
-    }
-    if (tasks.size() < 2) continue;
-    Rng rng(options.seed ^ StableHash("aggregate " + v));
-    agg.iqm =
-        StratifiedBootstrapCi(tasks, PooledIqm, options.bootstrap_reps, rng, options.confidence);
-    report.aggregates.push_back(agg);
-  }
+  const std::vector<std::string> variants = Distinct(report.groups, &GroupSummary::variant);
+  const std::vector<std::string> worlds = Distinct(report.groups, &GroupSummary::world);
+  CompareVariants(variants, worlds, &report);
+  AggregateVariants(variants, worlds, &report);
   return report;
 }
 

@@ -69,6 +69,139 @@ const Eigen::Vector3i kPalette[] = {
 
 cv::Scalar Rgb(const Eigen::Vector3i& c) { return cv::Scalar(c.x(), c.y(), c.z()); }
 
+const cv::Scalar kInk(40, 40, 40), kGrid(225, 225, 225);
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+
+// A panel's grid lines with their tick labels: x (env steps, labelled 250k) from x_min every
+// x_step, y from y_min every y_step; labels `font_scale`, x ones `x_label_dy` px below the box,
+// y ones `y_label_gap` px left of it.
+void DrawGridAndTicks(cv::Mat& mat, const PlotPanel& pn, double x_step, double y_step,
+                      double font_scale, int x_label_dy, int y_label_gap) {
+  for (double x = pn.x_min; x <= pn.x_max + 1e-9 * pn.x_max; x += x_step) {
+    const int px = static_cast<int>(std::lround(pn.ToPixel(x, 0).x()));
+    cv::line(mat, {px, pn.top}, {px, pn.bottom}, kGrid, 1);
+    const std::string label = FormatSteps(x);
+    int base = 0;
+    const cv::Size sz = cv::getTextSize(label, kFont, font_scale, 1, &base);
+    cv::putText(mat, label, {px - sz.width / 2, pn.bottom + x_label_dy}, kFont, font_scale, kInk, 1,
+                cv::LINE_AA);
+  }
+  for (double y = pn.y_min; y <= pn.y_max + 1e-9; y += y_step) {
+    const int py = static_cast<int>(std::lround(pn.ToPixel(0, y).y()));
+    cv::line(mat, {pn.left, py}, {pn.right, py}, kGrid, 1);
+    const std::string label = FormatNumber(y);
+    int base = 0;
+    const cv::Size sz = cv::getTextSize(label, kFont, font_scale, 1, &base);
+    cv::putText(mat, label, {pn.left - sz.width - y_label_gap, py + sz.height / 2}, kFont,
+                font_scale, kInk, 1, cv::LINE_AA);
+  }
+}
+
+// The part of the picture inside a panel's box (its edges included): curves drawn into it are
+// clipped to the box.
+cv::Mat BoxRoi(cv::Mat& mat, const PlotPanel& pn) {
+  return mat(cv::Rect(pn.left, pn.top, pn.right - pn.left + 1, pn.bottom - pn.top + 1));
+}
+
+// One curve in a panel's box (roi = BoxRoi): with `band` and two points or more, the band from
+// lo to hi (translucent); then the line through center, a dot for a single point.
+void DrawCurve(cv::Mat& roi, const PlotPanel& pn, const std::vector<double>& step,
+               const std::vector<double>& lo, const std::vector<double>& center,
+               const std::vector<double>& hi, bool band, const cv::Scalar& color) {
+  const cv::Point offset(pn.left, pn.top);
+  auto at = [&](double x, double y) {
+    const Eigen::Vector2f q = pn.ToPixel(x, y);
+    return cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y()))) -
+           offset;
+  };
+  if (band && step.size() >= 2) {
+    std::vector<cv::Point> poly;
+    for (size_t i = 0; i < step.size(); ++i) poly.push_back(at(step[i], hi[i]));
+    for (size_t i = step.size(); i-- > 0;) poly.push_back(at(step[i], lo[i]));
+    cv::Mat layer = roi.clone();
+    cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{poly}, color, cv::LINE_AA);
+    cv::addWeighted(layer, 0.22, roi, 0.78, 0.0, roi);
+  }
+  std::vector<cv::Point> line;
+  for (size_t i = 0; i < step.size(); ++i) line.push_back(at(step[i], center[i]));
+  if (line.size() == 1) {
+    cv::circle(roi, line[0], 3, color, cv::FILLED, cv::LINE_AA);
+  } else if (!line.empty()) {
+    cv::polylines(roi, line, false, color, 2, cv::LINE_AA);
+  }
+}
+
+// ---- PlotCurves' parts.
+constexpr int kMarginL = 70, kMarginR = 20, kGap = 80, kMarginB = 50;
+int TitleHeight(const PlotOptions& options) { return options.title.empty() ? 0 : 28; }
+
+// Each group's statistics for the two panels (stats[p][g]), the largest step and the right
+// panel's largest mean + s.e. (at least 1).
+void AggregateGroups(const std::vector<CurveGroup>& groups, const Metric metrics[2],
+                     std::vector<CurveStats> stats[2], double* x_max, double* r_max) {
+  *x_max = 0.0;
+  *r_max = 1.0;
+  bool any = false;
+  for (const CurveGroup& g : groups) {
+    for (int p = 0; p < 2; ++p) {
+      stats[p].push_back(Aggregate(g.runs, metrics[p]));
+      const CurveStats& s = stats[p].back();
+      for (size_t i = 0; i < s.step.size(); ++i) {
+        any = true;
+        *x_max = std::max(*x_max, s.step[i]);
+        if (p == 1) *r_max = std::max(*r_max, s.mean[i] + s.sem[i]);
+      }
+    }
+  }
+  if (!any) throw Error("plot: the evaluation logs have no rows yet");
+  if (*x_max <= 0) *x_max = 1;
+}
+
+// Two boxes side by side under the title and legend; the x axis to a nice step above x_max,
+// the success panel 0..1, the right one to a nice step above r_max.
+PlotLayout LayOutCurvePanels(size_t n_groups, const PlotOptions& options, const Metric metrics[2],
+                             double x_max, double r_max) {
+  PlotLayout layout;
+  const int legend_h = 22 * static_cast<int>((n_groups + 2) / 3);
+  const int top = 16 + TitleHeight(options) + legend_h + 26;  // room for the panel titles
+  const int panel_w = (options.width - kMarginL - kMarginR - kGap) / 2;
+  for (int p = 0; p < 2; ++p) {
+    PlotPanel panel;
+    panel.metric = metrics[p];
+    panel.left = kMarginL + p * (panel_w + kGap);
+    panel.right = panel.left + panel_w;
+    panel.top = top;
+    panel.bottom = options.height - kMarginB;
+    const double x_step = NiceStep(x_max, 5);
+    panel.x_min = 0;
+    panel.x_max = std::ceil(x_max / x_step) * x_step;
+    panel.y_min = 0;
+    if (p == 0) {
+      panel.y_max = 1.0;
+    } else {
+      const double y_step = NiceStep(r_max, 4);
+      panel.y_max = std::ceil(r_max / y_step) * y_step;
+    }
+    layout.panels.push_back(panel);
+  }
+  for (size_t g = 0; g < n_groups; ++g) layout.colors.push_back(kPalette[g % 10]);
+  return layout;
+}
+
+// A swatch and label per group, three per row, under the title.
+void DrawCurvesLegend(cv::Mat& mat, const std::vector<CurveGroup>& groups, const PlotLayout& layout,
+                      const PlotOptions& options) {
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const int row = static_cast<int>(g / 3), col = static_cast<int>(g % 3);
+    const int x = kMarginL + col * ((options.width - kMarginL - kMarginR) / 3);
+    const int y = 16 + TitleHeight(options) + row * 22 + 8;
+    cv::line(mat, {x, y}, {x + 24, y}, Rgb(layout.colors[g]), 3, cv::LINE_AA);
+    // The caller's label as given (brhpo plot already says how many seeds a group has).
+    const std::string& label = groups[g].label;
+    cv::putText(mat, label, {x + 30, y + 5}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+  }
+}
+
 }  // namespace
 
 EvalCurve ReadEvalCsv(const std::string& path) {
@@ -142,134 +275,50 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
   const Metric metrics[2] = {Metric::kSuccessFinal, options.right};
   std::vector<CurveStats> stats[2];
   double x_max = 0.0, r_max = 1.0;
-  bool any = false;
-  for (const CurveGroup& g : groups) {
-    for (int p = 0; p < 2; ++p) {
-      stats[p].push_back(Aggregate(g.runs, metrics[p]));
-      const CurveStats& s = stats[p].back();
-      for (size_t i = 0; i < s.step.size(); ++i) {
-        any = true;
-        x_max = std::max(x_max, s.step[i]);
-        if (p == 1) r_max = std::max(r_max, s.mean[i] + s.sem[i]);
-      }
-    }
-  }
-  if (!any) throw Error("plot: the evaluation logs have no rows yet");
-  if (x_max <= 0) x_max = 1;
-
-  PlotLayout layout;
-  const int title_h = options.title.empty() ? 0 : 28;
-  const int legend_h = 22 * static_cast<int>((groups.size() + 2) / 3);
-  const int margin_l = 70, margin_r = 20, gap = 80, margin_b = 50;
-  const int top = 16 + title_h + legend_h + 26;  // room for the panel titles above the boxes
-  const int panel_w = (options.width - margin_l - margin_r - gap) / 2;
-  for (int p = 0; p < 2; ++p) {
-    PlotPanel panel;
-    panel.metric = metrics[p];
-    panel.left = margin_l + p * (panel_w + gap);
-    panel.right = panel.left + panel_w;
-    panel.top = top;
-    panel.bottom = options.height - margin_b;
-    const double x_step = NiceStep(x_max, 5);
-    panel.x_min = 0;
-    panel.x_max = std::ceil(x_max / x_step) * x_step;
-    panel.y_min = 0;
-    if (p == 0) {
-      panel.y_max = 1.0;
-    } else {
-      const double y_step = NiceStep(r_max, 4);
-      panel.y_max = std::ceil(r_max / y_step) * y_step;
-    }
-    layout.panels.push_back(panel);
-  }
-  for (size_t g = 0; g < groups.size(); ++g) layout.colors.push_back(kPalette[g % 10]);
+  AggregateGroups(groups, metrics, stats, &x_max, &r_max);
+  const PlotLayout layout = LayOutCurvePanels(groups.size(), options, metrics, x_max, r_max);
 
   // ---- Canvas, axes, grid and ticks.
   Image image(options.width, options.height);
   std::fill(image.rgb.begin(), image.rgb.end(), 255);
   cv::Mat mat(image.height, image.width, CV_8UC3, image.rgb.data());
-  const cv::Scalar ink(40, 40, 40), grid(225, 225, 225);
-  const int font = cv::FONT_HERSHEY_SIMPLEX;
   if (!options.title.empty()) {
-    cv::putText(mat, options.title, cv::Point(margin_l, 16 + 18), font, 0.65, ink, 1, cv::LINE_AA);
+    cv::putText(mat, options.title, cv::Point(kMarginL, 16 + 18), kFont, 0.65, kInk, 1,
+                cv::LINE_AA);
   }
   const char* y_labels[2] = {"success rate (final step)", options.right == Metric::kFinalDistance
                                                               ? "mean final distance to the goal"
                                                               : "mean reachability R"};
   for (int p = 0; p < 2; ++p) {
     const PlotPanel& pn = layout.panels[static_cast<size_t>(p)];
-    const double xs = NiceStep(pn.x_max - pn.x_min, 5);
-    for (double x = pn.x_min; x <= pn.x_max + 1e-9 * pn.x_max; x += xs) {
-      const int px = static_cast<int>(std::lround(pn.ToPixel(x, 0).x()));
-      cv::line(mat, {px, pn.top}, {px, pn.bottom}, grid, 1);
-      const std::string label = FormatSteps(x);
-      int base = 0;
-      const cv::Size sz = cv::getTextSize(label, font, 0.42, 1, &base);
-      cv::putText(mat, label, {px - sz.width / 2, pn.bottom + 18}, font, 0.42, ink, 1, cv::LINE_AA);
-    }
-    const double ys = NiceStep(pn.y_max - pn.y_min, 4);
-    for (double y = pn.y_min; y <= pn.y_max + 1e-9; y += ys) {
-      const int py = static_cast<int>(std::lround(pn.ToPixel(0, y).y()));
-      cv::line(mat, {pn.left, py}, {pn.right, py}, grid, 1);
-      const std::string label = FormatNumber(y);
-      int base = 0;
-      const cv::Size sz = cv::getTextSize(label, font, 0.42, 1, &base);
-      cv::putText(mat, label, {pn.left - sz.width - 6, py + sz.height / 2}, font, 0.42, ink, 1,
-                  cv::LINE_AA);
-    }
-    cv::rectangle(mat, {pn.left, pn.top}, {pn.right, pn.bottom}, ink, 1);
-    cv::putText(mat, "env steps", {(pn.left + pn.right) / 2 - 35, pn.bottom + 40}, font, 0.48, ink,
-                1, cv::LINE_AA);
-    cv::putText(mat, y_labels[p], {pn.left + 6, pn.top - 6}, font, 0.48, ink, 1, cv::LINE_AA);
+    DrawGridAndTicks(mat, pn, NiceStep(pn.x_max - pn.x_min, 5), NiceStep(pn.y_max - pn.y_min, 4),
+                     0.42, 18, 6);
+    cv::rectangle(mat, {pn.left, pn.top}, {pn.right, pn.bottom}, kInk, 1);
+    cv::putText(mat, "env steps", {(pn.left + pn.right) / 2 - 35, pn.bottom + 40}, kFont, 0.48,
+                kInk, 1, cv::LINE_AA);
+    cv::putText(mat, y_labels[p], {pn.left + 6, pn.top - 6}, kFont, 0.48, kInk, 1, cv::LINE_AA);
   }
 
   // ---- Curves: the standard-error band (translucent), then the mean line, clipped to the box.
   for (int p = 0; p < 2; ++p) {
     const PlotPanel& pn = layout.panels[static_cast<size_t>(p)];
-    cv::Mat roi = mat(cv::Rect(pn.left, pn.top, pn.right - pn.left + 1, pn.bottom - pn.top + 1));
-    const cv::Point offset(pn.left, pn.top);
+    cv::Mat roi = BoxRoi(mat, pn);
     for (size_t g = 0; g < groups.size(); ++g) {
       const CurveStats& s = stats[p][g];
       if (s.step.empty()) continue;
-      const cv::Scalar color = Rgb(layout.colors[g]);
-      auto at = [&](double x, double y) {
-        const Eigen::Vector2f q = pn.ToPixel(x, y);
-        return cv::Point(static_cast<int>(std::lround(q.x())),
-                         static_cast<int>(std::lround(q.y()))) -
-               offset;
-      };
+      std::vector<double> lo, hi;
       bool band = false;
-      for (double e : s.sem) band = band || e > 0;
-      if (band && s.step.size() >= 2) {
-        std::vector<cv::Point> poly;
-        for (size_t i = 0; i < s.step.size(); ++i)
-          poly.push_back(at(s.step[i], s.mean[i] + s.sem[i]));
-        for (size_t i = s.step.size(); i-- > 0;)
-          poly.push_back(at(s.step[i], s.mean[i] - s.sem[i]));
-        cv::Mat layer = roi.clone();
-        cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{poly}, color, cv::LINE_AA);
-        cv::addWeighted(layer, 0.22, roi, 0.78, 0.0, roi);
+      for (size_t i = 0; i < s.step.size(); ++i) {
+        lo.push_back(s.mean[i] - s.sem[i]);
+        hi.push_back(s.mean[i] + s.sem[i]);
+        band = band || s.sem[i] > 0;
       }
-      std::vector<cv::Point> line;
-      for (size_t i = 0; i < s.step.size(); ++i) line.push_back(at(s.step[i], s.mean[i]));
-      if (line.size() == 1) {
-        cv::circle(roi, line[0], 3, color, cv::FILLED, cv::LINE_AA);
-      } else {
-        cv::polylines(roi, line, false, color, 2, cv::LINE_AA);
-      }
+      DrawCurve(roi, pn, s.step, lo, s.mean, hi, band, Rgb(layout.colors[g]));
     }
   }
 
   // ---- Legend: a swatch and label per group, three per row.
-  for (size_t g = 0; g < groups.size(); ++g) {
-    const int row = static_cast<int>(g / 3), col = static_cast<int>(g % 3);
-    const int x = margin_l + col * ((options.width - margin_l - margin_r) / 3);
-    const int y = 16 + title_h + row * 22 + 8;
-    cv::line(mat, {x, y}, {x + 24, y}, Rgb(layout.colors[g]), 3, cv::LINE_AA);
-    // The caller's label as given (brhpo plot already says how many seeds a group has).
-    const std::string& label = groups[g].label;
-    cv::putText(mat, label, {x + 30, y + 5}, font, 0.45, ink, 1, cv::LINE_AA);
-  }
+  DrawCurvesLegend(mat, groups, layout, options);
   if (layout_out != nullptr) *layout_out = layout;
   return image;
 }
@@ -296,10 +345,8 @@ Image PlotBandCurves(const std::vector<CurvePanel>& panels, const BandPlotOption
   Image image(cols * options.panel_width, title_h + rows * options.panel_height);
   std::fill(image.rgb.begin(), image.rgb.end(), 255);
   cv::Mat mat(image.height, image.width, CV_8UC3, image.rgb.data());
-  const cv::Scalar ink(40, 40, 40), grid(225, 225, 225);
-  const int font = cv::FONT_HERSHEY_SIMPLEX;
   if (!options.title.empty()) {
-    cv::putText(mat, options.title, cv::Point(12, 22), font, 0.6, ink, 1, cv::LINE_AA);
+    cv::putText(mat, options.title, cv::Point(12, 22), kFont, 0.6, kInk, 1, cv::LINE_AA);
   }
   for (size_t p = 0; p < panels.size(); ++p) {
     const CurvePanel& panel = panels[p];
@@ -323,57 +370,20 @@ Image PlotBandCurves(const std::vector<CurvePanel>& panels, const BandPlotOption
     box.y_min = 0;
     box.y_max = 1;
     // Axes, grid and ticks.
-    for (double x = 0; x <= box.x_max + 1e-9 * box.x_max; x += xs) {
-      const int px = static_cast<int>(std::lround(box.ToPixel(x, 0).x()));
-      cv::line(mat, {px, box.top}, {px, box.bottom}, grid, 1);
-      const std::string label = FormatSteps(x);
-      int base = 0;
-      const cv::Size sz = cv::getTextSize(label, font, 0.4, 1, &base);
-      cv::putText(mat, label, {px - sz.width / 2, box.bottom + 16}, font, 0.4, ink, 1, cv::LINE_AA);
-    }
-    for (double y = 0; y <= 1.0 + 1e-9; y += 0.25) {
-      const int py = static_cast<int>(std::lround(box.ToPixel(0, y).y()));
-      cv::line(mat, {box.left, py}, {box.right, py}, grid, 1);
-      const std::string label = FormatNumber(y);
-      int base = 0;
-      const cv::Size sz = cv::getTextSize(label, font, 0.4, 1, &base);
-      cv::putText(mat, label, {box.left - sz.width - 5, py + sz.height / 2}, font, 0.4, ink, 1,
-                  cv::LINE_AA);
-    }
-    cv::rectangle(mat, {box.left, box.top}, {box.right, box.bottom}, ink, 1);
-    cv::putText(mat, panel.title, {ox + 10, oy + 18}, font, 0.5, ink, 1, cv::LINE_AA);
-    cv::putText(mat, "env steps", {(box.left + box.right) / 2 - 32, box.bottom + 36}, font, 0.45,
-                ink, 1, cv::LINE_AA);
+    DrawGridAndTicks(mat, box, xs, 0.25, 0.4, 16, 5);
+    cv::rectangle(mat, {box.left, box.top}, {box.right, box.bottom}, kInk, 1);
+    cv::putText(mat, panel.title, {ox + 10, oy + 18}, kFont, 0.5, kInk, 1, cv::LINE_AA);
+    cv::putText(mat, "env steps", {(box.left + box.right) / 2 - 32, box.bottom + 36}, kFont, 0.45,
+                kInk, 1, cv::LINE_AA);
     // Bands, then lines, clipped to the box.
-    cv::Mat roi =
-        mat(cv::Rect(box.left, box.top, box.right - box.left + 1, box.bottom - box.top + 1));
-    const cv::Point offset(box.left, box.top);
-    auto at = [&](double x, double y) {
-      const Eigen::Vector2f q = box.ToPixel(x, y);
-      return cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y()))) -
-             offset;
-    };
+    cv::Mat roi = BoxRoi(mat, box);
     for (size_t k = 0; k < panel.curves.size(); ++k) {
       const BandCurve& c = panel.curves[k];
       const cv::Scalar color = Rgb(kPalette[static_cast<size_t>(std::abs(c.color)) % 10]);
-      if (c.step.size() >= 2) {
-        std::vector<cv::Point> poly;
-        for (size_t i = 0; i < c.step.size(); ++i) poly.push_back(at(c.step[i], c.hi[i]));
-        for (size_t i = c.step.size(); i-- > 0;) poly.push_back(at(c.step[i], c.lo[i]));
-        cv::Mat layer = roi.clone();
-        cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{poly}, color, cv::LINE_AA);
-        cv::addWeighted(layer, 0.22, roi, 0.78, 0.0, roi);
-      }
-      std::vector<cv::Point> line;
-      for (size_t i = 0; i < c.step.size(); ++i) line.push_back(at(c.step[i], c.center[i]));
-      if (line.size() == 1) {
-        cv::circle(roi, line[0], 3, color, cv::FILLED, cv::LINE_AA);
-      } else if (!line.empty()) {
-        cv::polylines(roi, line, false, color, 2, cv::LINE_AA);
-      }
+      DrawCurve(roi, box, c.step, c.lo, c.center, c.hi, true, color);
       const int ly = oy + 28 + 18 * static_cast<int>(k) + 4;
       cv::line(mat, {ox + 14, ly}, {ox + 36, ly}, color, 3, cv::LINE_AA);
-      cv::putText(mat, c.label, {ox + 42, ly + 5}, font, 0.42, ink, 1, cv::LINE_AA);
+      cv::putText(mat, c.label, {ox + 42, ly + 5}, kFont, 0.42, kInk, 1, cv::LINE_AA);
     }
   }
   return image;

@@ -935,6 +935,163 @@ struct SceneRenderer::Impl {
     DrawVertices(overlay_vao, static_cast<GLint>(n_under), over.size());
     gl.BindVertexArray(0);
   }
+
+  // ---- One frame, phase by phase (SceneRenderer::Render) ----------------------------------
+  // The viewport, clear colour and depth state, and the lit program with this camera.
+  void BeginFrame(const RenderOptions& options, const Eigen::Matrix4f& frame_view_proj) {
+    glViewport(0, 0, fb_width, fb_height);
+    const Eigen::Vector3f& bg = options.background;
+    glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+
+    gl.UseProgram(mesh_program);
+    gl.UniformMatrix4fv(u_view_proj, 1, GL_FALSE, frame_view_proj.data());
+    const Eigen::Vector3f light = LightDirection();
+    gl.Uniform3fv(u_light_dir, 1, light.data());
+    gl.Uniform1f(u_ambient, kAmbient);
+    gl.Uniform1i(u_grid, 0);
+    view_proj = frame_view_proj;
+    px_per_ndc = 0.5f * static_cast<float>(fb_height);
+  }
+
+  // The goal marker: a sphere at the scene's goal.
+  void DrawGoal(const Scene& scene, const RenderOptions& options, float extent) {
+    if (!options.draw_goal || !scene.has_goal) return;
+    const float radius =
+        options.goal_radius > 0 ? options.goal_radius : std::max(0.02f * extent, 0.03f);
+    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+    pose.translation() = scene.goal;
+    Draw(sphere, Scaled(pose, Eigen::Vector3f::Constant(radius)), options.goal_color);
+  }
+
+  // The floor with its grid: the ground plane, or (floor_within_bounds) only the bounds' x-y
+  // extent of it.
+  void DrawFloor(const Scene& scene, const RenderOptions& options,
+                 const Eigen::AlignedBox3f& bounds, float extent, float scale) {
+    if (!options.draw_floor) return;
+    const float spacing = options.grid_spacing > 0 ? options.grid_spacing : NiceSpacing(extent);
+    gl.Uniform1i(u_grid, 1);
+    gl.Uniform1f(u_grid_spacing, spacing);
+    gl.Uniform2f(u_grid_origin, options.grid_origin.x(), options.grid_origin.y());
+    gl.Uniform3fv(u_grid_color, 1, options.grid_color.data());
+    gl.Uniform1f(u_grid_width, 1.0f * scale);
+    Eigen::Vector3f half(3.0f * extent + 20.0f, 3.0f * extent + 20.0f, 1.0f);
+    if (options.floor_within_bounds) {
+      half.head<2>() = 0.5f * bounds.sizes().head<2>().cwiseMax(1e-4f);
+    }
+    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+    pose.translation() =
+        Eigen::Vector3f(bounds.center().x(), bounds.center().y(), scene.floor_height);
+    const Eigen::Vector4f floor(options.floor_color.x(), options.floor_color.y(),
+                                options.floor_color.z(), 1.0f);
+    // Pushed back a little so that faces lying on the floor win the depth test.
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 1.0f);
+    Draw(quad, Scaled(pose, half), floor);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    gl.Uniform1i(u_grid, 0);
+  }
+
+  // The opaque visuals, the goal marker and the floor, into the frame's framebuffer. The floor
+  // comes after the opaque visuals, so that the depth test rejects its (grid-shaded) fragments
+  // under walls and platforms before they are shaded. What stayed the same since the previous
+  // frame comes from the static layer (drawn now if it is new); the rest is drawn over it.
+  // Without a layer: everything, in the same order.
+  void DrawOpaque(const Scene& scene, const RenderOptions& options,
+                  const Eigen::AlignedBox3f& bounds, float extent, float scale) {
+    const GLuint draw_fbo = samples > 1 ? msaa_fbo : resolve_fbo;
+    LayerKey key;
+    key.view_proj = view_proj;
+    key.floor_height = scene.floor_height;
+    key.bounds_min = bounds.min();
+    key.bounds_max = bounds.max();
+    key.has_goal = scene.has_goal;
+    key.goal = scene.goal;
+    bool layer = cache_static && LayerMatches(scene, key);
+    if (!layer && cache_static && ChooseLayer(scene, key)) {
+      MakeLayerFramebuffer();
+      gl.BindFramebuffer(GL_FRAMEBUFFER, layer_fbo);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      for (size_t i = 0; i < scene.visuals.size(); ++i) {
+        if (in_layer[i]) DrawVisual(scene.visuals[i]);
+      }
+      DrawGoal(scene, options, extent);
+      DrawFloor(scene, options, bounds, extent, scale);
+      layer = true;
+    }
+    gl.BindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
+    if (layer) {
+      // A plain copy of both buffers (OpenGL 4.3; llvmpipe copies memory, where a blit would
+      // draw two full-screen passes).
+      const GLuint color = samples > 1 ? msaa_color : resolve_color;
+      const GLuint depth = samples > 1 ? msaa_depth : resolve_depth;
+      gl.CopyImageSubData(layer_color, GL_RENDERBUFFER, 0, 0, 0, 0, color, GL_RENDERBUFFER, 0, 0, 0,
+                          0, fb_width, fb_height, 1);
+      gl.CopyImageSubData(layer_depth, GL_RENDERBUFFER, 0, 0, 0, 0, depth, GL_RENDERBUFFER, 0, 0, 0,
+                          0, fb_width, fb_height, 1);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
+      for (size_t i = 0; i < scene.visuals.size(); ++i) {
+        const SceneVisual& v = scene.visuals[i];
+        if (!in_layer[i] && v.rgba.w() >= 1.0f) DrawVisual(v);
+      }
+    } else {
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      for (const SceneVisual& v : scene.visuals) {
+        if (v.rgba.w() >= 1.0f) DrawVisual(v);
+      }
+      DrawGoal(scene, options, extent);
+      DrawFloor(scene, options, bounds, extent, scale);
+    }
+    if (cache_static) {
+      previous = scene.visuals;
+      previous_key = key;
+      previous_valid = true;
+    }
+  }
+
+  // Translucent visuals last (blended, no depth writes); blending stays on for the overlay.
+  void DrawTranslucent(const Scene& scene) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    for (const SceneVisual& v : scene.visuals) {
+      if (v.rgba.w() < 1.0f) DrawVisual(v);
+    }
+    glDepthMask(GL_TRUE);
+  }
+
+  // Resolves the samples and reads the frame back into *target (resized to the framebuffer;
+  // OpenGL's rows come bottom-up).
+  void ReadBack(Image* target) {
+    if (samples > 1) {
+      gl.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
+      gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+      gl.BlitFramebuffer(0, 0, fb_width, fb_height, 0, 0, fb_width, fb_height, GL_COLOR_BUFFER_BIT,
+                         GL_NEAREST);
+    }
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, fb_width, fb_height, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+    if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
+      throw Error("render: OpenGL error " + std::to_string(err) + " while drawing");
+    }
+    if (target->width != fb_width || target->height != fb_height) {
+      *target = Image(fb_width, fb_height);
+    }
+    for (int y = 0; y < fb_height; ++y) {
+      const uint8_t* src = readback.data() + static_cast<size_t>(fb_height - 1 - y) * fb_width * 4;
+      uint8_t* dst = target->rgb.data() + static_cast<size_t>(y) * fb_width * 3;
+      for (int x = 0; x < fb_width; ++x) {
+        dst[3 * x] = src[4 * x];
+        dst[3 * x + 1] = src[4 * x + 1];
+        dst[3 * x + 2] = src[4 * x + 2];
+      }
+    }
+  }
 };
 
 SceneRenderer::SceneRenderer(const RenderOptions& options) : options_(options) {
@@ -1041,131 +1198,19 @@ Image SceneRenderer::Render(const Scene& scene, const Camera& camera, const Over
 void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overlay* overlay,
                            Image* out) {
   Impl& r = *impl_;
-  const GlApi& gl = r.gl;
   r.context.MakeCurrent();
   const float scale = static_cast<float>(options_.supersample);
 
-  // ---- Target and state.
-  const GLuint draw_fbo = r.samples > 1 ? r.msaa_fbo : r.resolve_fbo;
-  glViewport(0, 0, r.fb_width, r.fb_height);
-  const Eigen::Vector3f& bg = options_.background;
-  glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
+  // ---- Target and state, and the lit program with this camera.
+  r.BeginFrame(options_, camera.projection * camera.view);
 
-  // ---- Lit geometry.
-  gl.UseProgram(r.mesh_program);
-  const Eigen::Matrix4f view_proj = camera.projection * camera.view;
-  gl.UniformMatrix4fv(r.u_view_proj, 1, GL_FALSE, view_proj.data());
-  const Eigen::Vector3f light = LightDirection();
-  gl.Uniform3fv(r.u_light_dir, 1, light.data());
-  gl.Uniform1f(r.u_ambient, kAmbient);
-  gl.Uniform1i(r.u_grid, 0);
-  r.view_proj = view_proj;
-  r.px_per_ndc = 0.5f * static_cast<float>(r.fb_height);
-
+  // ---- Lit geometry: opaque visuals, goal and floor, then the translucent visuals.
   Eigen::AlignedBox3f bounds = scene.bounds;
   if (bounds.isEmpty())
     bounds = Eigen::AlignedBox3f(Eigen::Vector3f(-1, -1, 0), Eigen::Vector3f(1, 1, 1));
   const float extent = std::max(bounds.sizes().head<2>().maxCoeff(), 1e-3f);
-
-  // The goal marker and the floor. The floor comes after the opaque visuals, so that the depth
-  // test rejects its (grid-shaded) fragments under walls and platforms before they are shaded.
-  auto draw_goal = [&] {
-    if (!options_.draw_goal || !scene.has_goal) return;
-    const float radius =
-        options_.goal_radius > 0 ? options_.goal_radius : std::max(0.02f * extent, 0.03f);
-    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
-    pose.translation() = scene.goal;
-    r.Draw(r.sphere, Impl::Scaled(pose, Eigen::Vector3f::Constant(radius)), options_.goal_color);
-  };
-  auto draw_floor = [&] {
-    if (!options_.draw_floor) return;
-    const float spacing = options_.grid_spacing > 0 ? options_.grid_spacing : NiceSpacing(extent);
-    gl.Uniform1i(r.u_grid, 1);
-    gl.Uniform1f(r.u_grid_spacing, spacing);
-    gl.Uniform2f(r.u_grid_origin, options_.grid_origin.x(), options_.grid_origin.y());
-    gl.Uniform3fv(r.u_grid_color, 1, options_.grid_color.data());
-    gl.Uniform1f(r.u_grid_width, 1.0f * scale);
-    // The ground plane, or (floor_within_bounds) only the bounds' x-y extent of it.
-    Eigen::Vector3f half(3.0f * extent + 20.0f, 3.0f * extent + 20.0f, 1.0f);
-    if (options_.floor_within_bounds) {
-      half.head<2>() = 0.5f * bounds.sizes().head<2>().cwiseMax(1e-4f);
-    }
-    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
-    pose.translation() =
-        Eigen::Vector3f(bounds.center().x(), bounds.center().y(), scene.floor_height);
-    const Eigen::Vector4f floor(options_.floor_color.x(), options_.floor_color.y(),
-                                options_.floor_color.z(), 1.0f);
-    // Pushed back a little so that faces lying on the floor win the depth test.
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1.0f, 1.0f);
-    r.Draw(r.quad, Impl::Scaled(pose, half), floor);
-    glDisable(GL_POLYGON_OFFSET_FILL);
-    gl.Uniform1i(r.u_grid, 0);
-  };
-
-  // What stayed the same since the previous frame comes from the static layer (drawn now if it
-  // is new); the rest is drawn over it. Without a layer: everything, in the same order.
-  Impl::LayerKey key;
-  key.view_proj = view_proj;
-  key.floor_height = scene.floor_height;
-  key.bounds_min = bounds.min();
-  key.bounds_max = bounds.max();
-  key.has_goal = scene.has_goal;
-  key.goal = scene.goal;
-  bool layer = r.cache_static && r.LayerMatches(scene, key);
-  if (!layer && r.cache_static && r.ChooseLayer(scene, key)) {
-    r.MakeLayerFramebuffer();
-    gl.BindFramebuffer(GL_FRAMEBUFFER, r.layer_fbo);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    for (size_t i = 0; i < scene.visuals.size(); ++i) {
-      if (r.in_layer[i]) r.DrawVisual(scene.visuals[i]);
-    }
-    draw_goal();
-    draw_floor();
-    layer = true;
-  }
-  gl.BindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
-  if (layer) {
-    // A plain copy of both buffers (OpenGL 4.3; llvmpipe copies memory, where a blit would
-    // draw two full-screen passes).
-    const GLuint color = r.samples > 1 ? r.msaa_color : r.resolve_color;
-    const GLuint depth = r.samples > 1 ? r.msaa_depth : r.resolve_depth;
-    gl.CopyImageSubData(r.layer_color, GL_RENDERBUFFER, 0, 0, 0, 0, color, GL_RENDERBUFFER, 0, 0, 0,
-                        0, r.fb_width, r.fb_height, 1);
-    gl.CopyImageSubData(r.layer_depth, GL_RENDERBUFFER, 0, 0, 0, 0, depth, GL_RENDERBUFFER, 0, 0, 0,
-                        0, r.fb_width, r.fb_height, 1);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
-    for (size_t i = 0; i < scene.visuals.size(); ++i) {
-      const SceneVisual& v = scene.visuals[i];
-      if (!r.in_layer[i] && v.rgba.w() >= 1.0f) r.DrawVisual(v);
-    }
-  } else {
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    for (const SceneVisual& v : scene.visuals) {
-      if (v.rgba.w() >= 1.0f) r.DrawVisual(v);
-    }
-    draw_goal();
-    draw_floor();
-  }
-  if (r.cache_static) {
-    r.previous = scene.visuals;
-    r.previous_key = key;
-    r.previous_valid = true;
-  }
-
-  // Translucent visuals last (blended, no depth writes).
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glDepthMask(GL_FALSE);
-  for (const SceneVisual& v : scene.visuals) {
-    if (v.rgba.w() < 1.0f) r.DrawVisual(v);
-  }
-  glDepthMask(GL_TRUE);
+  r.DrawOpaque(scene, options_, bounds, extent, scale);
+  r.DrawTranslucent(scene);
 
   // ---- 2-D overlay on top.
   if (overlay != nullptr) {
@@ -1174,34 +1219,8 @@ void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overl
   }
   glDisable(GL_BLEND);
 
-  // ---- Resolve the samples and read back (rows come bottom-up).
-  if (r.samples > 1) {
-    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.msaa_fbo);
-    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo);
-    gl.BlitFramebuffer(0, 0, r.fb_width, r.fb_height, 0, 0, r.fb_width, r.fb_height,
-                       GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  }
-  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.resolve_fbo);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, r.fb_width, r.fb_height, GL_RGBA, GL_UNSIGNED_BYTE, r.readback.data());
-  if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
-    throw Error("render: OpenGL error " + std::to_string(err) + " while drawing");
-  }
-
-  Image* target = options_.supersample > 1 ? &r.big : out;
-  if (target->width != r.fb_width || target->height != r.fb_height) {
-    *target = Image(r.fb_width, r.fb_height);
-  }
-  for (int y = 0; y < r.fb_height; ++y) {
-    const uint8_t* src =
-        r.readback.data() + static_cast<size_t>(r.fb_height - 1 - y) * r.fb_width * 4;
-    uint8_t* dst = target->rgb.data() + static_cast<size_t>(y) * r.fb_width * 3;
-    for (int x = 0; x < r.fb_width; ++x) {
-      dst[3 * x] = src[4 * x];
-      dst[3 * x + 1] = src[4 * x + 1];
-      dst[3 * x + 2] = src[4 * x + 2];
-    }
-  }
+  // ---- Resolve the samples and read back, then average the supersampled frame down.
+  r.ReadBack(options_.supersample > 1 ? &r.big : out);
   if (options_.supersample > 1) {
     if (out->width != options_.width || out->height != options_.height) {
       *out = Image(options_.width, options_.height);
@@ -1210,6 +1229,8 @@ void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overl
     cv::Mat small(options_.height, options_.width, CV_8UC3, out->rgb.data());
     cv::resize(big, small, small.size(), 0, 0, cv::INTER_AREA);
   }
+
+  // ---- Text: the legend's labels and the caption.
   if (overlay != nullptr && overlay->legend) DrawLegendText(*overlay->legend, camera, out);
   if (overlay != nullptr && !overlay->caption.empty()) {
     // Grid labels run along the top edge: the caption moves to the bottom left.

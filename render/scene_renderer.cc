@@ -439,19 +439,8 @@ struct SceneRenderer::Impl {
   }
   void MakeLayerFramebuffer() {
     if (layer_fbo) return;
-    gl.GenFramebuffers(1, &layer_fbo);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, layer_fbo);
-    const GLsizei n = samples > 1 ? samples : 0;
-    gl.GenRenderbuffers(1, &layer_color);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, layer_color);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, fb_width, fb_height);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, layer_color);
-    gl.GenRenderbuffers(1, &layer_depth);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, layer_depth);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT24, fb_width,
-                                      fb_height);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, layer_depth);
-    CheckFramebuffer("static layer");
+    MakeColorDepthFramebuffer(samples > 1 ? samples : 0, &layer_fbo, &layer_color, &layer_depth,
+                              "static layer");
   }
 
   struct OverlayVertex {
@@ -565,36 +554,31 @@ struct SceneRenderer::Impl {
       samples = max_samples;
     }
     // The single-sample target we read back (and draw into when MSAA is off).
-    gl.GenFramebuffers(1, &resolve_fbo);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
-    gl.GenRenderbuffers(1, &resolve_color);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, resolve_color);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA8, fb_width, fb_height);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                               resolve_color);
-    gl.GenRenderbuffers(1, &resolve_depth);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, resolve_depth);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_DEPTH_COMPONENT24, fb_width,
-                                      fb_height);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, resolve_depth);
-    CheckFramebuffer("single-sample");
+    MakeColorDepthFramebuffer(0, &resolve_fbo, &resolve_color, &resolve_depth, "single-sample");
     if (samples > 1) {
-      gl.GenFramebuffers(1, &msaa_fbo);
-      gl.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
-      gl.GenRenderbuffers(1, &msaa_color);
-      gl.BindRenderbuffer(GL_RENDERBUFFER, msaa_color);
-      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, fb_width, fb_height);
-      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
-      gl.GenRenderbuffers(1, &msaa_depth);
-      gl.BindRenderbuffer(GL_RENDERBUFFER, msaa_depth);
-      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, fb_width,
-                                        fb_height);
-      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
-      CheckFramebuffer(std::to_string(samples) + "x multisample");
+      MakeColorDepthFramebuffer(samples, &msaa_fbo, &msaa_color, &msaa_depth,
+                                std::to_string(samples) + "x multisample");
     }
     readback.resize(static_cast<size_t>(fb_width) * fb_height * 4);
   }
 
+  // A framebuffer of fb_width x fb_height with an RGBA8 colour and a 24-bit depth renderbuffer
+  // of `n` samples (0: single-sample), bound; `what` names it if it is incomplete.
+  void MakeColorDepthFramebuffer(GLsizei n, GLuint* fbo, GLuint* color, GLuint* depth,
+                                 const std::string& what) {
+    gl.GenFramebuffers(1, fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, *fbo);
+    gl.GenRenderbuffers(1, color);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, *color);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, fb_width, fb_height);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, *color);
+    gl.GenRenderbuffers(1, depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, *depth);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT24, fb_width,
+                                      fb_height);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, *depth);
+    CheckFramebuffer(what);
+  }
   void CheckFramebuffer(const std::string& what) {
     const GLenum status = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {

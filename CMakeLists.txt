@@ -56,6 +56,10 @@ function(brhpo_target_defaults target)
 endfunction()
 
 # ---- Modules (dependency direction: see design.md) -----------------------------------------
+# Target names: a folder's library is brhpo_ + the folder's last component (common/ ->
+# brhpo_common, sim/physics/ -> brhpo_physics, agent/sac/ -> brhpo_sac, agent/brhpo/ ->
+# brhpo_brhpo, sim/ itself -> brhpo_sim); any further library of a folder adds _<what> to that
+# name (brhpo_bench_sac_libtorch; brhpo_physics_test_models, which serves tests/sim/physics/).
 add_subdirectory(common)
 add_subdirectory(robots)
 add_subdirectory(worlds)

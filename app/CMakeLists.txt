@@ -16,7 +16,7 @@ endif()
 add_executable(brhpo ${BRHPO_APP_SOURCES})
 target_compile_definitions(brhpo PRIVATE BRHPO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(brhpo PRIVATE
-  brhpo_common brhpo_robots brhpo_worlds brhpo_physics brhpo_tasks brhpo_sac brhpo_agent
+  brhpo_common brhpo_robots brhpo_worlds brhpo_physics brhpo_tasks brhpo_sac brhpo_brhpo
   brhpo_bench brhpo_experiments CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 if(BRHPO_WITH_RENDER)
   target_link_libraries(brhpo PRIVATE brhpo_render)

@@ -15,7 +15,7 @@ endif()
 add_library(brhpo_bench STATIC ${BRHPO_BENCH_SOURCES})
 target_include_directories(brhpo_bench PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(brhpo_bench PUBLIC brhpo_common
-  PRIVATE brhpo_robots brhpo_worlds brhpo_physics brhpo_tasks brhpo_sac brhpo_agent
+  PRIVATE brhpo_robots brhpo_worlds brhpo_physics brhpo_tasks brhpo_sac brhpo_brhpo
           nlohmann_json::nlohmann_json Threads::Threads)
 if(BRHPO_BUILD_BENCH)
   target_compile_definitions(brhpo_bench PRIVATE BRHPO_HAVE_BENCHMARKS)

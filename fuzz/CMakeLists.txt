@@ -6,8 +6,8 @@
 # machine); scripts/fuzz.sh TARGET SECONDS explores for longer from a corpus that grows.
 set(fuzz_libs_world_loader brhpo_worlds)
 set(fuzz_libs_urdf_loader brhpo_robots)
-set(fuzz_libs_config brhpo_agent)
-set(fuzz_libs_checkpoint brhpo_agent brhpo_tasks)
+set(fuzz_libs_config brhpo_brhpo)
+set(fuzz_libs_checkpoint brhpo_brhpo brhpo_tasks)
 foreach(target world_loader urdf_loader config checkpoint)
   set(exe fuzz_${target})
   add_executable(${exe} ${target}_fuzz.cc)

@@ -18,6 +18,6 @@ add_library(brhpo_render STATIC
 target_include_directories(brhpo_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(brhpo_render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(brhpo_render
-  PUBLIC brhpo_env_api brhpo_common brhpo_worlds Eigen3::Eigen
+  PUBLIC brhpo_sim brhpo_common brhpo_worlds Eigen3::Eigen
   PRIVATE Threads::Threads PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 brhpo_target_defaults(brhpo_render)

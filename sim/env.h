@@ -1,9 +1,9 @@
 // The goal-conditioned environment contract (design.md, "The environment contract").
 //
 // No Bullet types here: the agent and the renderer see environments only through this header
-// (target brhpo_env_api). Sizes are fixed for an environment's lifetime, and Step/Reset write
-// into caller-owned results so that a training loop allocates nothing per step once the
-// result vectors have their size.
+// (target brhpo_sim: sim/'s own headers, never Bullet). Sizes are fixed for an environment's
+// lifetime, and Step/Reset write into caller-owned results so that a training loop allocates
+// nothing per step once the result vectors have their size.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,6 +1,6 @@
 # agent/brhpo: the BrHPO agent (both levels, reachability, the mutual response), evaluation, the
 # resumable trainer and the run directory. Sees environments only through sim/env.h, never Bullet.
-add_library(brhpo_agent STATIC
+add_library(brhpo_brhpo STATIC
   brhpo.cc
   brhpo_config.cc
   evaluate.cc
@@ -10,6 +10,6 @@ add_library(brhpo_agent STATIC
   subtask_stats.cc
   trainer.cc
 )
-target_include_directories(brhpo_agent PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(brhpo_agent PUBLIC brhpo_sac brhpo_env_api brhpo_common)
-brhpo_target_defaults(brhpo_agent)
+target_include_directories(brhpo_brhpo PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(brhpo_brhpo PUBLIC brhpo_sac brhpo_sim brhpo_common)
+brhpo_target_defaults(brhpo_brhpo)

@@ -17,6 +17,6 @@ target_include_directories(brhpo_physics PUBLIC ${PROJECT_SOURCE_DIR})
 # Bullet is private: no Bullet type appears in the public header. Its include directories come
 # from an imported target, so they are SYSTEM includes (their warnings do not fail the build).
 target_link_libraries(brhpo_physics
-  PUBLIC brhpo_robots brhpo_env_api brhpo_common Eigen3::Eigen
+  PUBLIC brhpo_robots brhpo_sim brhpo_common Eigen3::Eigen
   PRIVATE PkgConfig::BRHPO_BULLET)
 brhpo_target_defaults(brhpo_physics)

@@ -7,5 +7,5 @@ add_library(brhpo_tasks STATIC
   task_world.cc
 )
 target_include_directories(brhpo_tasks PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(brhpo_tasks PUBLIC brhpo_physics brhpo_worlds brhpo_robots brhpo_env_api)
+target_link_libraries(brhpo_tasks PUBLIC brhpo_physics brhpo_worlds brhpo_robots brhpo_sim)
 brhpo_target_defaults(brhpo_tasks)

@@ -2,8 +2,8 @@
 # (regression_main.cc) that CTest runs over its regression inputs, tests/fuzz/<target>/
 # (label unit). With BRHPO_FUZZ=ON (clang, usually with BRHPO_SANITIZE=ON) they are libFuzzer
 # binaries instead, and label fuzz runs each for a fixed number of executions with a fixed seed
-# from a fresh corpus of the shipped files (scripts/fuzz.sh --ci TARGET: reproducible on any
-# machine); scripts/fuzz.sh TARGET SECONDS explores for longer from a corpus that grows.
+# from a fresh corpus of the shipped files (scripts/fuzz.sh --ci TARGET: close to the same work
+# on any machine); scripts/fuzz.sh TARGET SECONDS explores for longer from a corpus that grows.
 set(fuzz_libs_world_loader brhpo_worlds)
 set(fuzz_libs_urdf_loader brhpo_robots)
 set(fuzz_libs_config brhpo_brhpo)

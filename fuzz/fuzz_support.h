@@ -3,7 +3,6 @@
 // folder for targets whose code under test reads files.
 #pragma once
 
-#include <errno.h>
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>

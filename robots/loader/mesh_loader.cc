@@ -124,8 +124,8 @@ bool IsCollada(const std::string& path, const std::string& text) {
 // assimp 5.2 (Debian 12) is not robust against malformed files: fuzzing found COLLADA inputs on
 // which it dereferences null, or asks for 6 GB (tests/fuzz/urdf_loader/). A user's broken mesh
 // must end in an Error naming the file, not in a crash of the whole run, so the import runs in
-// a forked child that sends the flattened triangles back through a pipe; the parent watches its
-// time and memory and turns a crash, a hang or runaway memory into an Error.
+// a forked child that writes the flattened triangles into an in-memory file; the parent watches
+// its time and memory and turns a crash, a hang or runaway memory into an Error.
 
 // Reads the scene with assimp and flattens it (the part that runs in the child).
 TriangleMesh ImportWithAssimp(const std::string& path, const Eigen::Vector3d& scale) {

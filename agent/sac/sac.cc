@@ -185,21 +185,18 @@ void SacImpl::TargetPhase(const Batch& b, float alpha) {
     tin.bottomRows(config.action_dim) = sample_next.action;
     Forward(target[j], target_work[j], batch);
   }
-  const auto q1 = target_work[0].output().row(0).array();
-  const auto q2 = target_work[1].output().row(0).array();
+  // y holds min_j Q'_j first, capped at Q_max when reward_max is set (SacConfig::reward_max),
+  // then the target itself.
+  y = target_work[0].output().row(0).cwiseMin(target_work[1].output().row(0));
+  value_capped = 0.0f;
   if (config.reward_max) {
-    // With reward_max: min_j Q'_j capped at Q_max (SacConfig::reward_max).
     const float q_max =
         (*config.reward_max + config.gamma * alpha * max_entropy) / (1.0f - config.gamma);
-    value_capped = static_cast<float>((q1.min(q2) > q_max).count()) / static_cast<float>(batch);
-    y = (b.reward.array() + config.gamma * b.mask.array() *
-                                (q1.min(q2).min(q_max) - alpha * sample_next.log_prob.array()))
-            .matrix();
-    return;
+    value_capped = static_cast<float>((y.array() > q_max).count()) / static_cast<float>(batch);
+    y = y.cwiseMin(q_max);
   }
-  value_capped = 0.0f;
   y = (b.reward.array() +
-       config.gamma * b.mask.array() * (q1.min(q2) - alpha * sample_next.log_prob.array()))
+       config.gamma * b.mask.array() * (y.array() - alpha * sample_next.log_prob.array()))
           .matrix();
 }
 

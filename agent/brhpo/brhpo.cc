@@ -80,6 +80,10 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
     if (spec_.max_episode_steps < 1) throw Error("high_relabel needs the episode length");
   }
   net_obs_dim_ = spec.obs_dim + (config_.observe_achieved ? d : 0);
+  if (config_.normalize_obs) {
+    obs_norm_ = std::make_unique<ObsNormalizer>(net_obs_dim_);
+    net_input_.setZero(net_obs_dim_);
+  }
   low_ = std::make_unique<Sac>(LevelConfig(config_, net_obs_dim_, d, spec.action_space,
                                            config_.low_alpha, config_.low_auto_entropy),
                                init_rng);
@@ -157,6 +161,12 @@ void BrhpoAgent::NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorX
   }
 }
 
+const Eigen::VectorXf& BrhpoAgent::NetInput(const Eigen::VectorXf& obs) {
+  if (!obs_norm_) return obs;
+  obs_norm_->Apply(obs, net_input_);
+  return net_input_;
+}
+
 BrhpoAgent::~BrhpoAgent() = default;
 
 // ---- Acting ----
@@ -186,7 +196,7 @@ void BrhpoAgent::BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf&
       high_action_ = relative_;
     }
   } else {
-    high_->Act(obs, desired_, mode == ActMode::kDeterministic, rng, high_action_);
+    high_->Act(NetInput(obs), desired_, mode == ActMode::kDeterministic, rng, high_action_);
     if (config_.high_normalized) {
       relative_ = sub_center_ + sub_half_.cwiseProduct(high_action_);
     } else {
@@ -220,7 +230,7 @@ const Eigen::VectorXf& BrhpoAgent::Act(const Eigen::VectorXf& obs, const Eigen::
   if (mode == ActMode::kRandom) {
     UniformInBox(spec_.action_space, rng, &action_);
   } else {
-    low_->Act(obs_, subgoal_, mode == ActMode::kDeterministic, rng, action_);
+    low_->Act(NetInput(obs_), subgoal_, mode == ActMode::kDeterministic, rng, action_);
   }
   return action_;
 }
@@ -237,6 +247,7 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
   const float mask = stops ? 0.0f : 1.0f;
   const bool episode_over = result.terminated || result.truncated || result.physics_failed;
   NetObservation(result.observation, result.achieved_goal, &next_obs_);
+  if (learn && obs_norm_) obs_norm_->Observe(next_obs_);
 
   if (!hierarchical()) return ObserveFlat(result, mask, learn);
 
@@ -399,6 +410,10 @@ void RequireFiniteUpdate(const SacUpdateStats& s, const char* level, int64_t env
 void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   if (env_step % config_.low_update_every == 0 && low_replay_->size() >= config_.batch_size) {
     low_replay_->Sample(rng, &low_batch_);
+    if (obs_norm_) {
+      obs_norm_->ApplyInPlace(low_batch_.obs);
+      obs_norm_->ApplyInPlace(low_batch_.next_obs);
+    }
     const SacUpdateStats s = low_->Update(low_batch_, rng);
     RequireFiniteUpdate(s, "low", env_step);
     ++totals_.low_updates;
@@ -412,6 +427,10 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   if (!hierarchical()) return;
   if (env_step % config_.HighUpdateEvery() == 0 && high_replay_->size() >= config_.batch_size) {
     high_replay_->Sample(rng, &high_batch_);
+    if (obs_norm_) {
+      obs_norm_->ApplyInPlace(high_batch_.obs);
+      obs_norm_->ApplyInPlace(high_batch_.next_obs);
+    }
     const SacUpdateStats s = high_->Update(high_batch_, rng, reachability_term_.get());
     RequireFiniteUpdate(s, "high", env_step);
     ++totals_.high_updates;
@@ -438,6 +457,7 @@ void BrhpoAgent::Save(Checkpoint* checkpoint) const {
   if (subtask_started_) throw Error("BrhpoAgent::Save: a subtask is still open");
   low_->Save(checkpoint, "low");
   low_replay_->Save(checkpoint, "replay_low");
+  if (obs_norm_) obs_norm_->Save(checkpoint, "obs_norm");
   if (high_) {
     high_->Save(checkpoint, "high");
     high_replay_->Save(checkpoint, "replay_high");
@@ -454,8 +474,19 @@ void BrhpoAgent::Load(const Checkpoint& checkpoint) {
     throw Error(Location{checkpoint.path(), 0, 0, "high"},
                 "checkpoint has a high level but this agent is flat (--algo sac)");
   }
+  if (obs_norm_ && !checkpoint.Has("obs_norm")) {
+    throw Error(Location{checkpoint.path(), 0, 0, "obs_norm"},
+                "checkpoint has no observation statistics (was it trained without "
+                "normalize_obs?)");
+  }
+  if (!obs_norm_ && checkpoint.Has("obs_norm")) {
+    throw Error(Location{checkpoint.path(), 0, 0, "obs_norm"},
+                "checkpoint has observation statistics but this agent does not normalize "
+                "(normalize_obs=false)");
+  }
   low_->Load(checkpoint, "low");
   low_replay_->Load(checkpoint, "replay_low");
+  if (obs_norm_) obs_norm_->Load(checkpoint, "obs_norm");
   if (high_) {
     high_->Load(checkpoint, "high");
     high_replay_->Load(checkpoint, "replay_high");

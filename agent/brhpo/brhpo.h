@@ -25,6 +25,7 @@
 #include "agent/brhpo/brhpo_config.h"
 #include "agent/brhpo/reachability.h"
 #include "agent/sac/checkpoint.h"
+#include "agent/sac/obs_normalizer.h"
 #include "agent/sac/replay_buffer.h"
 #include "agent/sac/sac.h"
 #include "common/rng.h"
@@ -134,6 +135,9 @@ class BrhpoAgent {
   void EndSubtask(bool learn);
   bool ObserveFlat(const StepResult& result, float mask, bool learn);
   // [obs; psi(s)] with observe_achieved, obs otherwise, into *out (net_obs_dim_).
+  // What the networks see of a net observation: obs itself, or its normalized copy (in
+  // net_input_) with normalize_obs.
+  const Eigen::VectorXf& NetInput(const Eigen::VectorXf& obs);
   void NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
                       Eigen::VectorXf* out) const;
   // The episode's hindsight copies of its subtasks into D_h (high_relabel > 0).
@@ -144,6 +148,10 @@ class BrhpoAgent {
   std::unique_ptr<Sac> low_, high_;                         // high_ null for the flat agent
   std::unique_ptr<ReplayBuffer> low_replay_, high_replay_;  // D_l and D_h
   Batch low_batch_, high_batch_;
+  // normalize_obs: the statistics of every training observation; the networks' observation
+  // inputs (Act's and the sampled batches') go through it. Null otherwise.
+  std::unique_ptr<ObsNormalizer> obs_norm_;
+  Eigen::VectorXf net_input_;                          // NetInput's scratch (net_obs_dim_)
   std::unique_ptr<ActorExtraTerm> reachability_term_;  // lambda1 * R~ (null when lambda1 = 0)
 
   // The episode.

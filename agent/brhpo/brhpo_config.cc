@@ -150,6 +150,7 @@ const std::vector<Key>& Keys() {
     k.push_back(BoolKey("clip_subgoals", &BrhpoConfig::clip_subgoals));
     k.push_back(FloatKey("bonus_r_max", &BrhpoConfig::bonus_r_max, 0.0f));
     k.push_back(BoolKey("observe_achieved", &BrhpoConfig::observe_achieved));
+    k.push_back(BoolKey("normalize_obs", &BrhpoConfig::normalize_obs));
     k.push_back(BoolKey("failure_terminal", &BrhpoConfig::failure_terminal));
     k.push_back(IntKey("high_relabel", &BrhpoConfig::high_relabel, 0));
     k.push_back(BoolKey("value_cap", &BrhpoConfig::value_cap));
@@ -320,6 +321,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->clip_subgoals = false;
   c->bonus_r_max = 0.0f;
   c->observe_achieved = false;
+  c->normalize_obs = false;
   c->failure_terminal = true;
   c->high_relabel = 0;
   c->low_alpha = 0.2f;

@@ -75,6 +75,11 @@ struct BrhpoConfig {
   float bonus_r_max = 2.0f;  //  0       2
   // Both levels observe [obs; psi(s)] (the arm's tip is not in its observation).
   bool observe_achieved = false;  //  false   arms: true
+  // Both levels' networks see the observation normalized by the running statistics of every
+  // training observation, clip((x - mean) / std, -5, 5) (HER's normalizer; goals and subgoals
+  // stay in task units). The arms observe joint velocities of 10-70 rad/s and roll angles
+  // that wind up to +-50 rad; raw, their critics diverged (agent/brhpo/README.md).
+  bool normalize_obs = false;  //  false   arms: true
   // A physics failure stops the bootstrap like a real termination (true: the failure is worth
   // 0, more than any negative return; false: it bootstraps like a time limit).
   bool failure_terminal = false;  //  true    false

@@ -74,9 +74,15 @@ void CheckCheckpointBelongsTo(const Checkpoint& checkpoint, const BrhpoConfig& c
   }
   // What the networks' shapes and the meaning of their outputs depend on. Learning rates,
   // lambdas and the like only shape training, and a resume may change them with --set.
-  static const char* const kActing[] = {
-      "k",        "subgoal_range", "high_normalized", "clip_subgoals", "observe_achieved",
-      "distance", "hidden_width",  "hidden_layers"};
+  static const char* const kActing[] = {"k",
+                                        "subgoal_range",
+                                        "high_normalized",
+                                        "clip_subgoals",
+                                        "observe_achieved",
+                                        "normalize_obs",
+                                        "distance",
+                                        "hidden_width",
+                                        "hidden_layers"};
   for (const std::string key : kActing) {
     const std::string mine = GetConfigValue(config, key), theirs = GetConfigValue(stored, key);
     if (mine != theirs) {

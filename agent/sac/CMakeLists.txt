@@ -6,6 +6,7 @@ add_library(brhpo_sac STATIC
   gaussian_policy.cc
   gemm.cc
   mlp.cc
+  obs_normalizer.cc
   parallel_pair.cc
   replay_buffer.cc
   sac.cc

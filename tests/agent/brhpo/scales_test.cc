@@ -195,6 +195,92 @@ TEST_F(ScalesTest, ObserveAchievedAppendsPsiToBothLevelsObservations) {
   EXPECT_NEAR(h.next_obs(5, 0), path[4][1], 1e-6);
 }
 
+// normalize_obs: the networks see clip((x - mean) / std), so an agent fed the observations in
+// other units (x' = 40 x + 3 on every entry) acts as one fed x, after the same data and the
+// same updates; without it the two differ. Goals stay in task units on both.
+TEST_F(ScalesTest, NormalizedObservationsMakeTheAgentIndifferentToTheObservationsUnits) {
+  auto run = [&](bool normalize, float scale, float shift) {
+    BrhpoConfig c = Paper();
+    c.normalize_obs = normalize;
+    Rng init(5), rng(6);
+    BrhpoAgent agent(c, spec_, init);
+    auto units = [&](const Eigen::VectorXf& o) {
+      return Eigen::VectorXf((scale * o.array() + shift).matrix());
+    };
+    Eigen::VectorXf ag = Eigen::Vector2f(0.0f, 0.0f);
+    ResetResult start = StartAt(ag);
+    start.observation = units(start.observation);
+    agent.BeginEpisode(start);
+    for (int j = 0; j < 24; ++j) {
+      agent.Act(units(Obs(ag, j % 5)), ag, ActMode::kRandom, rng);
+      ag = ag + Eigen::Vector2f(0.05f, 0.1f * std::sin(0.7f * j));
+      StepResult r;
+      r.achieved_goal = ag;
+      r.observation = units(Obs(ag, (j + 1) % 5));
+      r.reward = -(ag - Eigen::Vector2f(1.5f, 1.5f)).norm();
+      r.truncated = j == 23;
+      agent.Observe(r, /*learn=*/true, &rng);
+      agent.UpdateAfterStep(j + 1, rng);
+    }
+    agent.BeginEpisode(start);
+    Rng act(7);
+    return Eigen::VectorXf(agent.Act(units(Obs(Eigen::Vector2f(0.3f, 0.2f), 2)),
+                                     Eigen::Vector2f(0.3f, 0.2f), ActMode::kDeterministic, act));
+  };
+  const Eigen::VectorXf plain = run(true, 1.0f, 0.0f);
+  const Eigen::VectorXf other_units = run(true, 40.0f, 3.0f);
+  ASSERT_EQ(plain.size(), 2);
+  EXPECT_LT((plain - other_units).cwiseAbs().maxCoeff(), 1e-5f)
+      << plain.transpose() << " vs " << other_units.transpose();
+  const Eigen::VectorXf raw = run(false, 1.0f, 0.0f);
+  const Eigen::VectorXf raw_other_units = run(false, 40.0f, 3.0f);
+  EXPECT_GT((raw - raw_other_units).cwiseAbs().maxCoeff(), 1e-2f);
+}
+
+// The statistics travel with the checkpoint, and a checkpoint of the other kind is refused.
+TEST_F(ScalesTest, NormalizerStatisticsAreCheckpointedAndAMismatchIsRefused) {
+  BrhpoConfig c = Paper();
+  c.normalize_obs = true;
+  BrhpoAgent agent(c, spec_, init_);
+  const Eigen::VectorXf ag0 = Eigen::Vector2f(0.25f, -0.5f);
+  agent.BeginEpisode(StartAt(ag0));
+  Drive(&agent, ag0, 8, Eigen::Vector2f(0.3f, 0.2f), true, rng_);
+  Checkpoint ck;
+  agent.Save(&ck);
+  ASSERT_TRUE(ck.Has("obs_norm"));
+  Rng init2(9);
+  BrhpoAgent back(c, spec_, init2);
+  back.Load(ck);
+  Rng a1(3), a2(3);
+  agent.BeginEpisode(StartAt(ag0));
+  back.BeginEpisode(StartAt(ag0));
+  const Eigen::VectorXf o = Obs(Eigen::Vector2f(2.0f, 1.0f), 3);
+  EXPECT_EQ(Eigen::VectorXf(agent.Act(o, ag0, ActMode::kDeterministic, a1)),
+            Eigen::VectorXf(back.Act(o, ag0, ActMode::kDeterministic, a2)));
+
+  BrhpoConfig raw = c;
+  raw.normalize_obs = false;
+  BrhpoAgent plain(raw, spec_, init2);
+  try {
+    plain.Load(ck);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "error: obs_norm: checkpoint has observation statistics but this agent does not "
+              "normalize (normalize_obs=false)");
+  }
+  Checkpoint raw_ck;
+  plain.Save(&raw_ck);
+  try {
+    back.Load(raw_ck);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "error: obs_norm: checkpoint has no observation statistics (was it trained "
+              "without normalize_obs?)");
+  }
+}
+
 // value_cap gives both levels' SACs reward_max = 0 (every reward here is <= 0), and the
 // released variant, whose coded bonus is positive, refuses it.
 TEST_F(ScalesTest, ValueCapSetsRewardMaxZeroOnBothLevels) {

@@ -2,6 +2,7 @@
 // (tests/support/counting_allocator.h: operator new and malloc & co.).
 #include <gtest/gtest.h>
 
+#include "agent/sac/obs_normalizer.h"
 #include "agent/sac/replay_buffer.h"
 #include "agent/sac/sac.h"
 #include "tests/support/counting_allocator.h"
@@ -72,6 +73,26 @@ TEST(SacAllocationTest, UpdateActSampleAndAddAllocateNothing) {
       EXPECT_EQ(count, 0) << "threads " << threads << " auto_entropy " << auto_entropy;
     }
   }
+}
+
+TEST(SacAllocationTest, ObsNormalizerObserveAndApplyAllocateNothing) {
+  ObsNormalizer norm(29);
+  Eigen::VectorXf obs = Eigen::VectorXf::LinSpaced(29, -3.0f, 40.0f), out(29);
+  Eigen::MatrixXf batch = Eigen::MatrixXf::Constant(29, 128, 2.0f);
+  norm.Observe(obs);
+  long count = 0;
+  {
+    CountAllocations counter;
+    for (int i = 0; i < 100; ++i) {
+      obs[0] = static_cast<float>(i);
+      norm.Observe(obs);
+      norm.Apply(obs, out);
+      norm.ApplyInPlace(batch);
+    }
+    count = counter.count();
+  }
+  EXPECT_EQ(count, 0);
+  EXPECT_TRUE(batch.allFinite());
 }
 
 }  // namespace

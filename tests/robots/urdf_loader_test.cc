@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "common/error.h"
@@ -301,19 +303,52 @@ TEST(UrdfLoaderErrorTest, MeshMissingOrUnreadable) {
             "package://)");
 }
 
+// Sets an environment variable for one scope, and restores it afterwards as it was: unset, or
+// set (possibly to the empty string).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (old_) {
+      ::setenv(name_, old_->c_str(), 1);
+    } else {
+      ::unsetenv(name_);
+    }
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+// A one-link robot whose visual is the COLLADA file kept as fuzz input `fuzz_input` (in
+// tests/fuzz/urdf_loader/, its first byte the fuzz target's mode byte), written into dir as
+// meshes/<mesh_name>. Returns the URDF's path.
+std::string RobotWithFuzzedCollada(TempDir& dir, const std::string& fuzz_input,
+                                   const std::string& mesh_name, const std::string& urdf_name) {
+  std::ifstream in(std::string(BRHPO_SOURCE_DIR) + "/tests/fuzz/urdf_loader/" + fuzz_input,
+                   std::ios::binary);
+  EXPECT_TRUE(in.good()) << fuzz_input;
+  std::string dae((std::istreambuf_iterator<char>(in)), {});
+  if (!dae.empty()) dae.erase(0, 1);  // the fuzz target's mode byte
+  dir.Write("meshes/" + mesh_name, dae);
+  return dir.Write(urdf_name,
+                   "<robot name=\"r\">\n  <link name=\"a\"><visual><geometry><mesh "
+                   "filename=\"meshes/" +
+                       mesh_name + "\"/></geometry></visual></link>\n</robot>");
+}
+
 // A COLLADA number list with something else in it is refused before assimp reads the file
 // (assimp 5.2 would loop on it without end, allocating without bound).
 TEST(UrdfLoaderErrorTest, ColladaNumberListWithAWordInItIsRefused) {
   TempDir dir;
-  std::ifstream in(std::string(BRHPO_SOURCE_DIR) + "/tests/fuzz/urdf_loader/collada-junk-in-p.bin",
-                   std::ios::binary);
-  ASSERT_TRUE(in.good());
-  std::string dae((std::istreambuf_iterator<char>(in)), {});
-  dae.erase(0, 1);  // the fuzz target's mode byte
-  dir.Write("meshes/junk.dae", dae);
-  const std::string urdf = dir.Write("j.urdf", R"(<robot name="r">
-  <link name="a"><visual><geometry><mesh filename="meshes/junk.dae"/></geometry></visual></link>
-</robot>)");
+  const std::string urdf =
+      RobotWithFuzzedCollada(dir, "collada-junk-in-p.bin", "junk.dae", "j.urdf");
   const auto start = std::chrono::steady_clock::now();
   try {
     LoadRobot(urdf);
@@ -328,41 +363,13 @@ TEST(UrdfLoaderErrorTest, ColladaNumberListWithAWordInItIsRefused) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }
 
-// Sets an environment variable for one scope.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const std::string& value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    ::setenv(name, value.c_str(), 1);
-  }
-  ~ScopedEnv() {
-    if (old_.empty()) {
-      ::unsetenv(name_);
-    } else {
-      ::setenv(name_, old_.c_str(), 1);
-    }
-  }
-
- private:
-  const char* name_;
-  std::string old_;
-};
-
 // A COLLADA file on which Debian's assimp 5.2 allocates without bound (found by fuzzing). assimp
 // runs in a child process, and the parent refuses the file once the child passes its memory or
 // time limit; the loading process itself stays small and alive.
 TEST(UrdfLoaderErrorTest, MeshOnWhichAssimpRunsAwayIsStoppedAtItsLimits) {
   TempDir dir;
-  std::ifstream in(
-      std::string(BRHPO_SOURCE_DIR) + "/tests/fuzz/urdf_loader/collada-runaway-memory.bin",
-      std::ios::binary);
-  ASSERT_TRUE(in.good());
-  std::string dae((std::istreambuf_iterator<char>(in)), {});
-  dae.erase(0, 1);  // the fuzz target's mode byte
-  dir.Write("meshes/runaway.dae", dae);
-  const std::string urdf = dir.Write("r.urdf", R"(<robot name="r">
-  <link name="a"><visual><geometry><mesh filename="meshes/runaway.dae"/></geometry></visual></link>
-</robot>)");
+  const std::string urdf =
+      RobotWithFuzzedCollada(dir, "collada-runaway-memory.bin", "runaway.dae", "r.urdf");
   const std::string prefix = urdf + ":2: error: link 'a' <visual> <mesh>: cannot read mesh '" +
                              (dir.path() / "meshes/runaway.dae").string() + "': ";
   {
@@ -921,16 +928,9 @@ TEST(UrdfLoaderMeshTest, PackageUrisResolveThroughOptionEnvironmentAndParents) {
             (dir.path() / "other/renamed_folder/quad.obj").string());
   // 3. ROS_PACKAGE_PATH, colon-separated.
   LoadOptions ros;
-  const char* saved = std::getenv("ROS_PACKAGE_PATH");
-  const std::string saved_value = saved != nullptr ? saved : "";
-  ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + (dir.path() / "ws/src").string()).c_str(), 1);
+  ScopedEnv ros_path("ROS_PACKAGE_PATH", "/nonexistent:" + (dir.path() / "ws/src").string());
   EXPECT_EQ(LoadRobot(outside, ros).links[0].visuals[0].geometry.mesh->source,
             (dir.path() / "ws/src/my_pkg/meshes/quad.obj").string());
-  if (saved != nullptr) {
-    ::setenv("ROS_PACKAGE_PATH", saved_value.c_str(), 1);
-  } else {
-    ::unsetenv("ROS_PACKAGE_PATH");
-  }
 }
 
 TEST(UrdfLoaderTest, ConcurrentLoadsGiveTheSameModel) {

@@ -5,6 +5,7 @@
 // agree with any mirrored camera).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -90,6 +91,36 @@ Grid GridArea(const Image& image) {
     g.x1 = std::max(g.x1, x);
   }
   return g;
+}
+
+// The legend's ink (axes, scale bar, outlines): near black.
+bool Dark(const Image& image, const Eigen::Vector2f& p) {
+  const auto c = image.Pixel(static_cast<int>(p.x()), static_cast<int>(p.y()));
+  return c[0] < 60 && c[1] < 60 && c[2] < 70;
+}
+
+// The longest run of dark pixels along a row of the bottom `rows` rows, right half: the scale
+// bar, which lies below the grid in the pictures of these tests.
+int LongestDarkRunBottomRight(const Image& image, int rows) {
+  int best = 0;
+  for (int y = image.height - rows; y < image.height; ++y) {
+    int run = 0;
+    for (int x = image.width / 2; x < image.width; ++x) {
+      run = Dark(image, Eigen::Vector2f(x + 0.5f, y + 0.5f)) ? run + 1 : 0;
+      best = std::max(best, run);
+    }
+  }
+  return best;
+}
+
+// The scale bar's expected length in px for a top camera: the round length ScaleBarLength
+// picks for the picture's width, times the camera's pixels per metre.
+float ExpectedScaleBarPx(const Camera& camera, int width, int height) {
+  Eigen::Vector2f a, b;
+  EXPECT_TRUE(camera.Project({0, 0, 0}, width, height, &a));
+  EXPECT_TRUE(camera.Project({1, 0, 0}, width, height, &b));
+  const float per_metre = (b - a).norm();
+  return ScaleBarLength(static_cast<float>(width) / per_metre) * per_metre;
 }
 
 TEST(MapOrientation, PreviewDrawsTheGridAsWrittenInTheFile) {
@@ -220,6 +251,85 @@ TEST(MapOrientation, TrajectoryAndSubgoalsLieOnTheCorridorTheyFollow) {
   }
   EXPECT_GT(path, 100);
   EXPECT_EQ(on_walls, 0);
+}
+
+// A frame of `brhpo render`'s top camera carries the legend as the episode renderer attaches it
+// (ReplayOptions::legend = MakeMapLegend(spec)): dark x and y arrows from the origin (the start),
+// the x arrow to the right and the y arrow down, and the scale bar in the bottom-right corner as
+// long as its round length. The same frame without the legend has none of that ink. The path
+// runs along the bottom corridor, away from the arrows.
+TEST(MapOrientation, TrajectoryFramesCarryTheLegendAxesAndScaleBar) {
+  const WorldSpec spec = Asymmetric();
+  const Scene scene = WorldPreviewScene(spec);
+  Trajectory t;
+  t.task = "asym";
+  t.goal_dim = 2;
+  for (int s = 0; s <= 20; ++s) t.achieved.push_back(Eigen::Vector2f(8.0f + 0.2f * s, 8.0f));
+
+  RenderOptions ro;
+  ro.width = 350;
+  ro.height = 350;  // the caption above the grid, the scale bar below it
+  ro.supersample = 1;
+  ro.draw_goal = false;
+  SceneRenderer renderer(ro);
+  ReplayOptions replay;
+  const Image plain = RenderTrajectoryFrame(renderer, scene, t, -1, replay);
+  replay.legend = std::make_shared<const MapLegend>(MakeMapLegend(spec));
+  const Image image = RenderTrajectoryFrame(renderer, scene, t, -1, replay);
+
+  const Camera camera = MakeCamera(CameraKind::kTop, scene, ro.width, ro.height);
+  Eigen::Vector2f o, x_tip, y_tip;
+  ASSERT_TRUE(camera.Project({0, 0, 0}, ro.width, ro.height, &o));
+  ASSERT_TRUE(camera.Project({2.4f, 0, 0}, ro.width, ro.height, &x_tip));  // 0.6 of a 4 m cell
+  ASSERT_TRUE(camera.Project({0, 2.4f, 0}, ro.width, ro.height, &y_tip));
+  EXPECT_GT(x_tip.x(), o.x() + 10.0f);  // x to the right
+  EXPECT_GT(y_tip.y(), o.y() + 10.0f);  // y down the picture, as down the file
+  for (float u : {0.35f, 0.6f}) {
+    EXPECT_TRUE(Dark(image, o + u * (x_tip - o))) << "x arrow at " << u;
+    EXPECT_TRUE(Dark(image, o + u * (y_tip - o))) << "y arrow at " << u;
+    EXPECT_FALSE(Dark(plain, o + u * (x_tip - o))) << "x arrow at " << u << " without legend";
+    EXPECT_FALSE(Dark(plain, o + u * (y_tip - o))) << "y arrow at " << u << " without legend";
+  }
+  // Beside the x arrow's shaft: not dark.
+  EXPECT_FALSE(Dark(image, o + 0.5f * (x_tip - o) + Eigen::Vector2f(0, 8)));
+
+  // The scale bar, bottom right, below the grid.
+  const float bar = ExpectedScaleBarPx(camera, ro.width, ro.height);
+  EXPECT_NEAR(LongestDarkRunBottomRight(image, 40), bar, 3.0f);
+  EXPECT_LT(LongestDarkRunBottomRight(plain, 40), 10);
+}
+
+// Blocks from above (AntPush): the pixel at the block's centre shows the block's orange, lit
+// from above, neither the wall's colour nor the floor's.
+TEST(MapVisuals, BlocksShowTheirOrangeFromAbove) {
+  const WorldSpec spec = LoadWorldByName("AntPush");
+  ASSERT_EQ(spec.blocks.size(), 1u);
+  PreviewOptions options;
+  options.width = 480;
+  options.height = 480;
+  const Image image = RenderWorldPreview(spec, options);
+  const Camera camera = MakeCamera(CameraKind::kTop, WorldPreviewScene(spec), 480, 480);
+  const StaticBox block = BlockInitialBox(spec.blocks[0]);
+  auto pixel_at = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector2f px;
+    EXPECT_TRUE(camera.Project(p.cast<float>(), 480, 480, &px));
+    return image.Pixel(static_cast<int>(px.x()), static_cast<int>(px.y()));
+  };
+  const auto c = pixel_at(block.center + Eigen::Vector3d(0, 0, block.half_size.z()));
+  // sim/physics MovableBlockSpec's default colour (0.85, 0.55, 0.2), the top face's shading.
+  const float shade = ShadeFactor(Eigen::Vector3f::UnitZ());
+  const int want[3] = {static_cast<int>(std::lround(0.85f * shade * 255)),
+                       static_cast<int>(std::lround(0.55f * shade * 255)),
+                       static_cast<int>(std::lround(0.2f * shade * 255))};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(c[k], want[k], 6) << "channel " << k << ": (" << int(c[0]) << "," << int(c[1])
+                                  << "," << int(c[2]) << ")";
+  }
+  EXPECT_FALSE(Wallish(c[0], c[1], c[2]));
+  // The start cell's floor, away from its pad: a different colour, far from orange.
+  const auto ground = pixel_at(Eigen::Vector3d(0.35 * spec.cell_size, 0.35 * spec.cell_size, 0));
+  EXPECT_GT(std::abs(int(c[0]) - int(ground[0])) + std::abs(int(c[2]) - int(ground[2])), 100)
+      << "floor (" << int(ground[0]) << "," << int(ground[1]) << "," << int(ground[2]) << ")";
 }
 
 TEST(MapLegend, OutlinesGoalNumbersAndGridLabelsFollowTheGrid) {

@@ -222,10 +222,14 @@ Image RenderWorldPreview(const WorldSpec& spec, const PreviewOptions& options) {
   } else {
     overlay.caption.push_back(spec.name + "  arm task");
   }
-  if (map) {
+  // Every picture from above carries the legend, as the top camera of `brhpo render` does:
+  // a maze's axes at the start, an arm world's at the robot's base, and the scale bar.
+  if (camera == CameraKind::kTop) {
     MapLegendOptions lo;
     lo.grid_labels = options.grid_labels;
     overlay.legend = std::make_shared<const MapLegend>(MakeMapLegend(spec, lo));
+  }
+  if (map) {
     std::string key = "shaded: training goals";
     key += spec.eval_goals.points.size() > 1 ? "; 1, 2, ...: evaluation goals" : "";
     overlay.caption.push_back(key);

@@ -43,9 +43,11 @@ struct PreviewOptions {
 };
 
 // The picture of `brhpo world preview`: WorldPreviewScene with the map visuals, seen from above
-// by default, with the map legend (axes at the start, scale bar, outlines, goal numbers) and a
-// caption (name, grid size, cell size; what the shading and numbers mean). Throws brhpo::Error
-// when OSMesa is missing or a size is out of range.
+// by default (arm worlds: the fixed camera), with a caption (name, grid size, cell size; what the
+// shading and numbers mean). Seen from above it carries the map legend, as the top camera of
+// `brhpo render` does: a maze's axes at the start, scale bar, outlines and goal numbers; an arm
+// world's axes at the robot's base and the scale bar. Throws brhpo::Error when OSMesa is missing
+// or a size is out of range.
 Image RenderWorldPreview(const WorldSpec& spec, const PreviewOptions& options = {});
 
 }  // namespace brhpo::render

@@ -332,6 +332,37 @@ TEST(MapVisuals, BlocksShowTheirOrangeFromAbove) {
       << "floor (" << int(ground[0]) << "," << int(ground[1]) << "," << int(ground[2]) << ")";
 }
 
+// An arm world seen from above carries the legend too (`brhpo world preview --camera top`, as
+// `brhpo render --camera top` does): the axes at the robot's base, x to the right and y down,
+// and the scale bar, here of 0.5 m (the picture is about 2.6 m wide).
+TEST(MapLegend, ArmWorldFromAboveHasAxesAtTheBaseAndAScaleBar) {
+  const WorldSpec spec = LoadWorldByName("Reacher3D");
+  PreviewOptions options;
+  options.camera = CameraKind::kTop;
+  options.width = 400;
+  options.height = 400;
+  options.supersample = 1;
+  const Image image = RenderWorldPreview(spec, options);
+  const Camera camera = MakeCamera(CameraKind::kTop, WorldPreviewScene(spec), 400, 400);
+  const Eigen::Vector3f base = spec.robot.base_offset.cast<float>();
+  Eigen::Vector2f o, x1, y1;
+  ASSERT_TRUE(camera.Project(base, 400, 400, &o));
+  ASSERT_TRUE(camera.Project(base + Eigen::Vector3f::UnitX(), 400, 400, &x1));
+  ASSERT_TRUE(camera.Project(base + Eigen::Vector3f::UnitY(), 400, 400, &y1));
+  const Eigen::Vector2f ex = (x1 - o).normalized(), ey = (y1 - o).normalized();
+  EXPECT_GT(ex.x(), 0.99f);  // x to the right
+  EXPECT_GT(ey.y(), 0.99f);  // y down
+  // Each arrow is at least 24 px long (the renderer's shortest): dark 8 and 16 px out.
+  for (float d : {8.0f, 16.0f}) {
+    EXPECT_TRUE(Dark(image, o + d * ex)) << "x arrow at " << d << " px";
+    EXPECT_TRUE(Dark(image, o + d * ey)) << "y arrow at " << d << " px";
+  }
+  EXPECT_FALSE(Dark(image, o + 12.0f * ex + 10.0f * ey));  // between the arrows
+  const float bar = ExpectedScaleBarPx(camera, 400, 400);
+  EXPECT_NEAR(ScaleBarLength(400.0f / (x1 - o).norm()), 0.5f, 1e-6f);
+  EXPECT_NEAR(LongestDarkRunBottomRight(image, 20), bar, 3.0f);
+}
+
 TEST(MapLegend, OutlinesGoalNumbersAndGridLabelsFollowTheGrid) {
   const WorldSpec spec = LoadWorldByName("AntBigMaze");
   MapLegendOptions options;

@@ -1224,21 +1224,108 @@ void SceneRenderer::Render(const Scene& scene, const Camera& camera, const Overl
   }
 }
 
-void DrawCaption(const std::vector<std::string>& lines, Image* image, bool bottom) {
-  if (lines.empty() || image->empty()) return;
+namespace {
+
+int TextWidth(const std::string& text, double font_scale, int thickness) {
+  int baseline = 0;
+  return cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, font_scale, thickness, &baseline).width;
+}
+
+int WidestLine(const std::vector<std::string>& lines, double font_scale, int thickness) {
+  int width = 0;
+  for (const std::string& line : lines) {
+    width = std::max(width, TextWidth(line, font_scale, thickness));
+  }
+  return width;
+}
+
+// Splits `text` at `separator` into pieces; the separators are dropped.
+std::vector<std::string> SplitAt(const std::string& text, const std::string& separator) {
+  std::vector<std::string> pieces;
+  size_t begin = 0;
+  for (size_t at = text.find(separator); at != std::string::npos;
+       at = text.find(separator, begin)) {
+    pieces.push_back(text.substr(begin, at - begin));
+    begin = at + separator.size();
+  }
+  pieces.push_back(text.substr(begin));
+  return pieces;
+}
+
+// Greedy line breaking: as many pieces per line as fit in `available` px, joined by
+// `separator`. A piece wider than `available` on its own gets a line of its own.
+std::vector<std::string> Fill(const std::vector<std::string>& pieces, const std::string& separator,
+                              int available, double font_scale, int thickness) {
+  std::vector<std::string> lines;
+  for (const std::string& piece : pieces) {
+    if (!lines.empty()) {
+      const std::string longer = lines.back() + separator + piece;
+      if (TextWidth(longer, font_scale, thickness) <= available) {
+        lines.back() = longer;
+        continue;
+      }
+    }
+    lines.push_back(piece);
+  }
+  return lines;
+}
+
+// A caption line too wide for `available` px, broken into lines that fit: between its fields
+// (separated by two spaces, as TrajectoryCaption writes them) first, then between words.
+std::vector<std::string> WrapLine(const std::string& line, int available, double font_scale,
+                                  int thickness) {
+  std::vector<std::string> out;
+  for (const std::string& part :
+       Fill(SplitAt(line, "  "), "  ", available, font_scale, thickness)) {
+    if (TextWidth(part, font_scale, thickness) <= available) {
+      out.push_back(part);
+      continue;
+    }
+    for (const std::string& words :
+         Fill(SplitAt(part, " "), " ", available, font_scale, thickness)) {
+      out.push_back(words);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void DrawCaption(const std::vector<std::string>& caption, Image* image, bool bottom) {
+  if (caption.empty() || image->empty()) return;
   cv::Mat mat(image->height, image->width, CV_8UC3, image->rgb.data());
-  const double font_scale = std::clamp(image->height / 900.0, 0.35, 1.2);
-  const int thickness = font_scale > 0.8 ? 2 : 1;
+  const double natural_scale = std::clamp(image->height / 900.0, 0.35, 1.2);
+  double font_scale = natural_scale;
+  auto thickness_of = [](double scale) { return scale > 0.8 ? 2 : 1; };
+  int thickness = thickness_of(font_scale);
+  // The text must fit in the picture's width with its 6 px margins: a caption wider than that
+  // is drawn smaller, down to 0.75 of its size (and never below 0.3), then broken into lines.
+  const int available = std::max(image->width - 12, 1);
+  std::vector<std::string> lines = caption;
+  const int natural_width = WidestLine(lines, font_scale, thickness);
+  if (natural_width > available) {
+    const double smallest = std::max(0.3, 0.75 * natural_scale);
+    font_scale = std::max(smallest, natural_scale * available / natural_width);
+    thickness = thickness_of(font_scale);
+    while (WidestLine(lines, font_scale, thickness) > available && font_scale > smallest) {
+      font_scale = std::max(smallest, font_scale * 0.97);
+      thickness = thickness_of(font_scale);
+    }
+    if (WidestLine(lines, font_scale, thickness) > available) {
+      std::vector<std::string> wrapped;
+      for (const std::string& line : caption) {
+        for (std::string& part : WrapLine(line, available, font_scale, thickness)) {
+          wrapped.push_back(std::move(part));
+        }
+      }
+      lines = std::move(wrapped);
+    }
+  }
   int baseline = 0;
   const cv::Size probe =
       cv::getTextSize("Ag", cv::FONT_HERSHEY_SIMPLEX, font_scale, thickness, &baseline);
   const int line_height = probe.height + baseline + 4;
-  int width = 0;
-  for (const std::string& line : lines) {
-    width = std::max(
-        width,
-        cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, font_scale, thickness, &baseline).width);
-  }
+  const int width = WidestLine(lines, font_scale, thickness);
   // A translucent dark band behind the text.
   const int band_height = std::min(line_height * static_cast<int>(lines.size()) + 6, image->height);
   const int top = bottom ? image->height - band_height : 0;

@@ -94,7 +94,10 @@ class SceneRenderer {
 
 // Burns caption lines into an image (top-left, or bottom-left with `bottom`; white text on a
 // dark band); used by the renderer for Overlay::caption and by plots. Lines are drawn in order,
-// one per row.
+// one per row. Text that would be wider than the picture (less 6 px margins) is drawn smaller,
+// down to 0.75 of its size, and what still does not fit is broken into more lines, between the
+// fields (two spaces) first, then between words; only a single word wider than the picture is
+// cut off at its right edge.
 void DrawCaption(const std::vector<std::string>& lines, Image* image, bool bottom = false);
 
 }  // namespace brhpo::render

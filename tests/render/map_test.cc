@@ -363,6 +363,49 @@ TEST(MapLegend, ArmWorldFromAboveHasAxesAtTheBaseAndAScaleBar) {
   EXPECT_NEAR(LongestDarkRunBottomRight(image, 20), bar, 3.0f);
 }
 
+// A caption wider than the picture is drawn smaller so that it fits: AntMazeSmall's map still
+// at 480x480 (the gallery's size), whose caption ran off the right edge. Caption ink (bright
+// pixels where the captioned frame differs from the same frame without caption) reaches past
+// the middle of the picture but stops before the last 6 columns (the band's margin).
+TEST(MapOrientation, WideCaptionFitsInTheMapStill) {
+  const WorldSpec spec = LoadWorldByName("AntMazeSmall");
+  Scene scene = WorldPreviewScene(spec);
+  AddMapVisuals(spec, &scene);
+  RenderOptions ro;
+  ro.width = 480;
+  ro.height = 480;
+  ApplyMapStyle(spec, &ro);
+  SceneRenderer renderer(ro);
+  Trajectory t;
+  t.task = "AntMazeSmall";
+  t.goal_dim = 2;
+  for (int s = 0; s <= 500; ++s) t.achieved.push_back(Eigen::Vector2f(0.004f * s, 0.0f));
+  SubtaskRecord sub;
+  sub.end_step = 10;
+  sub.subgoal = Eigen::Vector2f(1.0f, 0.0f);
+  sub.reachability = 0.93f;
+  t.subtasks.push_back(sub);
+  Overlay overlay = TrajectoryOverlay(t, -1, 0.05f);
+  ASSERT_EQ(overlay.caption.at(0), "AntMazeSmall  step 500/500  success no  mean R 0.93");
+  overlay.legend = std::make_shared<const MapLegend>(MakeMapLegend(spec));
+  const Camera camera = MakeCamera(CameraKind::kTop, scene, ro.width, ro.height);
+  const Image image = renderer.Render(scene, camera, &overlay);
+  overlay.caption.clear();
+  const Image plain = renderer.Render(scene, camera, &overlay);
+  int rightmost = -1, ink = 0;
+  for (int y = 0; y < 60; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const auto c = image.Pixel(x, y);
+      if (c == plain.Pixel(x, y) || std::min({c[0], c[1], c[2]}) < 150) continue;
+      ++ink;
+      rightmost = std::max(rightmost, x);
+    }
+  }
+  EXPECT_GT(ink, 200);
+  EXPECT_GT(rightmost, image.width / 2);
+  EXPECT_LT(rightmost, image.width - 6) << "the caption runs to the right edge";
+}
+
 TEST(MapLegend, OutlinesGoalNumbersAndGridLabelsFollowTheGrid) {
   const WorldSpec spec = LoadWorldByName("AntBigMaze");
   MapLegendOptions options;

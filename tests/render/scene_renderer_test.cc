@@ -393,5 +393,39 @@ TEST(SceneRenderer, RefusesAMeshVisualWithoutMeshData) {
   EXPECT_THROW(renderer.Render(scene, camera), Error);
 }
 
+// A caption too wide for the picture even when drawn smaller is broken into lines: on a black
+// picture 160 px wide, every pixel of white text lies left of the last 6 columns (the band's
+// margin), and the text runs over more than one line (its ink is taller than one line).
+TEST(DrawCaption, WrapsACaptionWiderThanThePicture) {
+  Image image(160, 120);
+  DrawCaption({"AntMazeSmall  step 500/500  success no  mean R 0.93"}, &image);
+  int rightmost = -1, top = image.height, bottom = -1, ink = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      if (image.Pixel(x, y)[0] < 128) continue;
+      ++ink;
+      rightmost = std::max(rightmost, x);
+      top = std::min(top, y);
+      bottom = std::max(bottom, y);
+    }
+  }
+  ASSERT_GT(ink, 100);
+  EXPECT_LT(rightmost, image.width - 6);
+  EXPECT_GT(rightmost, image.width / 2);
+  // One line at this size is about 10 px of ink (cap height plus descender).
+  EXPECT_GT(bottom - top, 20) << "one line only: " << top << ".." << bottom;
+  // A caption that fits is drawn as before: one line, at its natural size.
+  Image wide(640, 120);
+  DrawCaption({"AntMazeSmall  step 500/500"}, &wide);
+  int wide_bottom = -1;
+  for (int y = 0; y < wide.height; ++y) {
+    for (int x = 0; x < wide.width; ++x) {
+      if (wide.Pixel(x, y)[0] >= 128) wide_bottom = std::max(wide_bottom, y);
+    }
+  }
+  EXPECT_GT(wide_bottom, 0);
+  EXPECT_LT(wide_bottom, 20);
+}
+
 }  // namespace
 }  // namespace brhpo::render

@@ -579,5 +579,96 @@ TEST(PhysicsWorld, SceneHasEveryRobotVisualAtItsLinkPose) {
       (torso * model.links[model.root_link].visuals[0].origin).translation().cast<float>(), 1e-5f));
 }
 
+// A link welded to the root by a fixed joint at offset (1, 0, 0) with a 90-degree turn about x
+// is merged into the root's body, and its collider and visual keep their offsets. The base
+// stands at (0.5, -0.3, 1) turned 90 degrees about z, so the arm link's frame is
+// base * joint origin, its visual there times the visual's origin, and its collider box
+// (0.2 x 0.2 x 0.8 at (0, 0, 0.2) in the link) lies in the world at (0.7, 0.7, 1) with half
+// extents (0.4, 0.1, 0.1): its long axis along world x. The collider is found by contact:
+// small blocks free to fall along z come to rest on its top (z = 1.1) where it is, and fall to
+// the floor just beyond its ends and sides. Without the turn it would stand upright on a
+// 0.2 x 0.2 m footprint around (0.5, 0.7); without the offset it would lie at y = -0.3.
+TEST(PhysicsWorld, MergedLinkKeepsItsColliderAndVisualOffsets) {
+  const std::string urdf = R"(<robot name="welded">
+  <link name="base">
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <link name="arm">
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><origin xyz="0.05 0 0.2" rpy="0 0 0.3"/><geometry><box size="0.2 0.2 0.8"/></geometry></visual>
+    <collision><origin xyz="0 0 0.2"/><geometry><box size="0.2 0.2 0.8"/></geometry></collision>
+  </link>
+  <joint name="weld" type="fixed">
+    <parent link="base"/><child link="arm"/>
+    <origin xyz="1 0 0" rpy="1.5707963267948966 0 0"/>
+  </joint>
+</robot>)";
+  const RobotModel model = LoadRobotFromString(urdf, "welded.urdf");
+  const int arm_link = model.FindLink("arm");
+  ASSERT_GE(arm_link, 0);
+  PhysicsWorld world;
+  world.AddGroundPlane(0.0);
+  RobotOptions options;
+  options.use_model_base_pose = false;
+  options.base_mode = BaseMode::kFixed;
+  options.base_pose =
+      Eigen::Translation3d(0.5, -0.3, 1.0) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  const int robot = world.AddRobot(model, options);
+  EXPECT_EQ(world.num_joints(robot), 0);  // one body: the weld is merged
+
+  // The link frame and the visual, from the poses written in the file.
+  const Eigen::Isometry3d joint_origin(Eigen::Translation3d(1, 0, 0) *
+                                       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
+  const Eigen::Isometry3d visual_origin(Eigen::Translation3d(0.05, 0, 0.2) *
+                                        Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  const Eigen::Isometry3d arm = options.base_pose * joint_origin;
+  // Within single precision: the default Bullet build uses floats (docs/dependencies.md).
+  EXPECT_TRUE(world.LinkTransform(robot, arm_link).isApprox(arm, 1e-6))
+      << world.LinkTransform(robot, arm_link).matrix();
+  Scene scene;
+  world.AppendToScene(&scene);
+  ASSERT_EQ(scene.visuals.size(), 1u);
+  EXPECT_EQ(scene.visuals[0].name, "welded/arm");
+  EXPECT_TRUE(scene.visuals[0].pose.isApprox((arm * visual_origin).cast<float>(), 1e-5f))
+      << scene.visuals[0].pose.matrix() << "\nwanted\n"
+      << (arm * visual_origin).matrix();
+  // The collider's world pose: centre (0.7, 0.7, 1), the long axis along x.
+  const Eigen::Vector3d centre = arm * Eigen::Vector3d(0, 0, 0.2);
+  EXPECT_TRUE(centre.isApprox(Eigen::Vector3d(0.7, 0.7, 1.0), 1e-12)) << centre.transpose();
+
+  // Probes: 2 cm cylinders free along z only, dropped from z = 1.5.
+  struct Probe {
+    Eigen::Vector2d xy;
+    bool on_collider;
+  };
+  const std::vector<Probe> probes = {
+      {{1.0, 0.7}, true},    // near the +x end (x in [0.3, 1.1])
+      {{0.4, 0.7}, true},    // near the -x end
+      {{0.7, 0.62}, true},   // near the -y side (y in [0.6, 0.8])
+      {{1.2, 0.7}, false},   // 0.1 m beyond the +x end
+      {{0.7, 0.86}, false},  // beyond the +y side
+      {{0.7, -0.3}, false},  // where the collider would lie without the offset
+  };
+  std::vector<int> blocks;
+  for (size_t i = 0; i < probes.size(); ++i) {
+    MovableBlockSpec probe;
+    probe.name = "probe_" + std::to_string(i);
+    probe.shape = BlockShape::kCylinder;
+    probe.center = Eigen::Vector3d(probes[i].xy.x(), probes[i].xy.y(), 1.5);
+    probe.half_extents = Eigen::Vector3d(0.02, 0.02, 0.02);
+    probe.mass = 0.1;
+    probe.joints = {BlockJointSpec{BlockAxis::kZ}};
+    blocks.push_back(world.AddMovableBlock(probe));
+  }
+  for (int i = 0; i < 20; ++i) ASSERT_EQ(world.StepControl(), StepStatus::kOk);  // 2 s
+  for (size_t i = 0; i < probes.size(); ++i) {
+    const double z = world.BlockPosition(blocks[i]).z();
+    const double want = probes[i].on_collider ? 1.1 + 0.02 : 0.02;
+    EXPECT_NEAR(z, want, 0.01) << "probe at " << probes[i].xy.transpose()
+                               << (probes[i].on_collider ? " should rest on the collider"
+                                                         : " should fall to the floor");
+  }
+}
+
 }  // namespace
 }  // namespace brhpo

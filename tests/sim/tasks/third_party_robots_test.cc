@@ -129,6 +129,30 @@ TEST(ThirdPartyRobotsTest, KukaTipIsTheNamedLinkAndEffortCanBeOverridden) {
   }
 }
 
+// A scalar `effort: N` sets every actuator's limit: the action box of all 7 joints is
+// [-100, 100] instead of the file's +-300 N m, and commands are clipped there.
+TEST(ThirdPartyRobotsTest, KukaScalarEffortSetsEveryActuatorsLimit) {
+  REQUIRE_BULLET_DATA();
+  std::string text = KukaWorld();
+  text.replace(text.find("  tip:"), 0, "  effort: 100\n");
+  auto made = MakeEnv(LoadWorldFromString(text, "kuka.yaml", ""));
+  auto* env = dynamic_cast<tasks::ArmEnv*>(made.get());
+  ASSERT_NE(env, nullptr);
+  ASSERT_EQ(env->action_dim(), 7);
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_FLOAT_EQ(env->action_space().high[i], 100.0f) << "joint " << i + 1;
+    EXPECT_FLOAT_EQ(env->action_space().low[i], -100.0f) << "joint " << i + 1;
+  }
+  Rng rng(2);
+  ResetResult r;
+  StepResult s;
+  env->Reset(rng, GoalMode::kTrain, &r);
+  env->Step(Eigen::VectorXf::Constant(7, 250.0f), &s);
+  const Eigen::VectorXd& applied = env->physics().Commands(env->robot());
+  ASSERT_EQ(applied.size(), 7);
+  for (int i = 0; i < 7; ++i) EXPECT_DOUBLE_EQ(applied[i], 100.0) << "joint " << i + 1;
+}
+
 TEST(ThirdPartyRobotsTest, FloatingKukaIsRefusedByAnArmWorld) {
   REQUIRE_BULLET_DATA();
   std::string text = KukaWorld();
@@ -203,6 +227,48 @@ TEST(ThirdPartyRobotsTest, MinitaurStandsInAMazeForTenSeconds) {
   const float min_upright = *std::min_element(uprights.begin() + 100, uprights.end());
   EXPECT_GT(min_upright, 0.95f);                    // level after the first second
   EXPECT_LT(std::hypot(o[0], o[1]), 0.3f) << o[0];  // in place
+}
+
+// A maze needs a robot that can move about it: the fixed-base KUKA (a mass-0 root) is refused,
+// naming the file and what a maze takes.
+TEST(ThirdPartyRobotsTest, FixedBaseRobotIsRefusedByAMazeWorld) {
+  REQUIRE_BULLET_DATA();
+  const std::string urdf = BulletData() + "/kuka_iiwa/model.urdf";
+  const std::string text =
+      "robot: " + urdf + "\ncell_size: 2\nlayout: |\n  #####\n  #S.G#\n  #####\n";
+  try {
+    MakeEnv(LoadWorldFromString(text, "k.yaml", ""));
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    // The world loader names the file by its lexically normal path.
+    EXPECT_EQ(std::string(e.what()),
+              "k.yaml:1:8: error: robot: robot 'lbr_iiwa' (" +
+                  fs::path(urdf).lexically_normal().string() +
+                  ") cannot run a maze: it needs a floating base (an ant, a humanoid) or "
+                  "prismatic joints along world x and y (a point robot)");
+  }
+}
+
+// A floating robot whose joints all lose their motors (`effort: {JOINT: 0, ...}` for each of
+// the free-base KUKA's 7) has nothing to act with: refused.
+TEST(ThirdPartyRobotsTest, MazeRobotWithoutActuatorsIsRefused) {
+  REQUIRE_BULLET_DATA();
+  std::string efforts;
+  for (int j = 1; j <= 7; ++j) {
+    efforts += (j > 1 ? ", " : "") + std::string("lbr_iiwa_joint_") + std::to_string(j) + ": 0";
+  }
+  const std::string text = "robot: {urdf: " + BulletData() +
+                           "/kuka_iiwa/model_free_base.urdf, position: [0, 0, 0.5], effort: {" +
+                           efforts + "}}\ncontacts: false\ncell_size: 2\nlayout: |\n" +
+                           "  #####\n  #S.G#\n  #####\n";
+  try {
+    MakeEnv(LoadWorldFromString(text, "k.yaml", ""));
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(
+        std::string(e.what()),
+        "k.yaml:1:15: error: robot: robot 'lbr_iiwa' has no actuators (no <limit effort> > 0)");
+  }
 }
 
 // Without a start height the minitaur would start inside the floor: refused with what to do.

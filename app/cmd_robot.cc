@@ -38,7 +38,9 @@ void RegisterRobotCommands(CLI::App& app) {
   info->add_option("--package-path", args->package_path,
                    "folder searched for package://NAME/ (a package folder or one holding "
                    "packages); repeatable, searched before ROS_PACKAGE_PATH");
-  info->add_option("--base", args->base, "auto: fixed when the root link is 'world', else floating")
+  info->add_option("--base", args->base,
+                   "auto: fixed when the root link is 'world' or has mass 0 (as PyBullet), "
+                   "else floating")
       ->check(CLI::IsMember({"auto", "fixed", "floating"}));
   info->callback([args] {
     LoadOptions options;

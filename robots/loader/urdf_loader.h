@@ -28,7 +28,9 @@ namespace brhpo {
 
 struct LoadOptions {
   enum class Base {
-    kAuto,      // fixed when the root link is named "world" (the ROS convention), else floating
+    kAuto,      // fixed when the root link is named "world" (the ROS convention) or its links
+                // (the root and those welded to it) declare mass 0 and no positive mass
+                // (PyBullet's static base), else floating
     kFloating,  // the root moves freely
     kFixed,     // the root is welded to the world
   };

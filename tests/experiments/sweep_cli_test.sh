@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# `brhpo sweep` and `brhpo report` end to end on the real executable: plan, a bad sweep file,
+# `brhpo sweep` and `brhpo report` end to end on the real executable: plan (and the plan of the
+# shipped bench/sweeps/paper.yaml), a bad sweep file,
 # a local run in two processes stopped by SIGTERM (the children checkpoint), the status, the
 # same command continuing and finishing, a third that skips everything, the Slurm script
 # (written, not submitted) and the report of the two seeds.
@@ -36,6 +37,15 @@ plan=$("$brhpo" sweep plan sweep.yaml 2>&1) || fail "plan exited $?: $plan"
 grep -q "PointMaze-brhpo-s2 .*brhpo train --world PointMaze --algo brhpo --seed 2 --steps 2000" \
   <<< "$plan" || fail "plan: $plan"
 grep -q "^2 runs, 4000 env steps in all, into out/" <<< "$plan" || fail "plan total: $plan"
+# The shipped sweep of the paper's suite plans its 19 runs (5 PointMaze, 6 AntMazeSmall, 2 AntMaze,
+# 6 Reacher3D), one line each.
+paper=$("$brhpo" sweep plan "$root/bench/sweeps/paper.yaml" 2>&1) ||
+  fail "plan of bench/sweeps/paper.yaml exited $?: $paper"
+grep -q "^19 runs, 12200000 env steps in all, into runs/paper/" <<< "$paper" ||
+  fail "bench/sweeps/paper.yaml plan total: $paper"
+[ "$(grep -c " brhpo train --world " <<< "$paper")" = 19 ] ||
+  fail "bench/sweeps/paper.yaml: not 19 run lines: $paper"
+grep -q "AntMaze-brhpo-s2 .*--steps 2000000 " <<< "$paper" || fail "bench/sweeps/paper.yaml: $paper"
 
 # ---- bad files: located errors, exit 1
 printf 'steps: 10\nworlds: [PointMase]\n' > bad.yaml

@@ -155,10 +155,21 @@ job=$(sed -n 's/^submitted job \([0-9]*\).*/\1/p' <<< "$out")
 script="$tmp/out/brhpo_slurm_test_$$.sbatch"
 grep -q -- "--signal=B:TERM@60" "$script" || fail "no --signal in $script"
 
+# True when squeue answers and no longer lists the job (done, failed or cancelled: it left the
+# queue); false while it is listed, and when squeue itself fails for another reason.
+job_gone() {
+  local out rc
+  out=$(squeue --noheader --jobs="$job" 2>&1)
+  rc=$?
+  if [ $rc = 0 ]; then [ -z "$out" ]; else grep -q "Invalid job id" <<< "$out"; fi
+}
+
 # ---- Requeue task 1 in the middle of its run: after its first checkpoint, before its end.
 run1="$tmp/out/PointMaze-brhpo-s2"
 requeued=""
 for _ in $(seq 1 600); do
+  job_gone && fail "job $job left the queue before task 1 reached the middle of its run" \
+    "(last evaluation: ${last:-none})"
   last=$(tail -n 1 "$run1/eval.csv" 2> /dev/null | cut -d, -f1)
   if [ -f "$run1/checkpoints/latest.ckpt" ] && [ "$last" -ge 500 ] 2> /dev/null &&
     [ "$last" -lt 2000 ]; then
@@ -175,6 +186,7 @@ echo "$status"
 grep -q "in the Slurm queue" <<< "$status" || fail "sweep status did not read squeue: $status"
 # A requeued job waits for a begin time; let it start again now.
 for _ in $(seq 1 60); do
+  job_gone && fail "job $job left the queue after task 1 was requeued, before it ran again"
   st=$(squeue --noheader --array --jobs="$job" --format='%i|%T' | grep "^${job}_1|")
   [ "$st" = "${job}_1|PENDING" ] && { scontrol update jobid="${job}_1" StartTime=now; break; }
   sleep 0.5
@@ -183,7 +195,7 @@ done
 # ---- Both tasks finish.
 done_both=""
 for _ in $(seq 1 480); do
-  if [ -z "$(squeue --noheader --jobs="$job" 2> /dev/null)" ]; then
+  if job_gone; then
     done_both=1
     break
   fi
@@ -192,7 +204,7 @@ done
 [ -n "$done_both" ] || fail "the job array did not finish within 8 minutes"
 status=$("$brhpo" sweep status "$sweep" 2>&1)
 echo "$status"
-grep -q "2 runs: 2 done" <<< "$status" || fail "not both done: $status"
+grep -q "2 runs: 2 done" <<< "$status" || fail "job $job left the queue, but not both runs are done: $status"
 log1=$(ls "$tmp"/out/logs/slurm-"${job}"_1.log)
 grep -q "restart 1" "$log1" || fail "task 1 did not run a second time: $(cat "$log1")"
 grep -q "interrupted at step" "$log1" || fail "task 1 was not interrupted with a checkpoint"

@@ -8,6 +8,8 @@
 #   bench/learning.sh table                 # only the tables, from the runs already there
 #   bench/learning.sh collect               # copy every run's small files (config.txt,
 #                                           #   eval.csv, train.csv) to bench/results/learning/
+#   bench/learning.sh readme [--check]      # rewrite (or only compare) the results block of
+#                                           #   bench/README.md from `brhpo report`
 #   bench/learning.sh TASK...               # compatibility: seed $SEED of brhpo and sac
 #
 # The suite (the learning targets of bench/README.md; success = success_final, the paper's measure):
@@ -99,6 +101,44 @@ tables() {
   echo "(tables written to $OUT/table.md and $OUT/table.png; load now: $(cut -d' ' -f1-3 /proc/loadavg))"
 }
 
+# The results block of bench/README.md: the lines between `<!-- report:begin DIR -->` and
+# `<!-- report:end -->` are the Markdown of `brhpo report DIR --no-picture` (its defaults:
+# 2000 bootstrap replicates, seed 0). `readme` rewrites them; `readme --check` only compares and
+# exits 1, with the difference, when they differ (the lint test tests/bench/ runs it). README
+# (default bench/README.md) names another file.
+readme() {
+  local check=${1:-} file=${README:-bench/README.md}
+  local begin end dir
+  begin=$(grep -n '^<!-- report:begin .* -->$' "$file" | cut -d: -f1 || true)
+  end=$(grep -n '^<!-- report:end -->$' "$file" | cut -d: -f1 || true)
+  if [ "$(wc -w <<< "$begin")" != 1 ] || [ "$(wc -w <<< "$end")" != 1 ] || [ "$end" -le "$begin" ]; then
+    echo "learning.sh: $file needs one '<!-- report:begin DIR -->' line and one '<!-- report:end -->' line after it" >&2
+    return 1
+  fi
+  dir=$(sed -n "${begin}s/^<!-- report:begin \(.*\) -->\$/\1/p" "$file")
+  local work
+  work=$(mktemp -d)
+  "$BRHPO" report "$dir" -o "$work/report" --no-picture > "$work/log" 2>&1 || {
+    echo "learning.sh: brhpo report $dir failed: $(cat "$work/log")" >&2
+    rm -rf "$work"
+    return 1
+  }
+  { head -n "$begin" "$file"; cat "$work/report.md"; tail -n "+$end" "$file"; } > "$work/readme"
+  if [ "$check" = --check ]; then
+    if ! diff -u "$file" "$work/readme" > "$work/diff"; then
+      echo "$file: the results block (lines $((begin + 1))-$((end - 1))) differs from \`brhpo report $dir --no-picture\`; run \`bench/learning.sh readme\` to regenerate it:" >&2
+      cat "$work/diff" >&2
+      rm -rf "$work"
+      return 1
+    fi
+    echo "$file: the results block is \`brhpo report $dir\`'s output"
+  else
+    cp "$work/readme" "$file"
+    echo "rewrote the results block of $file from \`brhpo report $dir\`"
+  fi
+  rm -rf "$work"
+}
+
 mode=${1:-suite}
 case "$mode" in
   run)
@@ -107,6 +147,11 @@ case "$mode" in
     run_one "$2" "$3" "$4"
     ;;
   table) tables ;;
+  readme)
+    [ $# -le 2 ] && { [ $# -lt 2 ] || [ "$2" = --check ]; } ||
+      { echo "usage: bench/learning.sh readme [--check]" >&2; exit 2; }
+    readme "${2:-}"
+    ;;
   collect)
     for dir in "$OUT"/*-s*/; do
       [ -f "$dir/eval.csv" ] || continue
@@ -136,7 +181,7 @@ case "$mode" in
   *)
     # Compatibility: bench/learning.sh TASK... trains seed $SEED of brhpo and sac.
     for task in "$@"; do
-      known_task "$task" || { echo "learning.sh: unknown argument '$task' (suite, run, table, or tasks: ${ALL_TASKS[*]})" >&2; exit 2; }
+      known_task "$task" || { echo "learning.sh: unknown argument '$task' (suite, run, table, collect, readme, or tasks: ${ALL_TASKS[*]})" >&2; exit 2; }
       for algo in brhpo sac; do run_one "$task" "$algo" "$SEED"; done
     done
     tables

@@ -44,3 +44,4 @@ add_subdirectory(agent)
 add_subdirectory(experiments)
 add_subdirectory(render)  # without rendering it reports its tests as skipped
 add_subdirectory(app)
+add_subdirectory(bench)

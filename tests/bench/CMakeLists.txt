@@ -1,0 +1,5 @@
+# bench/README.md's suite results block is `brhpo report bench/results/learning` output,
+# checked with the lint tests (`bench/learning.sh readme` regenerates it).
+add_test(NAME lint.bench_readme_report
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_report_check.sh $<TARGET_FILE:brhpo> ${PROJECT_SOURCE_DIR})
+set_tests_properties(lint.bench_readme_report PROPERTIES LABELS lint TIMEOUT 120)

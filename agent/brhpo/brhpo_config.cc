@@ -298,6 +298,14 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
   // the same seed reached success_final 0.2 and any-step 0.9 by 50k
   // (bench/results/trials/r3-default-s1, r3-lowalpha002).
   if (name == "Reacher3D" || name == "Pusher") c.low_alpha = 0.02f;
+  // The arms observe joint velocities of 10-70 rad/s and two unlimited roll angles that wind
+  // up to +-50 rad, against O(1) positions. Raw, every Reacher3D critic overestimated from the
+  // first 10,000 steps and diverged (flat SAC at alpha 0.2: Q 1,053 at 30k for rewards <= 0;
+  // BrHPO seed 2's high critic: loss 6.9e4 and Q +129 at 160k, success_final 0 to 200k).
+  // Normalized, the same seed's critics stayed bounded (high critic loss 518, Q -227 at 160k)
+  // and success_final reached 0.9-1.0 at 150-160k (bench/results/trials/r3-sac-a02-norm,
+  // r3-norm-s2; agent/brhpo/README.md). Pusher's observation has the same velocities.
+  if (name == "Reacher3D" || name == "Pusher") c.normalize_obs = true;
   // Reacher3D observes q, the target and qd, not the tip psi(s) (Pusher observes it).
   if (name == "Reacher3D") c.observe_achieved = true;
   if (name == "Pusher") c.high_relabel = 0;  // psi(s) is the tip, the task judges the puck

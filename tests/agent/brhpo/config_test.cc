@@ -57,6 +57,9 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_EQ(c.low_alpha, 0.2f);
   EXPECT_EQ(DefaultConfigFor("Reacher3D").low_alpha, 0.02f);
   EXPECT_EQ(DefaultConfigFor("Pusher").low_alpha, 0.02f);
+  EXPECT_FALSE(c.normalize_obs);
+  EXPECT_TRUE(DefaultConfigFor("Reacher3D").normalize_obs);
+  EXPECT_TRUE(DefaultConfigFor("Pusher").normalize_obs);
   ApplyPreset(&c, "paper");
   EXPECT_FALSE(c.high_normalized);
   EXPECT_FALSE(c.clip_subgoals);
@@ -69,6 +72,7 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   BrhpoConfig arm = DefaultConfigFor("Reacher3D");
   ApplyPreset(&arm, "paper");
   EXPECT_FALSE(arm.observe_achieved);
+  EXPECT_FALSE(arm.normalize_obs);
   EXPECT_EQ(arm.low_alpha, 0.2f);
   BrhpoConfig d = DefaultConfigFor("PointMaze");
   ApplyPreset(&d, "default");

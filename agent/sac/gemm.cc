@@ -6,8 +6,11 @@
 
 #include "common/check.h"
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) || (defined(__AVX2__) && defined(__FMA__))
+#define BRHPO_GEMM_SIMD 1
 #include <immintrin.h>
+#else
+#define BRHPO_GEMM_SIMD 0
 #endif
 
 namespace brhpo::detail {
@@ -21,42 +24,111 @@ namespace {
   InternalError(__FILE__, __LINE__, message);
 }
 
-#if defined(__AVX512F__)
+#if BRHPO_GEMM_SIMD
 
-// ---- AVX-512 kernels ----------------------------------------------------------------------
+// ---- Register-tiled kernels (AVX-512, or AVX2 with FMA) -------------------------------------
 //
-// C (column-major) is computed in tiles of kMV * 16 rows x kNR columns held in registers, each
-// entry summed over k = 0 .. K-1 in order with fused multiply-adds, onto 0 or onto C. op(A) must
-// be contiguous down its columns (element (i, k) at a[k * aks + i]): true for A itself; op(A) =
-// A^T is first transposed into the workspace. op(B) is read in place, element (k, j) at
-// b[k * bks + j] (kRows, op(B) = B^T) or b[j * bks + k] (B itself), one scalar broadcast per
-// entry. Each C entry's sum does not depend on the tiling, so results are the same whichever
-// thread runs a product.
-constexpr int kMV = 4;  // vectors of 16 rows per tile
-constexpr int kNR = 6;  // columns per tile (kMV * kNR = 24 accumulators of the 32 registers)
-constexpr int kMR = 16 * kMV;
+// C (column-major) is computed in tiles of Isa::kMV vectors of Isa::kW rows x kNR columns held
+// in registers, each entry summed over k = 0 .. K-1 in order with fused multiply-adds, onto 0 or
+// onto C. op(A) must be contiguous down its columns (element (i, k) at a[k * aks + i]): true for
+// A itself; op(A) = A^T is first transposed into the workspace. op(B) is read in place, element
+// (k, j) at b[k * bks + j] (kRows, op(B) = B^T) or b[j * bks + k] (B itself), one scalar
+// broadcast per entry. Each C entry's sum does not depend on the tiling, so results are the
+// same whichever thread runs a product (and the same for both instruction sets, except DotRow's
+// lane count).
+constexpr int kNR = 6;  // columns per tile
 
-inline __mmask16 RowMask(int v, int mv, __mmask16 last) {
-  return v == mv - 1 ? last : static_cast<__mmask16>(0xFFFF);
+#if defined(__AVX512F__)
+// 4 vectors x 6 columns = 24 accumulators of the 32 zmm registers.
+struct Isa {
+  using V = __m512;
+  using Mask = __mmask16;
+  static constexpr int kW = 16;
+  static constexpr int kMV = 4;
+  static Mask FirstRows(int rows) {  // the first `rows` (1 .. kW) lanes
+    return rows >= kW ? static_cast<Mask>(0xFFFF) : static_cast<Mask>((1u << rows) - 1);
+  }
+  static V Zero() { return _mm512_setzero_ps(); }
+  static V Set1(float x) { return _mm512_set1_ps(x); }
+  static V Load(const float* p) { return _mm512_loadu_ps(p); }
+  static V LoadMasked(Mask m, const float* p) { return _mm512_maskz_loadu_ps(m, p); }
+  static void Store(float* p, V x) { _mm512_storeu_ps(p, x); }
+  static void StoreMasked(float* p, Mask m, V x) { _mm512_mask_storeu_ps(p, m, x); }
+  static V Fmadd(V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); }
+  static V Relu(V x) { return _mm512_max_ps(x, _mm512_setzero_ps()); }
+  static V WhereGatePositive(V gate, V x) {
+    return _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(gate, _mm512_setzero_ps(), _CMP_GT_OQ), x);
+  }
+  static float ReduceAdd(V x) { return _mm512_reduce_add_ps(x); }
+};
+#else
+// 2 vectors x 6 columns = 12 accumulators of the 16 ymm registers (2 loads of op(A) and one
+// broadcast besides). Masked stores are slow on some cores, so only a tile's last, partial row
+// vector uses them.
+struct Isa {
+  using V = __m256;
+  using Mask = __m256i;
+  static constexpr int kW = 8;
+  static constexpr int kMV = 2;
+  static Mask FirstRows(int rows) {
+    return _mm256_cmpgt_epi32(_mm256_set1_epi32(rows), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  }
+  static V Zero() { return _mm256_setzero_ps(); }
+  static V Set1(float x) { return _mm256_set1_ps(x); }
+  static V Load(const float* p) { return _mm256_loadu_ps(p); }
+  static V LoadMasked(Mask m, const float* p) { return _mm256_maskload_ps(p, m); }
+  static void Store(float* p, V x) { _mm256_storeu_ps(p, x); }
+  static void StoreMasked(float* p, Mask m, V x) { _mm256_maskstore_ps(p, m, x); }
+  static V Fmadd(V a, V b, V c) { return _mm256_fmadd_ps(a, b, c); }
+  static V Relu(V x) { return _mm256_max_ps(x, _mm256_setzero_ps()); }
+  static V WhereGatePositive(V gate, V x) {
+    return _mm256_and_ps(_mm256_cmp_ps(gate, _mm256_setzero_ps(), _CMP_GT_OQ), x);
+  }
+  static float ReduceAdd(V x) {
+    __m128 s = _mm_add_ps(_mm256_castps256_ps128(x), _mm256_extractf128_ps(x, 1));
+    s = _mm_add_ps(s, _mm_movehl_ps(s, s));
+    s = _mm_add_ss(s, _mm_movehdup_ps(s));
+    return _mm_cvtss_f32(s);
+  }
+};
+#endif
+
+constexpr int kMV = Isa::kMV;
+constexpr int kW = Isa::kW;
+constexpr int kMR = kW * kMV;  // rows per full tile (64 with AVX-512, 16 with AVX2)
+using V = Isa::V;
+using Mask = Isa::Mask;
+
+// Row vector v of a tile of MV vectors: every vector but a masked last one (kMaskLast) is full.
+template <int MV, bool kMaskLast>
+inline __attribute__((always_inline)) V LoadRows(int v, const float* p, Mask last) {
+  return kMaskLast && v == MV - 1 ? Isa::LoadMasked(last, p) : Isa::Load(p);
+}
+template <int MV, bool kMaskLast>
+inline __attribute__((always_inline)) void StoreRows(int v, float* p, Mask last, V x) {
+  if (kMaskLast && v == MV - 1) {
+    Isa::StoreMasked(p, last, x);
+  } else {
+    Isa::Store(p, x);
+  }
 }
 
-template <int MV, int NR, bool kRows>
+template <int MV, int NR, bool kRows, bool kMaskLast>
 inline __attribute__((always_inline)) void Tile(int k, const float* __restrict a, int64_t aks,
                                                 const float* __restrict b, int64_t bks, float* c,
-                                                int64_t ldc, __mmask16 last, bool accumulate,
+                                                int64_t ldc, Mask last, bool accumulate,
                                                 const GemmEpilogue& epi, int64_t row0,
                                                 int64_t col0) {
   // Start from C, from the row bias or from zero.
-  __m512 r[MV][NR];
+  V r[MV][NR];
 #pragma GCC unroll 16
   for (int v = 0; v < MV; ++v) {
-    const __mmask16 mask = RowMask(v, MV, last);
-    const __m512 init = epi.row_bias != nullptr
-                            ? _mm512_maskz_loadu_ps(mask, epi.row_bias + row0 + 16 * v)
-                            : _mm512_setzero_ps();
+    const V init = epi.row_bias != nullptr
+                       ? LoadRows<MV, kMaskLast>(v, epi.row_bias + row0 + kW * v, last)
+                       : Isa::Zero();
 #pragma GCC unroll 16
     for (int j = 0; j < NR; ++j) {
-      r[v][j] = accumulate ? _mm512_maskz_loadu_ps(mask, c + j * ldc + 16 * v) : init;
+      r[v][j] = accumulate ? LoadRows<MV, kMaskLast>(v, c + j * ldc + kW * v, last) : init;
     }
   }
   // The k loop: MV vector loads of op(A) and NR broadcasts of op(B) per step.
@@ -64,17 +136,15 @@ inline __attribute__((always_inline)) void Tile(int k, const float* __restrict a
 #pragma GCC unroll 16
   for (int j = 0; j < NR; ++j) col[j] = b + (kRows ? j : j * bks);
   for (int p = 0; p < k; ++p) {
-    __m512 av[MV];
+    V av[MV];
 #pragma GCC unroll 16
-    for (int v = 0; v < MV; ++v) {
-      av[v] = v == MV - 1 ? _mm512_maskz_loadu_ps(last, a + 16 * v) : _mm512_loadu_ps(a + 16 * v);
-    }
+    for (int v = 0; v < MV; ++v) av[v] = LoadRows<MV, kMaskLast>(v, a + kW * v, last);
     a += aks;
 #pragma GCC unroll 16
     for (int j = 0; j < NR; ++j) {
-      const __m512 bv = _mm512_set1_ps(kRows ? b[j] : col[j][p]);
+      const V bv = Isa::Set1(kRows ? b[j] : col[j][p]);
 #pragma GCC unroll 16
-      for (int v = 0; v < MV; ++v) r[v][j] = _mm512_fmadd_ps(av[v], bv, r[v][j]);
+      for (int v = 0; v < MV; ++v) r[v][j] = Isa::Fmadd(av[v], bv, r[v][j]);
     }
     if (kRows) b += bks;
   }
@@ -83,50 +153,61 @@ inline __attribute__((always_inline)) void Tile(int k, const float* __restrict a
   for (int j = 0; j < NR; ++j) {
 #pragma GCC unroll 16
     for (int v = 0; v < MV; ++v) {
-      __mmask16 mask = RowMask(v, MV, last);
-      __m512 x = r[v][j];
-      if (epi.relu) x = _mm512_max_ps(x, _mm512_setzero_ps());
+      V x = r[v][j];
+      if (epi.relu) x = Isa::Relu(x);
       if (epi.gate != nullptr) {
-        const __m512 g =
-            _mm512_maskz_loadu_ps(mask, epi.gate + (col0 + j) * epi.ldg + row0 + 16 * v);
-        x = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(g, _mm512_setzero_ps(), _CMP_GT_OQ), x);
+        const V g =
+            LoadRows<MV, kMaskLast>(v, epi.gate + (col0 + j) * epi.ldg + row0 + kW * v, last);
+        x = Isa::WhereGatePositive(g, x);
       }
-      _mm512_mask_storeu_ps(c + j * ldc + 16 * v, mask, x);
+      StoreRows<MV, kMaskLast>(v, c + j * ldc + kW * v, last, x);
     }
   }
 }
 
 // One row panel (MV vectors of rows) across all n columns.
-template <int MV, bool kRows>
+template <int MV, bool kRows, bool kMaskLast>
 void Panel(int n, int k, const float* a, int64_t aks, const float* b, int64_t bks, float* c,
-           int64_t ldc, __mmask16 last, bool accumulate, const GemmEpilogue& epi, int64_t row0) {
+           int64_t ldc, Mask last, bool accumulate, const GemmEpilogue& epi, int64_t row0) {
   const int64_t bstep = kRows ? 1 : bks;  // from column j to j + 1 of op(B)
   int j = 0;
   for (; j + kNR <= n; j += kNR) {
-    Tile<MV, kNR, kRows>(k, a, aks, b + j * bstep, bks, c + j * ldc, ldc, last, accumulate, epi,
-                         row0, j);
+    Tile<MV, kNR, kRows, kMaskLast>(k, a, aks, b + j * bstep, bks, c + j * ldc, ldc, last,
+                                    accumulate, epi, row0, j);
   }
   const float* bj = b + j * bstep;
   float* cj = c + j * ldc;
   static_assert(kNR == 6, "the column tail below covers 1 .. 5 columns");
   switch (n - j) {
     case 1:
-      Tile<MV, 1, kRows>(k, a, aks, bj, bks, cj, ldc, last, accumulate, epi, row0, j);
+      Tile<MV, 1, kRows, kMaskLast>(k, a, aks, bj, bks, cj, ldc, last, accumulate, epi, row0, j);
       break;
     case 2:
-      Tile<MV, 2, kRows>(k, a, aks, bj, bks, cj, ldc, last, accumulate, epi, row0, j);
+      Tile<MV, 2, kRows, kMaskLast>(k, a, aks, bj, bks, cj, ldc, last, accumulate, epi, row0, j);
       break;
     case 3:
-      Tile<MV, 3, kRows>(k, a, aks, bj, bks, cj, ldc, last, accumulate, epi, row0, j);
+      Tile<MV, 3, kRows, kMaskLast>(k, a, aks, bj, bks, cj, ldc, last, accumulate, epi, row0, j);
       break;
     case 4:
-      Tile<MV, 4, kRows>(k, a, aks, bj, bks, cj, ldc, last, accumulate, epi, row0, j);
+      Tile<MV, 4, kRows, kMaskLast>(k, a, aks, bj, bks, cj, ldc, last, accumulate, epi, row0, j);
       break;
     case 5:
-      Tile<MV, 5, kRows>(k, a, aks, bj, bks, cj, ldc, last, accumulate, epi, row0, j);
+      Tile<MV, 5, kRows, kMaskLast>(k, a, aks, bj, bks, cj, ldc, last, accumulate, epi, row0, j);
       break;
     default:
       break;
+  }
+}
+
+// The last rows of a product: mv (1 .. kMV) vectors, the last one partial when masked.
+template <int MV, bool kRows>
+void TailPanel(bool masked, int n, int k, const float* a, int64_t aks, const float* b, int64_t bks,
+               float* c, int64_t ldc, Mask last, bool accumulate, const GemmEpilogue& epi,
+               int64_t row0) {
+  if (masked) {
+    Panel<MV, kRows, true>(n, k, a, aks, b, bks, c, ldc, last, accumulate, epi, row0);
+  } else {
+    Panel<MV, kRows, false>(n, k, a, aks, b, bks, c, ldc, last, accumulate, epi, row0);
   }
 }
 
@@ -134,65 +215,101 @@ template <bool kRows>
 void Tiles(int m, int n, int k, const float* a, int64_t aks, const float* b, int64_t bks, float* c,
            int64_t ldc, bool accumulate, const GemmEpilogue& epi) {
   int i = 0;
+  const Mask full = Isa::FirstRows(kW);
   for (; i + kMR <= m; i += kMR) {
-    Panel<kMV, kRows>(n, k, a + i, aks, b, bks, c + i, ldc, 0xFFFF, accumulate, epi, i);
+    Panel<kMV, kRows, false>(n, k, a + i, aks, b, bks, c + i, ldc, full, accumulate, epi, i);
   }
   if (i == m) return;
-  // The last rows: 1 .. kMV - 1 vectors, the last one masked.
-  const int rows = m - i, mv = (rows + 15) / 16;
-  const __mmask16 last = rows % 16 == 0 ? static_cast<__mmask16>(0xFFFF)
-                                        : static_cast<__mmask16>((1u << (rows % 16)) - 1);
-  static_assert(kMV == 4, "the row tail below covers 1 .. 3 vectors");
+  // The last rows: 1 .. kMV vectors (kMV only when the last is partial), the last one masked
+  // unless the rows fill it.
+  const int rows = m - i, mv = (rows + kW - 1) / kW;
+  const bool masked = rows % kW != 0;
+  const Mask last = Isa::FirstRows(masked ? rows % kW : kW);
+  static_assert(kMV == 4 || kMV == 2, "the row tail below covers 1 .. 4 vectors");
+  constexpr int kMV3 = kMV == 4 ? 3 : kMV;  // cases 3 and 4 arise with AVX-512 only
   switch (mv) {
     case 1:
-      Panel<1, kRows>(n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi, i);
+      TailPanel<1, kRows>(masked, n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi, i);
       break;
     case 2:
-      Panel<2, kRows>(n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi, i);
+      TailPanel<2, kRows>(masked, n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi, i);
+      break;
+    case 3:
+      TailPanel<kMV3, kRows>(masked, n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi,
+                             i);
       break;
     default:
-      Panel<3, kRows>(n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi, i);
+      TailPanel<kMV, kRows>(masked, n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi, i);
       break;
   }
 }
 
+#if defined(__AVX512F__)
+// The kW x kW block at src (leading dimension lds) transposed to dst (leading dimension ldd):
+// 16 x 16 through registers.
+inline void TransposeBlock(const float* src, int64_t lds, float* dst, int64_t ldd) {
+  __m512 r[16], t[16];
+  for (int i = 0; i < 16; ++i) r[i] = _mm512_loadu_ps(src + i * lds);
+  for (int i = 0; i < 8; ++i) {
+    t[2 * i] = _mm512_unpacklo_ps(r[2 * i], r[2 * i + 1]);
+    t[2 * i + 1] = _mm512_unpackhi_ps(r[2 * i], r[2 * i + 1]);
+  }
+  for (int i = 0; i < 4; ++i) {
+    const __m512d t0 = _mm512_castps_pd(t[4 * i]), t1 = _mm512_castps_pd(t[4 * i + 1]);
+    const __m512d t2 = _mm512_castps_pd(t[4 * i + 2]), t3 = _mm512_castps_pd(t[4 * i + 3]);
+    r[4 * i] = _mm512_castpd_ps(_mm512_unpacklo_pd(t0, t2));
+    r[4 * i + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(t0, t2));
+    r[4 * i + 2] = _mm512_castpd_ps(_mm512_unpacklo_pd(t1, t3));
+    r[4 * i + 3] = _mm512_castpd_ps(_mm512_unpackhi_pd(t1, t3));
+  }
+  for (int i = 0; i < 4; ++i) {
+    t[i] = _mm512_shuffle_f32x4(r[i], r[4 + i], 0x88);
+    t[i + 4] = _mm512_shuffle_f32x4(r[i], r[4 + i], 0xdd);
+    t[i + 8] = _mm512_shuffle_f32x4(r[8 + i], r[12 + i], 0x88);
+    t[i + 12] = _mm512_shuffle_f32x4(r[8 + i], r[12 + i], 0xdd);
+  }
+  for (int i = 0; i < 4; ++i) {
+    r[i] = _mm512_shuffle_f32x4(t[i], t[8 + i], 0x88);
+    r[i + 8] = _mm512_shuffle_f32x4(t[i], t[8 + i], 0xdd);
+    r[i + 4] = _mm512_shuffle_f32x4(t[4 + i], t[12 + i], 0x88);
+    r[i + 12] = _mm512_shuffle_f32x4(t[4 + i], t[12 + i], 0xdd);
+  }
+  for (int q = 0; q < 16; ++q) _mm512_storeu_ps(dst + q * ldd, r[q]);
+}
+#else
+// The same for 8 x 8 (pairs of lanes interleaved, then pairs of pairs, then the 128-bit halves
+// exchanged).
+inline void TransposeBlock(const float* src, int64_t lds, float* dst, int64_t ldd) {
+  __m256 r[8], t[8];
+  for (int i = 0; i < 8; ++i) r[i] = _mm256_loadu_ps(src + i * lds);
+  for (int i = 0; i < 4; ++i) {
+    t[2 * i] = _mm256_unpacklo_ps(r[2 * i], r[2 * i + 1]);
+    t[2 * i + 1] = _mm256_unpackhi_ps(r[2 * i], r[2 * i + 1]);
+  }
+  for (int i = 0; i < 2; ++i) {
+    r[4 * i] = _mm256_shuffle_ps(t[4 * i], t[4 * i + 2], 0x44);
+    r[4 * i + 1] = _mm256_shuffle_ps(t[4 * i], t[4 * i + 2], 0xEE);
+    r[4 * i + 2] = _mm256_shuffle_ps(t[4 * i + 1], t[4 * i + 3], 0x44);
+    r[4 * i + 3] = _mm256_shuffle_ps(t[4 * i + 1], t[4 * i + 3], 0xEE);
+  }
+  for (int i = 0; i < 4; ++i) {
+    t[i] = _mm256_permute2f128_ps(r[i], r[4 + i], 0x20);
+    t[i + 4] = _mm256_permute2f128_ps(r[i], r[4 + i], 0x31);
+  }
+  for (int q = 0; q < 8; ++q) _mm256_storeu_ps(dst + q * ldd, t[q]);
+}
+#endif
+
 // dst (cols x rows, column-major, leading dimension ldd) = src^T, src rows x cols column-major
-// (leading dimension lds): 16 x 16 blocks through registers, scalar edges.
+// (leading dimension lds): kW x kW blocks through registers, scalar edges.
 void Transpose(int rows, int cols, const float* src, int64_t lds, float* dst, int64_t ldd) {
   int c0 = 0;
-  for (; c0 + 16 <= cols; c0 += 16) {
+  for (; c0 + kW <= cols; c0 += kW) {
     int r0 = 0;
-    for (; r0 + 16 <= rows; r0 += 16) {
-      __m512 r[16], t[16];
-      for (int i = 0; i < 16; ++i) r[i] = _mm512_loadu_ps(src + (c0 + i) * lds + r0);
-      for (int i = 0; i < 8; ++i) {
-        t[2 * i] = _mm512_unpacklo_ps(r[2 * i], r[2 * i + 1]);
-        t[2 * i + 1] = _mm512_unpackhi_ps(r[2 * i], r[2 * i + 1]);
-      }
-      for (int i = 0; i < 4; ++i) {
-        const __m512d t0 = _mm512_castps_pd(t[4 * i]), t1 = _mm512_castps_pd(t[4 * i + 1]);
-        const __m512d t2 = _mm512_castps_pd(t[4 * i + 2]), t3 = _mm512_castps_pd(t[4 * i + 3]);
-        r[4 * i] = _mm512_castpd_ps(_mm512_unpacklo_pd(t0, t2));
-        r[4 * i + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(t0, t2));
-        r[4 * i + 2] = _mm512_castpd_ps(_mm512_unpacklo_pd(t1, t3));
-        r[4 * i + 3] = _mm512_castpd_ps(_mm512_unpackhi_pd(t1, t3));
-      }
-      for (int i = 0; i < 4; ++i) {
-        t[i] = _mm512_shuffle_f32x4(r[i], r[4 + i], 0x88);
-        t[i + 4] = _mm512_shuffle_f32x4(r[i], r[4 + i], 0xdd);
-        t[i + 8] = _mm512_shuffle_f32x4(r[8 + i], r[12 + i], 0x88);
-        t[i + 12] = _mm512_shuffle_f32x4(r[8 + i], r[12 + i], 0xdd);
-      }
-      for (int i = 0; i < 4; ++i) {
-        r[i] = _mm512_shuffle_f32x4(t[i], t[8 + i], 0x88);
-        r[i + 8] = _mm512_shuffle_f32x4(t[i], t[8 + i], 0xdd);
-        r[i + 4] = _mm512_shuffle_f32x4(t[4 + i], t[12 + i], 0x88);
-        r[i + 12] = _mm512_shuffle_f32x4(t[4 + i], t[12 + i], 0xdd);
-      }
-      for (int q = 0; q < 16; ++q) _mm512_storeu_ps(dst + (r0 + q) * ldd + c0, r[q]);
-    }
+    for (; r0 + kW <= rows; r0 += kW)
+      TransposeBlock(src + c0 * lds + r0, lds, dst + r0 * ldd + c0, ldd);
     for (; r0 < rows; ++r0) {
-      for (int i = 0; i < 16; ++i) dst[r0 * ldd + c0 + i] = src[(c0 + i) * lds + r0];
+      for (int i = 0; i < kW; ++i) dst[r0 * ldd + c0 + i] = src[(c0 + i) * lds + r0];
     }
   }
   for (; c0 < cols; ++c0) {
@@ -201,33 +318,30 @@ void Transpose(int rows, int cols, const float* src, int64_t lds, float* dst, in
 }
 
 // m == 1 with op(B) = B (columns contiguous) and op(A)'s single row contiguous: c[j * ldc] =
-// [c +] [bias +] dot(a, B(:, j)), summed in 16 interleaved lanes then reduced; then the
+// [c +] [bias +] dot(a, B(:, j)), summed in kW interleaved lanes then reduced; then the
 // epilogue.
 void DotRow(int n, int k, const float* a, const float* b, int64_t ldb, float* c, int64_t ldc,
             bool accumulate, const GemmEpilogue& epi) {
   for (int j = 0; j < n; ++j) {
     const float* bj = b + j * ldb;
-    __m512 s = _mm512_setzero_ps();
+    V s = Isa::Zero();
     int p = 0;
-    for (; p + 16 <= k; p += 16) {
-      s = _mm512_fmadd_ps(_mm512_loadu_ps(a + p), _mm512_loadu_ps(bj + p), s);
-    }
+    for (; p + kW <= k; p += kW) s = Isa::Fmadd(Isa::Load(a + p), Isa::Load(bj + p), s);
     if (p < k) {
-      const __mmask16 tail = static_cast<__mmask16>((1u << (k - p)) - 1);
-      s = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(tail, a + p), _mm512_maskz_loadu_ps(tail, bj + p),
-                          s);
+      const Mask tail = Isa::FirstRows(k - p);
+      s = Isa::Fmadd(Isa::LoadMasked(tail, a + p), Isa::LoadMasked(tail, bj + p), s);
     }
     const float start = accumulate ? c[j * ldc] : epi.row_bias != nullptr ? epi.row_bias[0] : 0.0f;
-    float x = start + _mm512_reduce_add_ps(s);
+    float x = start + Isa::ReduceAdd(s);
     if (epi.relu) x = std::max(x, 0.0f);
     if (epi.gate != nullptr && !(epi.gate[j * epi.ldg] > 0.0f)) x = 0.0f;
     c[j * ldc] = x;
   }
 }
 
-void GemmAvx512(bool trans_a, bool trans_b, int m, int n, int k, const float* a, int lda,
-                const float* b, int ldb, bool accumulate, float* c, int ldc, GemmWorkspace& ws,
-                const GemmEpilogue& epi) {
+void GemmSimd(bool trans_a, bool trans_b, int m, int n, int k, const float* a, int lda,
+              const float* b, int ldb, bool accumulate, float* c, int ldc, GemmWorkspace& ws,
+              const GemmEpilogue& epi) {
   if (m == 1 && (trans_a || lda == 1)) {
     // One output row; op(A)'s row is contiguous.
     if (!trans_b) return DotRow(n, k, a, b, ldb, c, ldc, accumulate, epi);
@@ -252,7 +366,7 @@ void GemmAvx512(bool trans_a, bool trans_b, int m, int n, int k, const float* a,
   }
 }
 
-#else  // !__AVX512F__
+#else  // !BRHPO_GEMM_SIMD
 
 // ---- Portable path: Eigen's GEBP kernel with preallocated packing buffers -------------------
 
@@ -341,8 +455,8 @@ void Gemm(bool trans_a, bool trans_b, int m, int n, int k, const float* a, int l
   BRHPO_CHECK(!accumulate || epilogue.row_bias == nullptr,
               "Gemm: accumulate and row_bias are exclusive");
   ws.flops += 2.0 * m * n * k;
-#if defined(__AVX512F__)
-  GemmAvx512(trans_a, trans_b, m, n, k, a, lda, b, ldb, accumulate, c, ldc, ws, epilogue);
+#if BRHPO_GEMM_SIMD
+  GemmSimd(trans_a, trans_b, m, n, k, a, lda, b, ldb, accumulate, c, ldc, ws, epilogue);
 #else
   GemmEigen(trans_a, trans_b, m, n, k, a, lda, b, ldb, accumulate, c, ldc, ws, epilogue);
 #endif

@@ -2,9 +2,9 @@
 //
 // Eigen's own `C.noalias() = A * B` mallocs its packing buffers when they exceed
 // EIGEN_STACK_ALLOCATION_LIMIT (it does at 256 x 256 x 128), and at these sizes (at most
-// 256 x 256 x 256) its kernel reaches ~70% of what a register-tiled AVX-512 kernel does, so the
-// hot path runs our own kernel (or, without AVX-512, Eigen's GEBP kernel) with buffers owned by
-// a GemmWorkspace that is sized once. Each thread uses its own workspace. The workspace also counts
+// 256 x 256 x 256) its kernel reaches ~70% of what a register-tiled AVX-512 kernel does (and
+// about 65% of an AVX2 one), so the hot path runs our own kernel (or, without AVX-512 or
+// AVX2 + FMA, Eigen's GEBP kernel) with buffers owned by a GemmWorkspace that is sized once. Each thread uses its own workspace. The workspace also counts
 // the floating-point operations it ran (2 m n k per product) for the benchmark's GFLOP/s figure.
 #pragma once
 
@@ -46,8 +46,8 @@ struct GemmEpilogue {
 // column-major with leading dimensions lda, ldb, ldc; op(A) is m x k, op(B) is k x n; op(X) is
 // X^T when the flag is set; then the epilogue. Each entry is summed over k in order (one FMA
 // chain per entry), so a product's result does not depend on the thread that runs it. With
-// AVX-512 our own register-tiled kernel runs (op(A) = A^T is transposed into the workspace
-// first); without, Eigen's GEBP kernel on the workspace's packing buffers. Aborts (a
+// AVX-512, or AVX2 with FMA, our own register-tiled kernel runs (op(A) = A^T is transposed into
+// the workspace first); without, Eigen's GEBP kernel on the workspace's packing buffers. Aborts (a
 // programming error) if the workspace is too small.
 void Gemm(bool trans_a, bool trans_b, int m, int n, int k, const float* a, int lda, const float* b,
           int ldb, bool accumulate, float* c, int ldc, GemmWorkspace& ws,

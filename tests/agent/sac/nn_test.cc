@@ -63,12 +63,13 @@ TEST(SacGemmTest, MatchesEigenForAllTransposesAndAccumulation) {
   EXPECT_DOUBLE_EQ(ws.flops, 8.0 * 2 * m * n * k);
 }
 
-// Every kernel path (row tails of 1-3 vectors, column tails, m == 1, all transposes) with
+// Every kernel path (row tails of 1-4 vectors, full and partial, for the AVX-512 kernel's
+// 64-row tiles and the AVX2 kernel's 16-row ones; column tails, m == 1, all transposes) with
 // leading dimensions larger than the matrices, overwrite and accumulate, and each epilogue,
 // against a double-precision product. C's padding rows must stay untouched.
 TEST(SacGemmTest, KernelShapesStridesAndEpiloguesMatchDoubleReference) {
   Rng rng(9);
-  for (int m : {1, 5, 16, 17, 48, 64, 65, 130}) {
+  for (int m : {1, 5, 16, 17, 29, 40, 48, 57, 64, 65, 130}) {
     for (int n : {1, 2, 6, 7, 13}) {
       for (int k : {1, 3, 16, 39, 70}) {
         detail::GemmWorkspace ws(m * k, k * n);

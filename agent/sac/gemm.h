@@ -4,8 +4,9 @@
 // EIGEN_STACK_ALLOCATION_LIMIT (it does at 256 x 256 x 128), and at these sizes (at most
 // 256 x 256 x 256) its kernel reaches ~70% of what a register-tiled AVX-512 kernel does (and
 // about 65% of an AVX2 one), so the hot path runs our own kernel (or, without AVX-512 or
-// AVX2 + FMA, Eigen's GEBP kernel) with buffers owned by a GemmWorkspace that is sized once. Each thread uses its own workspace. The workspace also counts
-// the floating-point operations it ran (2 m n k per product) for the benchmark's GFLOP/s figure.
+// AVX2 + FMA, Eigen's GEBP kernel) with buffers owned by a GemmWorkspace that is sized once. Each
+// thread uses its own workspace. The workspace also counts the floating-point operations it ran (2
+// m n k per product) for the benchmark's GFLOP/s figure.
 #pragma once
 
 #include <Eigen/Core>

@@ -403,17 +403,20 @@ void RequireFiniteUpdate(const SacUpdateStats& s, const char* level, int64_t env
 }
 }  // namespace
 
+void BrhpoAgent::SampleBatch(const ReplayBuffer& replay, Rng& rng, Batch* batch) const {
+  replay.Sample(rng, batch);
+  if (!obs_norm_) return;
+  obs_norm_->ApplyInPlace(batch->obs);
+  obs_norm_->ApplyInPlace(batch->next_obs);
+}
+
 // ---- Update schedule ----
 // Low level: one SAC update per low_update_every env steps once D_l holds a batch.
 // High level: one per high_update_every env steps (default k) once D_h holds a batch, with the
 // actor loss + lambda1 * R~ (Eq. 7); its critic learns from the task reward only.
 void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   if (env_step % config_.low_update_every == 0 && low_replay_->size() >= config_.batch_size) {
-    low_replay_->Sample(rng, &low_batch_);
-    if (obs_norm_) {
-      obs_norm_->ApplyInPlace(low_batch_.obs);
-      obs_norm_->ApplyInPlace(low_batch_.next_obs);
-    }
+    SampleBatch(*low_replay_, rng, &low_batch_);
     const SacUpdateStats s = low_->Update(low_batch_, rng);
     RequireFiniteUpdate(s, "low", env_step);
     ++totals_.low_updates;
@@ -426,11 +429,7 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   }
   if (!hierarchical()) return;
   if (env_step % config_.HighUpdateEvery() == 0 && high_replay_->size() >= config_.batch_size) {
-    high_replay_->Sample(rng, &high_batch_);
-    if (obs_norm_) {
-      obs_norm_->ApplyInPlace(high_batch_.obs);
-      obs_norm_->ApplyInPlace(high_batch_.next_obs);
-    }
+    SampleBatch(*high_replay_, rng, &high_batch_);
     const SacUpdateStats s = high_->Update(high_batch_, rng, reachability_term_.get());
     RequireFiniteUpdate(s, "high", env_step);
     ++totals_.high_updates;

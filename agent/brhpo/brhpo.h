@@ -138,6 +138,9 @@ class BrhpoAgent {
   // What the networks see of a net observation: obs itself, or its normalized copy (in
   // net_input_) with normalize_obs.
   const Eigen::VectorXf& NetInput(const Eigen::VectorXf& obs);
+  // Draws a batch from `replay` into `batch`, its observations normalized when the agent
+  // normalizes them (the same map NetInput applies before Act).
+  void SampleBatch(const ReplayBuffer& replay, Rng& rng, Batch* batch) const;
   void NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
                       Eigen::VectorXf* out) const;
   // The episode's hindsight copies of its subtasks into D_h (high_relabel > 0).

@@ -58,6 +58,7 @@ void RunTrainBench(const Options& options, Report& report) {
   const int64_t s0 = trainer.env_steps();
   const int64_t low0 = trainer.agent().low().update_count();
   const int64_t high0 = trainer.agent().high() ? trainer.agent().high()->update_count() : 0;
+  const Sac::HandOffs hand0 = trainer.agent().low().hand_offs();
   const double load_before = LoadAverage();
   const double start = NowSeconds();
   const double cpu_start = ProcessCpuSeconds();
@@ -84,6 +85,14 @@ void RunTrainBench(const Options& options, Report& report) {
   report.Line("load average " + std::to_string(load_before) + " before, " +
               std::to_string(LoadAverage()) + " after the timed window; the process used " +
               std::to_string(cpu_s / (now - start)) + " CPUs on average");
+  const Sac::HandOffs hand1 = trainer.agent().low().hand_offs();
+  if (const int64_t offered = hand1.offered - hand0.offered; offered > 0) {
+    // How often the low-level update's second thread was late for its task, which the
+    // calling thread then ran itself (serially).
+    report.Figure("handoffs_run_by_caller",
+                  static_cast<double>(hand1.run_by_caller - hand0.run_by_caller) / offered,
+                  "of the low-level update's worker tasks");
+  }
   report.Figure("env_steps_per_s", rate, "steps/s");
   // Load-independent: steps per CPU-second of this process, and the rate that would give on
   // `threads` otherwise idle cores (an estimate: a waiting thread's spin counts as CPU time, a

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <thread>
 #include <utility>
 
@@ -26,6 +27,11 @@ class ParallelPair {
 
   bool parallel() const { return worker_.joinable(); }
 
+  // Tasks offered to the worker so far, and how many of them this (the calling) thread ran
+  // itself because the worker had not claimed them in time (it was asleep or descheduled).
+  int64_t offered() const { return offered_; }
+  int64_t caller_ran() const { return caller_ran_; }
+
   // Runs main_task on this thread and worker_task on the worker or, if the worker has not
   // claimed it by the time main_task is done, on this thread too (both callables taking no
   // arguments); returns when both are done. Not re-entrant.
@@ -39,8 +45,10 @@ class ParallelPair {
     task_ = &Invoke<std::remove_reference_t<WorkerTask>>;
     task_arg_ = static_cast<void*>(&worker_task);
     const unsigned seq = Post();
+    ++offered_;
     main_task();
     if (Claim(seq)) {
+      ++caller_ran_;
       worker_task();  // the worker did not get to it
     } else {
       Wait(seq);
@@ -63,6 +71,8 @@ class ParallelPair {
   std::atomic<unsigned> claimed_{0};  // sequence number of the latest task claimed (by either)
   std::atomic<unsigned> done_{0};     // sequence number of the latest task the worker finished
   std::atomic<bool> stop_{false};
+  int64_t offered_ = 0;  // touched by the calling thread only
+  int64_t caller_ran_ = 0;
   std::thread worker_;
 };
 

@@ -327,6 +327,10 @@ const SacConfig& Sac::config() const { return impl_->config; }
 float Sac::alpha() const { return std::exp(impl_->log_alpha); }
 int64_t Sac::update_count() const { return impl_->updates; }
 
+Sac::HandOffs Sac::hand_offs() const {
+  return HandOffs{impl_->pair->offered(), impl_->pair->caller_ran()};
+}
+
 namespace {
 void CheckSize(const char* what, int64_t got, int64_t want) {
   if (got != want) {

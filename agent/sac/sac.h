@@ -140,6 +140,14 @@ class Sac {
   const SacConfig& config() const;
   float alpha() const;           // current temperature
   int64_t update_count() const;  // Updates done so far
+  // With threads == 2: the update's tasks offered to the worker thread so far, and those the
+  // calling thread ran itself because the worker had not claimed them in time (both 0 with one
+  // thread). `brhpo bench train` reports the share.
+  struct HandOffs {
+    int64_t offered = 0;
+    int64_t run_by_caller = 0;
+  };
+  HandOffs hand_offs() const;
 
   // Stores everything a resumed run needs in sections "<prefix>/config", "<prefix>/policy",
   // "<prefix>/critic1", "<prefix>/critic2", "<prefix>/target1", "<prefix>/target2" (weights and

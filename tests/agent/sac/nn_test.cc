@@ -310,12 +310,15 @@ TEST(SacPolicyTest, DeterministicActionIsScaledTanhOfMean) {
 }
 
 // Each task of each Run runs exactly once and Run returns only after both, whichever thread
-// claims the worker's task (sometimes the caller is slower, sometimes the worker).
+// claims the worker's task (sometimes the caller is slower, sometimes the worker). The pair's
+// counters agree with where the worker's tasks really ran.
 TEST(SacParallelPairTest, EachTaskRunsExactlyOnceOnEitherThread) {
   for (int threads : {1, 2}) {
     detail::ParallelPair pair(threads);
     std::vector<int> a(20000, 0), b(20000, 0);
     long sum = 0;
+    int64_t on_caller = 0;  // worker tasks that ran on this thread
+    const std::thread::id caller = std::this_thread::get_id();
     for (int i = 0; i < 20000; ++i) {
       const int spin = (i * 7919) % 300;  // uneven task lengths
       pair.Run(
@@ -328,10 +331,16 @@ TEST(SacParallelPairTest, EachTaskRunsExactlyOnceOnEitherThread) {
             volatile int x = 0;
             for (int s = 0; s < 300 - spin; ++s) x = x + 1;
             ++b[i];
+            if (std::this_thread::get_id() == caller) ++on_caller;  // read after Run returns
           });
       sum += a[i] + b[i];  // both visible here
     }
     EXPECT_EQ(sum, 40000) << threads;
+    EXPECT_EQ(pair.offered(), threads == 2 ? 20000 : 0);
+    EXPECT_EQ(pair.caller_ran(), threads == 2 ? on_caller : 0);
+    if (threads == 2) {
+      EXPECT_LT(on_caller, 20000) << "the worker never ran a task";
+    }
     EXPECT_EQ(std::count(a.begin(), a.end(), 1), 20000) << threads;
     EXPECT_EQ(std::count(b.begin(), b.end(), 1), 20000) << threads;
   }

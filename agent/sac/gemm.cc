@@ -199,11 +199,18 @@ void Panel(int n, int k, const float* a, int64_t aks, const float* b, int64_t bk
   }
 }
 
-// The last rows of a product: mv (1 .. kMV) vectors, the last one partial when masked.
+// The last rows of a product: mv (1 .. MV) vectors of them, the last one partial when masked;
+// MV counts down to mv, so every tail size of either instruction set has its panel.
 template <int MV, bool kRows>
-void TailPanel(bool masked, int n, int k, const float* a, int64_t aks, const float* b, int64_t bks,
-               float* c, int64_t ldc, Mask last, bool accumulate, const GemmEpilogue& epi,
-               int64_t row0) {
+void TailPanel(int mv, bool masked, int n, int k, const float* a, int64_t aks, const float* b,
+               int64_t bks, float* c, int64_t ldc, Mask last, bool accumulate,
+               const GemmEpilogue& epi, int64_t row0) {
+  if constexpr (MV > 1) {
+    if (mv < MV) {
+      return TailPanel<MV - 1, kRows>(mv, masked, n, k, a, aks, b, bks, c, ldc, last, accumulate,
+                                      epi, row0);
+    }
+  }
   if (masked) {
     Panel<MV, kRows, true>(n, k, a, aks, b, bks, c, ldc, last, accumulate, epi, row0);
   } else {
@@ -225,23 +232,7 @@ void Tiles(int m, int n, int k, const float* a, int64_t aks, const float* b, int
   const int rows = m - i, mv = (rows + kW - 1) / kW;
   const bool masked = rows % kW != 0;
   const Mask last = Isa::FirstRows(masked ? rows % kW : kW);
-  static_assert(kMV == 4 || kMV == 2, "the row tail below covers 1 .. 4 vectors");
-  constexpr int kMV3 = kMV == 4 ? 3 : kMV;  // cases 3 and 4 arise with AVX-512 only
-  switch (mv) {
-    case 1:
-      TailPanel<1, kRows>(masked, n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi, i);
-      break;
-    case 2:
-      TailPanel<2, kRows>(masked, n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi, i);
-      break;
-    case 3:
-      TailPanel<kMV3, kRows>(masked, n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi,
-                             i);
-      break;
-    default:
-      TailPanel<kMV, kRows>(masked, n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi, i);
-      break;
-  }
+  TailPanel<kMV, kRows>(mv, masked, n, k, a + i, aks, b, bks, c + i, ldc, last, accumulate, epi, i);
 }
 
 #if defined(__AVX512F__)

@@ -131,6 +131,8 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
   held_reward_.setZero(k);
   held_next_obs_.setZero(net_obs_dim_, k);
   held_mask_.setZero(k);
+  held_achieved_.setZero(d, k + 1);
+  relabel_reward_.setZero(k);
   extra_.setZero(2 * d);
   last_.start.setZero(d);
   last_.end.setZero(d);
@@ -147,8 +149,8 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
     ep_mask_.setZero(m);
     ep_start_.setZero(m);
     ep_end_.setZero(m);
-    relabel_goal_.setZero(d);
   }
+  relabel_goal_.setZero(d);
 }
 
 void BrhpoAgent::NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
@@ -214,6 +216,7 @@ void BrhpoAgent::BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf&
   subtask_obs_ = obs;
   subtask_start_ = achieved;
   subtask_end_ = achieved;
+  held_achieved_.col(0) = achieved;
   end_obs_ = obs;
   high_reward_ = 0.0f;
   subtask_terminated_ = false;
@@ -257,6 +260,7 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
   held_reward_[j] = -GoalDistance(result.achieved_goal, subgoal_, config_.distance);
   held_next_obs_.col(j) = next_obs_;
   held_mask_[j] = mask;
+  held_achieved_.col(j + 1) = result.achieved_goal;
   subtask_steps_ = j + 1;
   subtask_end_ = result.achieved_goal;
   end_obs_ = next_obs_;
@@ -267,7 +271,7 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
   }
 
   if (subtask_steps_ < config_.k && !episode_over) return false;
-  EndSubtask(learn);
+  EndSubtask(learn, rng);
   if (episode_over && learn && config_.high_relabel > 0) {
     if (rng == nullptr) throw Error("BrhpoAgent::Observe: high_relabel needs an Rng");
     RelabelEpisode(*rng);
@@ -311,7 +315,7 @@ float ShapedLowReward(const BrhpoConfig& c, const Eigen::VectorXf& held, int n, 
 
 }  // namespace
 
-void BrhpoAgent::EndSubtask(bool learn) {
+void BrhpoAgent::EndSubtask(bool learn, Rng* rng) {
   const int n = subtask_steps_;
   const DistanceKind kind = config_.distance;
   const float eps = config_.reachability_eps;
@@ -344,6 +348,10 @@ void BrhpoAgent::EndSubtask(bool learn) {
                      config_.low_reward_scale * reward, held_next_obs_.col(j), subgoal_,
                      held_mask_[j]);
   }
+  if (config_.low_relabel > 0) {
+    if (rng == nullptr) throw Error("BrhpoAgent::Observe: low_relabel needs an Rng");
+    RelabelSubtask(n, *rng);
+  }
 
   // D_h: (s_ik, g-hat, g_rel, r_h, s_end), with [psi(s_ik); psi(s_end)] for Eq. 7's R~.
   const int d = spec_.goal_dim;
@@ -363,6 +371,30 @@ void BrhpoAgent::EndSubtask(bool learn) {
     ep_mask_[i] = high_mask;
     ep_end_[i] = ep_steps_;
     ep_start_[i] = std::max(0, ep_steps_ - n);
+  }
+}
+
+// Hindsight relabelling at the low level (HER's "future" goals within the subtask): transition j
+// of the subtask is stored low_relabel more times with the subgoal g' = psi(s_t') of a step t'
+// drawn uniformly from j + 1 to the subtask's last, its reward Eq. 8's for g': the base rewards
+// -D(psi(s_i+1), g') of the subtask's steps and R' = D(psi(end), g') / D(psi(start), g').
+void BrhpoAgent::RelabelSubtask(int n, Rng& rng) {
+  const DistanceKind kind = config_.distance;
+  const auto start = held_achieved_.col(0);
+  const auto end = held_achieved_.col(n);
+  for (int j = 0; j < n; ++j) {
+    for (int c = 0; c < config_.low_relabel; ++c) {
+      const int t = j + 1 + static_cast<int>(rng.UniformInt(static_cast<uint64_t>(n - j)));
+      relabel_goal_ = held_achieved_.col(t);
+      for (int i = 0; i < n; ++i) {
+        relabel_reward_[i] = -GoalDistance(held_achieved_.col(i + 1), relabel_goal_, kind);
+      }
+      const float r = Reachability(start, end, relabel_goal_, kind, config_.reachability_eps);
+      const float reward = ShapedLowReward(config_, relabel_reward_, n, j, r);
+      low_replay_->Add(held_obs_.col(j), relabel_goal_, held_action_.col(j),
+                       config_.low_reward_scale * reward, held_next_obs_.col(j), relabel_goal_,
+                       held_mask_[j]);
+    }
   }
 }
 

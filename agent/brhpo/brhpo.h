@@ -98,8 +98,8 @@ class BrhpoAgent {
                              ActMode mode, Rng& rng);
   // Records the result of the last Act's action. Returns true when this step ended a subtask
   // (then last_subtask() describes it). With learn, finished transitions go to the replays;
-  // with high_relabel > 0 the relabelled copies are drawn from *rng at the episode's end (rng
-  // must then be given).
+  // with high_relabel > 0 (low_relabel > 0) the relabelled copies are drawn from *rng at the
+  // episode's (subtask's) end; rng must then be given.
   bool Observe(const StepResult& result, bool learn, Rng* rng = nullptr);
 
   // ---- Learning ----
@@ -132,7 +132,10 @@ class BrhpoAgent {
  private:
   void BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved, ActMode mode,
                     Rng& rng);
-  void EndSubtask(bool learn);
+  void EndSubtask(bool learn, Rng* rng);
+  // The hindsight copies of the n transitions of the subtask just ended into D_l
+  // (low_relabel > 0).
+  void RelabelSubtask(int n, Rng& rng);
   bool ObserveFlat(const StepResult& result, float mask, bool learn);
   // [obs; psi(s)] with observe_achieved, obs otherwise, into *out (net_obs_dim_).
   // What the networks see of a net observation: obs itself, or its normalized copy (in
@@ -183,6 +186,8 @@ class BrhpoAgent {
   Eigen::VectorXf held_reward_;            // r_l per step (k)
   Eigen::MatrixXf held_next_obs_;          // (obs_dim x k)
   Eigen::VectorXf held_mask_;              // (k)
+  Eigen::MatrixXf held_achieved_;          // psi(s) at subtask steps 0..k (goal_dim x k + 1)
+  Eigen::VectorXf relabel_reward_;         // scratch: r_l per step for a relabelled subgoal (k)
   Eigen::VectorXf extra_;                  // [psi(s_ik); psi(s_end)] for D_h (2 goal_dim)
   SubtaskSummary last_;
 

@@ -153,6 +153,7 @@ const std::vector<Key>& Keys() {
     k.push_back(BoolKey("normalize_obs", &BrhpoConfig::normalize_obs));
     k.push_back(BoolKey("failure_terminal", &BrhpoConfig::failure_terminal));
     k.push_back(IntKey("high_relabel", &BrhpoConfig::high_relabel, 0));
+    k.push_back(IntKey("low_relabel", &BrhpoConfig::low_relabel, 0));
     k.push_back(BoolKey("value_cap", &BrhpoConfig::value_cap));
     k.push_back(IntKey("batch_size", &BrhpoConfig::batch_size, 1));
     k.push_back(Int64Key("high_replay", &BrhpoConfig::high_replay, 1));
@@ -332,6 +333,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->normalize_obs = false;
   c->failure_terminal = true;
   c->high_relabel = 0;
+  c->low_relabel = 0;
   c->low_alpha = 0.2f;
 }
 

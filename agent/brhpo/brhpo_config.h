@@ -88,6 +88,11 @@ struct BrhpoConfig {
   // reached at or after the subtask's end, and r_h recomputed with the task's reward for that
   // goal (GoalEnv::TaskReward). 0 = off.
   int high_relabel = 4;  //  0       4
+  // Hindsight relabelling of the low level: every transition of a subtask is stored this many
+  // extra times in D_l with the subgoal replaced by a psi(s) reached later in the same subtask,
+  // and Eq. 8's r_l - lambda2 R recomputed for that subgoal (R from the subtask's own start and
+  // end). 0 = off.
+  int low_relabel = 0;  //  0       0
   // Both levels' critic targets bootstrap from min(min_j Q'_j, Q_max), the most a policy could
   // earn when no reward is above 0 (every reward of this project's tasks and of Eq. 8's shaped
   // low reward; SacConfig::reward_max). Off by default until measured on every task (the

@@ -74,6 +74,7 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_FALSE(arm.observe_achieved);
   EXPECT_FALSE(arm.normalize_obs);
   EXPECT_EQ(arm.low_alpha, 0.2f);
+  EXPECT_EQ(arm.low_relabel, 0);
   BrhpoConfig d = DefaultConfigFor("PointMaze");
   ApplyPreset(&d, "default");
   EXPECT_EQ(ConfigToText(d), ConfigToText(DefaultConfigFor("PointMaze")));

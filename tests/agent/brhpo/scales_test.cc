@@ -1,9 +1,10 @@
 // The keys for the scales the paper leaves open (agent/brhpo/brhpo_config.h): the normalized
 // high level, subgoal clipping, the R clip in the bonus, psi(s) in the observation, physics
-// failures that bootstrap, and the high level's hindsight relabelling. Each test compares the
+// failures that bootstrap, and both levels' hindsight relabelling. Each test compares the
 // key on and off on the same scripted data.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -368,6 +369,53 @@ TEST_F(ScalesTest, HindsightCopiesUseReachedGoalsAndTheTaskReward) {
   plain.BeginEpisode(StartAt(ag0));
   Drive(&plain, ag0, 10, Eigen::Vector2f(0.1f, -0.05f), true, rng);
   EXPECT_EQ(plain.high_replay()->size(), 3);
+}
+
+TEST_F(ScalesTest, LowHindsightCopiesUseLaterPointsOfTheSameSubtask) {
+  BrhpoConfig c = Paper();
+  c.low_relabel = 2;
+  const float lambda2 = c.EffectiveLambda2();
+  ASSERT_GT(lambda2, 0.0f);
+  BrhpoAgent agent(c, spec_, init_);
+  const Eigen::VectorXf ag0 = Eigen::Vector2f(0, 0);
+  agent.BeginEpisode(StartAt(ag0));
+  // Subtasks of k = 4 steps: [0, 4], [4, 8], [8, 10] (the episode ends after 10 steps).
+  const auto path = Drive(&agent, ag0, 10, Eigen::Vector2f(0.1f, -0.05f), true, rng_);
+  ASSERT_EQ(agent.low_replay().size(), 10 * (1 + 2));
+  Batch b = agent.low_replay().MakeBatch(512);
+  agent.low_replay().Sample(rng_, &b);
+  int relabelled = 0, reached = 0;
+  for (int i = 0; i < b.size(); ++i) {
+    const int j = static_cast<int>(b.obs(2, i));  // the transition's step
+    ASSERT_EQ(static_cast<int>(b.next_obs(2, i)), j + 1);
+    const Eigen::Vector2f g(b.goal(0, i), b.goal(1, i));
+    EXPECT_EQ(b.next_goal.col(i), b.goal.col(i));
+    int t = -1;
+    for (int s = 0; s <= 10; ++s) t = (path[s] - g).norm() < 1e-6f ? s : t;
+    if (t < 0) continue;  // an original: a random subgoal off the path
+    ++relabelled;
+    const int start = 4 * (j / 4), end = std::min(start + 4, 10);
+    // g' is psi(s_t) of a later step of the same subtask.
+    EXPECT_GT(t, j);
+    EXPECT_LE(t, end);
+    // Eq. 8 for g': -D(psi(s_j+1), g') - lambda2 * D(psi(end), g') / D(psi(start), g').
+    const float r = (path[end] - g).norm() / (path[start] - g).norm();
+    EXPECT_NEAR(b.reward[i], -(path[j + 1] - g).norm() - lambda2 * r, 1e-4f)
+        << "step " << j << " goal step " << t;
+    if (t == j + 1) {
+      ++reached;
+      EXPECT_LE(b.reward[i], 0.0f);
+    }
+  }
+  EXPECT_GT(relabelled, b.size() / 2);
+  EXPECT_GT(reached, 0);
+  // Off: only the originals.
+  BrhpoConfig off = Paper();
+  Rng init(1), rng(2);
+  BrhpoAgent plain(off, spec_, init);
+  plain.BeginEpisode(StartAt(ag0));
+  Drive(&plain, ag0, 10, Eigen::Vector2f(0.1f, -0.05f), true, rng);
+  EXPECT_EQ(plain.low_replay().size(), 10);
 }
 
 }  // namespace

@@ -79,8 +79,22 @@ class GoalEnv {
     b.high = Eigen::VectorXf::Constant(goal_dim(), std::numeric_limits<float>::infinity());
     return b;
   }
+  // A ball that holds every psi(s) the robot can reach, for goals the box above does not
+  // bound (arms: centred on the first moving joint's pivot, radius the summed lengths of the
+  // chain from it to the tip); radius +infinity when the task declares none (mazes). The agent
+  // projects absolute subgoals onto it when `clip_subgoals` is on.
+  struct GoalBall {
+    Eigen::VectorXf center;  // (goal_dim)
+    float radius = std::numeric_limits<float>::infinity();
+  };
+  virtual GoalBall goal_reach() const {
+    GoalBall b;
+    b.center = Eigen::VectorXf::Zero(goal_dim());
+    return b;
+  }
   // Whether a goal point (goal_dim) lies in free space: mazes not in a wall or chasm cell and
-  // inside the grid; everywhere for tasks without walls. For diagnostics (not a hot path).
+  // inside the grid; arms inside goal_reach(); everywhere for other tasks. For diagnostics (not a
+  // hot path).
   virtual bool IsFreeGoal(const Eigen::Ref<const Eigen::VectorXf>& goal) const {
     (void)goal;
     return true;

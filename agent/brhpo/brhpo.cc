@@ -51,6 +51,7 @@ EnvSpec EnvSpec::Of(const GoalEnv& env) {
   s.action_space = env.action_space();
   s.subgoal_space = env.subgoal_space();
   s.goal_bounds = env.goal_bounds();
+  s.goal_reach = env.goal_reach();
   s.max_episode_steps = env.max_episode_steps();
   s.env = &env;
   return s;
@@ -74,6 +75,10 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
   if (spec_.goal_bounds.dim() != d) {  // an environment that declares no extent: unbounded
     spec_.goal_bounds.low = Eigen::VectorXf::Constant(d, -std::numeric_limits<float>::infinity());
     spec_.goal_bounds.high = Eigen::VectorXf::Constant(d, std::numeric_limits<float>::infinity());
+  }
+  if (spec_.goal_reach.center.size() != d) spec_.goal_reach.center.setZero(d);
+  if (!(spec_.goal_reach.radius >= 0.0f)) {
+    throw Error("environment's reach ball has radius " + std::to_string(spec_.goal_reach.radius));
   }
   if (config_.high_relabel > 0 && config_.hierarchical()) {
     if (spec_.env == nullptr) throw Error("high_relabel needs the environment's task reward");
@@ -212,6 +217,16 @@ void BrhpoAgent::BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf&
     const Eigen::VectorXf& hi = spec_.goal_bounds.high;
     last_.clipped = (subgoal_.array() < lo.array()).any() || (subgoal_.array() > hi.array()).any();
     subgoal_ = subgoal_.cwiseMax(lo).cwiseMin(hi);
+  }
+  if (config_.clip_reach) {
+    // Onto the reach ball (the arms): the nearest point psi(s) can get to.
+    const Eigen::VectorXf& c = spec_.goal_reach.center;
+    const float r = spec_.goal_reach.radius;
+    const float dist = (subgoal_ - c).norm();
+    if (dist > r) {
+      subgoal_ = c + (r / dist) * (subgoal_ - c);
+      last_.clipped = true;
+    }
   }
   subtask_obs_ = obs;
   subtask_start_ = achieved;

@@ -38,9 +38,10 @@ struct EnvSpec {
   int obs_dim = 0;
   int action_dim = 0;
   int goal_dim = 0;
-  BoxSpace action_space;   // (action_dim)
-  BoxSpace subgoal_space;  // relative subgoal box (goal_dim)
-  BoxSpace goal_bounds;    // where psi(s) can lie (goal_dim; +-inf when unbounded)
+  BoxSpace action_space;         // (action_dim)
+  BoxSpace subgoal_space;        // relative subgoal box (goal_dim)
+  BoxSpace goal_bounds;          // where psi(s) can lie (goal_dim; +-inf when unbounded)
+  GoalEnv::GoalBall goal_reach;  // the ball psi(s) cannot leave (radius +inf when none)
   int max_episode_steps = 0;
   // For the task reward of relabelled goals (GoalEnv::TaskReward); may be null when
   // high_relabel is 0. Not owned; must outlive the agent.

@@ -148,6 +148,7 @@ const std::vector<Key>& Keys() {
     k.push_back(FloatKey("low_reward_scale", &BrhpoConfig::low_reward_scale, 0.0f));
     k.push_back(BoolKey("high_normalized", &BrhpoConfig::high_normalized));
     k.push_back(BoolKey("clip_subgoals", &BrhpoConfig::clip_subgoals));
+    k.push_back(BoolKey("clip_reach", &BrhpoConfig::clip_reach));
     k.push_back(FloatKey("bonus_r_max", &BrhpoConfig::bonus_r_max, 0.0f));
     k.push_back(BoolKey("observe_achieved", &BrhpoConfig::observe_achieved));
     k.push_back(BoolKey("normalize_obs", &BrhpoConfig::normalize_obs));
@@ -328,6 +329,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   if (name == "PointMaze") c->k = 20;  // the paper's maze table (PointMaze is not a paper task)
   c->high_normalized = false;
   c->clip_subgoals = false;
+  c->clip_reach = false;
   c->bonus_r_max = 0.0f;
   c->observe_achieved = false;
   c->normalize_obs = false;

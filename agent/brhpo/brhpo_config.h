@@ -71,6 +71,9 @@ struct BrhpoConfig {
   bool high_normalized = true;  //  false   true
   // Absolute subgoals psi(s) + g_rel clipped to the world's extent (GoalEnv::goal_bounds).
   bool clip_subgoals = true;  //  false   true
+  // Absolute subgoals projected onto the ball psi(s) cannot leave (GoalEnv::goal_reach: the
+  // arms' reach around the first moving joint; no effect where a task declares none).
+  bool clip_reach = false;  //  false   false
   // R_i in the low-level bonus clipped to [0, bonus_r_max]; 0 = unclipped.
   float bonus_r_max = 2.0f;  //  0       2
   // Both levels observe [obs; psi(s)] (the arm's tip is not in its observation).

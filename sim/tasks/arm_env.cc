@@ -1,5 +1,7 @@
 #include "sim/tasks/arm_env.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -99,12 +101,45 @@ ArmEnv::ArmEnv(WorldSpec spec, RobotModel robot, const EnvOptions& options)
     throw Error(where, "robot '" + robot.name + "' has no actuators (no <limit effort> > 0)");
   }
 
+  // The tip's reach: walking the chain from the tip to the root, the distance from the pivot of
+  // the topmost moving joint to the tip is at most the sum of the joint offsets below it
+  // (rigid links; a prismatic joint adds its travel).
+  {
+    double length = 0.0, below = 0.0;
+    int pivot_link = tip_link_;
+    for (int link = tip_link_; robot.links[static_cast<size_t>(link)].parent_joint >= 0;) {
+      const Joint& j = robot.joints[static_cast<size_t>(robot.links[link].parent_joint)];
+      if (j.type != JointType::kFixed) {
+        if (j.type == JointType::kPrismatic) {
+          below += std::max(std::abs(j.lower), std::abs(j.upper));
+        }
+        length = below;  // the tip's distance bound from this joint's pivot
+        pivot_link = link;
+      }
+      below += j.origin.translation().norm();
+      link = j.parent_link;
+    }
+    reach_center_ = physics_->LinkTransform(robot_, pivot_link).translation().cast<float>();
+    reach_radius_ = static_cast<float>(length);
+  }
+
   initial_state_ = physics_->GetState();
   command_ = Eigen::VectorXd::Zero(physics_->num_actuators(robot_));
   q_ = Eigen::VectorXd::Zero(num_joints_);
   qd_ = Eigen::VectorXd::Zero(num_joints_);
   const int observation_dim = puck_ >= 0 ? 2 * num_joints_ + 6 : 2 * num_joints_ + 3;
   Init(ActuatorBox(physics_->Model(robot_)), observation_dim);
+}
+
+GoalEnv::GoalBall ArmEnv::goal_reach() const {
+  GoalBall b;
+  b.center = reach_center_;
+  b.radius = reach_radius_;
+  return b;
+}
+
+bool ArmEnv::IsFreeGoal(const Eigen::Ref<const Eigen::VectorXf>& goal) const {
+  return goal.size() == 3 && (goal - reach_center_).norm() <= reach_radius_;
 }
 
 Eigen::Vector3d ArmEnv::TipPosition() const {

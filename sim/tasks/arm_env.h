@@ -30,6 +30,11 @@ class ArmEnv final : public TaskEnvBase {
   ArmEnv(WorldSpec spec, RobotModel robot, const EnvOptions& options);
 
   Scene Snapshot() const override;
+  // The ball around the first moving joint's pivot that the tip cannot leave (radius: the
+  // summed joint offsets from that pivot down to the tip, plus any prismatic travel).
+  GoalBall goal_reach() const override;
+  // Inside goal_reach().
+  bool IsFreeGoal(const Eigen::Ref<const Eigen::VectorXf>& goal) const override;
 
   PhysicsWorld& physics() { return *physics_; }
   int robot() const { return robot_; }
@@ -51,6 +56,8 @@ class ArmEnv final : public TaskEnvBase {
   int puck_ = -1;
   int tip_link_ = -1;
   int num_joints_ = 0;
+  Eigen::Vector3f reach_center_ = Eigen::Vector3f::Zero();   // world, m
+  float reach_radius_ = 0.0f;                                // m
   Eigen::VectorXd initial_state_;                            // (StateSize)
   Eigen::VectorXd command_;                                  // (action_dim)
   Eigen::VectorXd q_;                                        // (num_joints)

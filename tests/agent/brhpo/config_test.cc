@@ -75,6 +75,7 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_FALSE(arm.normalize_obs);
   EXPECT_EQ(arm.low_alpha, 0.2f);
   EXPECT_EQ(arm.low_relabel, 0);
+  EXPECT_FALSE(arm.clip_reach);
   BrhpoConfig d = DefaultConfigFor("PointMaze");
   ApplyPreset(&d, "default");
   EXPECT_EQ(ConfigToText(d), ConfigToText(DefaultConfigFor("PointMaze")));

@@ -145,6 +145,41 @@ TEST_F(ScalesTest, SubgoalsAreClippedToTheWorldsExtent) {
   EXPECT_GT(clipped_seen, 10);  // U(-1, 1) relative subgoals leave a +-0.2 box most times
 }
 
+TEST_F(ScalesTest, ClipReachProjectsSubgoalsOntoTheReachBall) {
+  EnvSpec spec = spec_;
+  spec.goal_reach.center = Eigen::Vector2f(0.5f, 0.0f);
+  spec.goal_reach.radius = 0.3f;
+  int projected = 0;
+  for (bool clip : {false, true}) {
+    BrhpoConfig c = Paper();
+    c.clip_reach = clip;
+    Rng init(3), rng(4);
+    BrhpoAgent agent(c, spec, init);
+    for (int episode = 0; episode < 20; ++episode) {
+      const Eigen::VectorXf ag0 = Eigen::Vector2f(0.6f, 0.0f);
+      agent.BeginEpisode(StartAt(ag0));
+      Drive(&agent, ag0, 4, Eigen::Vector2f(0, 0), true, rng);
+      const SubtaskSummary& s = agent.last_subtask();
+      const Eigen::VectorXf raw = s.start + s.relative;
+      const float dist = (raw - spec.goal_reach.center).norm();
+      if (clip && dist > 0.3f) {
+        // The nearest point of the ball: on its surface, in the same direction.
+        EXPECT_NEAR((s.subgoal - spec.goal_reach.center).norm(), 0.3f, 1e-5f);
+        EXPECT_NEAR((s.subgoal - spec.goal_reach.center)
+                        .normalized()
+                        .dot((raw - spec.goal_reach.center).normalized()),
+                    1.0f, 1e-5f);
+        EXPECT_TRUE(s.clipped);
+        ++projected;
+      } else {
+        EXPECT_TRUE(s.subgoal.isApprox(raw));
+        EXPECT_FALSE(s.clipped);
+      }
+    }
+  }
+  EXPECT_GT(projected, 5);
+}
+
 TEST_F(ScalesTest, BonusClipsR) {
   // The achieved goal runs away from the subgoal: R = D(end, g) / D(start, g) > 2 for a
   // subgoal close to the start.

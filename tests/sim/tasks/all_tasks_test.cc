@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -141,9 +142,49 @@ TEST(TaskExtent, MazeBoundsAreTheNonWallCellsAndWallsAreNotFree) {
   auto fall = MakeEnv("AntFall");
   EXPECT_EQ(fall->goal_bounds().dim(), 3);
   EXPECT_LT(fall->goal_bounds().low[2], fall->goal_bounds().high[2]);
-  auto arm = MakeEnv("Reacher3D");  // no walls: unbounded and free everywhere
+  auto arm = MakeEnv("Reacher3D");  // no walls: an unbounded box, free where the arm reaches
   EXPECT_TRUE(std::isinf(arm->goal_bounds().high[0]));
-  EXPECT_TRUE(arm->IsFreeGoal(Eigen::Vector3f(5, 5, 5)));
+  EXPECT_FALSE(arm->IsFreeGoal(Eigen::Vector3f(5, 5, 5)));
+  EXPECT_TRUE(std::isinf(env->goal_reach().radius));  // the mazes declare no reach ball
+}
+
+// The arm's reach ball: centred on the shoulder, as big as the straight arm, never left.
+TEST(TaskExtent, ArmTipStaysInsideItsReachBall) {
+  for (const char* world : {"Reacher3D", "Pusher"}) {
+    auto made = MakeEnv(world);
+    auto* env = dynamic_cast<tasks::ArmEnv*>(made.get());
+    ASSERT_NE(env, nullptr);
+    const GoalEnv::GoalBall ball = env->goal_reach();
+    ASSERT_EQ(ball.center.size(), 3);
+    // Centred on the shoulder pan's pivot, 0.188 m (Pusher 0.6 m) in front of the origin.
+    EXPECT_NEAR(ball.center.x(), 0.0f, 1e-6f) << world;
+    EXPECT_NEAR(ball.center.y(), std::string(world) == "Pusher" ? -0.6f : -0.188f, 1e-6f);
+    EXPECT_NEAR(ball.center.z(), 0.0f, 1e-6f) << world;
+    if (std::string(world) == "Reacher3D") {
+      // The chain: 0.1 + 0.4 + 0.321 + 0.16828 m of offsets below the shoulder pan.
+      EXPECT_NEAR(ball.radius, 0.98928f, 1e-4f);
+    }
+    EXPECT_TRUE(env->IsFreeGoal(ball.center));
+    EXPECT_FALSE(env->IsFreeGoal(ball.center + Eigen::Vector3f(0, 0, 1.05f * ball.radius)));
+    Rng rng(5), action_rng(6);
+    ResetResult r;
+    StepResult s;
+    // Both arms start straight: the tip on the ball's surface.
+    env->Reset(rng, GoalMode::kTrain, &r);
+    EXPECT_NEAR((r.achieved_goal - ball.center).norm(), ball.radius, 1e-4f) << world;
+    float farthest = 0.0f;
+    for (int episode = 0; episode < 5; ++episode) {
+      env->Reset(rng, GoalMode::kTrain, &r);
+      for (int t = 0; t < 100; ++t) {
+        env->Step(RandomAction(*env, action_rng), &s);
+        const float d = (env->TipPosition().cast<float>() - ball.center).norm();
+        ASSERT_LE(d, ball.radius + 1e-3f) << world << " episode " << episode << " step " << t;
+        farthest = std::max(farthest, d);
+      }
+    }
+    // A bound, not a loose one: random torques take the tip past half of it.
+    EXPECT_GT(farthest, 0.5f * ball.radius) << world;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Tasks, AllTasksTest,

@@ -103,9 +103,10 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
       high_box.low = Eigen::VectorXf::Constant(d, -1.0f);
       high_box.high = Eigen::VectorXf::Constant(d, 1.0f);
     }
-    high_ = std::make_unique<Sac>(LevelConfig(config_, net_obs_dim_, d, high_box,
-                                              config_.high_alpha, config_.high_auto_entropy),
-                                  init_rng);
+    SacConfig high_config = LevelConfig(config_, net_obs_dim_, d, high_box, config_.high_alpha,
+                                        config_.high_auto_entropy);
+    high_config.target_entropy = config_.high_target_entropy * static_cast<float>(d);
+    high_ = std::make_unique<Sac>(high_config, init_rng);
     high_replay_ = std::make_unique<ReplayBuffer>(config_.high_replay, net_obs_dim_, d, d, 2 * d);
     high_batch_ = high_replay_->MakeBatch(config_.batch_size);
     if (config_.EffectiveLambda1() > 0.0f) {

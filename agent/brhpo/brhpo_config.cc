@@ -170,6 +170,7 @@ const std::vector<Key>& Keys() {
     k.push_back(FloatKey("high_alpha", &BrhpoConfig::high_alpha, 0.0f));
     k.push_back(FloatKey("low_alpha", &BrhpoConfig::low_alpha, 0.0f));
     k.push_back(BoolKey("high_auto_entropy", &BrhpoConfig::high_auto_entropy));
+    k.push_back(FloatKey("high_target_entropy", &BrhpoConfig::high_target_entropy, -100.0f));
     k.push_back(BoolKey("low_auto_entropy", &BrhpoConfig::low_auto_entropy));
     k.push_back(IntKey("threads", &BrhpoConfig::threads, 1));
     k.push_back(Int64Key("eval_every", &BrhpoConfig::eval_every, 1));
@@ -330,6 +331,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->high_normalized = false;
   c->clip_subgoals = false;
   c->clip_reach = false;
+  c->high_target_entropy = -1.0f;
   c->bonus_r_max = 0.0f;
   c->observe_achieved = false;
   c->normalize_obs = false;

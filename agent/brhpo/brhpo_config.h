@@ -118,8 +118,11 @@ struct BrhpoConfig {
   float high_alpha = 0.2f;         // high-level entropy temperature (initial when auto)
   float low_alpha = 0.2f;          // low-level entropy temperature (initial when auto)
   bool high_auto_entropy = false;  // paper table: on for AntPush and AntFall only
-  bool low_auto_entropy = false;   // paper table: off everywhere
-  int threads = 2;                 // SAC update threads (1 or 2; results are identical)
+  // The high level's automatic-entropy target per subgoal dimension (SAC's -dim: -1; in the
+  // normalized units of high_normalized the uniform policy has log 2 = 0.69 per dimension).
+  float high_target_entropy = -1.0f;
+  bool low_auto_entropy = false;  // paper table: off everywhere
+  int threads = 2;                // SAC update threads (1 or 2; results are identical)
 
   // ---- Evaluation and the run directory ----
   int64_t eval_every = 25000;  // env steps between evaluations (mazes 25k, arms 4k)

@@ -76,6 +76,7 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_EQ(arm.low_alpha, 0.2f);
   EXPECT_EQ(arm.low_relabel, 0);
   EXPECT_FALSE(arm.clip_reach);
+  EXPECT_EQ(arm.high_target_entropy, -1.0f);
   BrhpoConfig d = DefaultConfigFor("PointMaze");
   ApplyPreset(&d, "default");
   EXPECT_EQ(ConfigToText(d), ConfigToText(DefaultConfigFor("PointMaze")));

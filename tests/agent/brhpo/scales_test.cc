@@ -180,6 +180,18 @@ TEST_F(ScalesTest, ClipReachProjectsSubgoalsOntoTheReachBall) {
   EXPECT_GT(projected, 5);
 }
 
+TEST_F(ScalesTest, HighTargetEntropyIsPerSubgoalDimension) {
+  BrhpoConfig c = Paper();
+  EXPECT_FLOAT_EQ(BrhpoAgent(c, spec_, init_).high()->config().ResolvedTargetEntropy(), -2.0f);
+  c.high_target_entropy = 0.25f;
+  c.high_auto_entropy = true;
+  BrhpoAgent agent(c, spec_, init_);
+  EXPECT_FLOAT_EQ(agent.high()->config().ResolvedTargetEntropy(), 0.5f);  // d = 2
+  // Only the high level's: the low SAC keeps -action_dim.
+  EXPECT_FLOAT_EQ(agent.low().config().ResolvedTargetEntropy(),
+                  -static_cast<float>(spec_.action_dim));
+}
+
 TEST_F(ScalesTest, BonusClipsR) {
   // The achieved goal runs away from the subgoal: R = D(end, g) / D(start, g) > 2 for a
   // subgoal close to the start.

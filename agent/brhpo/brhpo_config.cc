@@ -312,6 +312,19 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
   // Reacher3D observes q, the target and qd, not the tip psi(s) (Pusher observes it).
   if (name == "Reacher3D") c.observe_achieved = true;
   if (name == "Pusher") c.high_relabel = 0;  // psi(s) is the tip, the task judges the puck
+  if (name == "Reacher3D") {
+    // Subgoals the low level can reach and learns to reach. With the world's +-1 m box 57-96 %
+    // of the subgoals lay beyond the arm's 0.989 m reach and the low level barely followed
+    // them; hindsight subgoals (low_relabel), the reach ball (clip_reach), a wider high-level
+    // exploration (target entropy 0 per dimension) and a +-0.4 m box (the tip covers 0.35-0.5 m
+    // in 10 steps) together took seed 1, which never passed 0.1 with the old defaults, to
+    // success_final 0.8-0.9 from 76k (bench/results/trials/r3-lr4-reach-hte0-r04-s1; the
+    // +-0.3 m box that failed above had raw observations and no hindsight subgoals).
+    c.low_relabel = 4;
+    c.clip_reach = true;
+    c.high_target_entropy = 0.0f;
+    c.subgoal_range = 0.4f;
+  }
   return c;
 }
 

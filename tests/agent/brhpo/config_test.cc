@@ -60,6 +60,13 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_FALSE(c.normalize_obs);
   EXPECT_TRUE(DefaultConfigFor("Reacher3D").normalize_obs);
   EXPECT_TRUE(DefaultConfigFor("Pusher").normalize_obs);
+  const BrhpoConfig reacher = DefaultConfigFor("Reacher3D");
+  EXPECT_EQ(reacher.low_relabel, 4);
+  EXPECT_TRUE(reacher.clip_reach);
+  EXPECT_EQ(reacher.high_target_entropy, 0.0f);
+  EXPECT_EQ(reacher.subgoal_range, 0.4f);
+  EXPECT_EQ(c.low_relabel, 0);
+  EXPECT_FALSE(c.clip_reach);
   ApplyPreset(&c, "paper");
   EXPECT_FALSE(c.high_normalized);
   EXPECT_FALSE(c.clip_subgoals);

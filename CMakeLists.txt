@@ -49,6 +49,12 @@ function(brhpo_target_defaults target)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(${target} PRIVATE -Wno-restrict -Wno-array-bounds
       -Wno-stringop-overflow -Wno-maybe-uninitialized)
+    # GCC 12's avx512fintrin.h makes its "undefined" vector as `__m512 __Y = __Y;` (GCC bug
+    # 105593, fixed in 13): on a CPU with AVX-512 every masked intrinsic that Eigen or our GEMM
+    # inlines reports -Wuninitialized. The clang build of .ci/run stage 2 keeps the warning.
+    if(CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      target_compile_options(${target} PRIVATE -Wno-uninitialized)
+    endif()
   endif()
   if(BRHPO_WERROR)
     target_compile_options(${target} PRIVATE -Werror)

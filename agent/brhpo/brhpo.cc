@@ -115,7 +115,7 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
       reachability_term_ = std::make_unique<ReachabilityTerm>(
           config_.high_reward_scale * config_.EffectiveLambda1(), config_.distance,
           config_.reachability_eps, d, config_.high_normalized ? sub_center_ : Eigen::VectorXf(),
-          config_.high_normalized ? sub_half_ : Eigen::VectorXf());
+          config_.high_normalized ? sub_half_ : Eigen::VectorXf(), config_.reach_floor);
     }
   }
   // Episode and subtask storage, sized once.
@@ -357,9 +357,14 @@ void BrhpoAgent::EndSubtask(bool learn, Rng* rng) {
   subtask_steps_ = 0;
   if (!learn) return;
 
-  // Eq. 8: every transition of the subtask goes to D_l with its shaped reward.
+  // Eq. 8: every transition of the subtask goes to D_l with its shaped reward (R with the
+  // denominator floor, when reach_floor is set; the reported R above is the paper's).
+  const float learnt_r =
+      config_.reach_floor > 0.0f
+          ? Reachability(subtask_start_, subtask_end_, subgoal_, kind, eps, config_.reach_floor)
+          : reachability;
   for (int j = 0; j < n; ++j) {
-    const float reward = ShapedLowReward(config_, held_reward_, n, j, reachability);
+    const float reward = ShapedLowReward(config_, held_reward_, n, j, learnt_r);
     low_replay_->Add(held_obs_.col(j), subgoal_, held_action_.col(j),
                      config_.low_reward_scale * reward, held_next_obs_.col(j), subgoal_,
                      held_mask_[j]);
@@ -405,7 +410,8 @@ void BrhpoAgent::RelabelSubtask(int n, Rng& rng) {
       for (int i = 0; i < n; ++i) {
         relabel_reward_[i] = -GoalDistance(held_achieved_.col(i + 1), relabel_goal_, kind);
       }
-      const float r = Reachability(start, end, relabel_goal_, kind, config_.reachability_eps);
+      const float r = Reachability(start, end, relabel_goal_, kind, config_.reachability_eps,
+                                   config_.reach_floor);
       const float reward = ShapedLowReward(config_, relabel_reward_, n, j, r);
       low_replay_->Add(held_obs_.col(j), relabel_goal_, held_action_.col(j),
                        config_.low_reward_scale * reward, held_next_obs_.col(j), relabel_goal_,

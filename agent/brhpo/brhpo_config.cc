@@ -150,6 +150,7 @@ const std::vector<Key>& Keys() {
     k.push_back(BoolKey("clip_subgoals", &BrhpoConfig::clip_subgoals));
     k.push_back(BoolKey("clip_reach", &BrhpoConfig::clip_reach));
     k.push_back(FloatKey("bonus_r_max", &BrhpoConfig::bonus_r_max, 0.0f));
+    k.push_back(FloatKey("reach_floor", &BrhpoConfig::reach_floor, 0.0f));
     k.push_back(BoolKey("observe_achieved", &BrhpoConfig::observe_achieved));
     k.push_back(BoolKey("normalize_obs", &BrhpoConfig::normalize_obs));
     k.push_back(BoolKey("failure_terminal", &BrhpoConfig::failure_terminal));
@@ -346,6 +347,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->clip_reach = false;
   c->high_target_entropy = -1.0f;
   c->bonus_r_max = 0.0f;
+  c->reach_floor = 0.0f;
   c->observe_achieved = false;
   c->normalize_obs = false;
   c->failure_terminal = true;

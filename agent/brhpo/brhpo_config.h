@@ -76,6 +76,12 @@ struct BrhpoConfig {
   bool clip_reach = false;  //  false   false
   // R_i in the low-level bonus clipped to [0, bonus_r_max]; 0 = unclipped.
   float bonus_r_max = 2.0f;  //  0       2
+  // The denominator of R_i (Eq. 4) and of the high level's R~ (Eq. 7) floored at this many
+  // goal-space units wherever they are learnt from (the low bonus, its hindsight copies, the
+  // lambda1 term); the reported R (train.csv, eval.csv) stays the paper's. Without it a
+  // "stay here" subgoal scores drift / ~0: the bonus saturates whatever the low level does and
+  // the lambda1 term pushes the high level's subgoals away from psi(s). 0 = off.
+  float reach_floor = 0.0f;  //  0       0
   // Both levels observe [obs; psi(s)] (the arm's tip is not in its observation).
   bool observe_achieved = false;  //  false   arms: true
   // Both levels' networks see the observation normalized by the running statistics of every

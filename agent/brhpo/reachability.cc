@@ -1,5 +1,6 @@
 #include "agent/brhpo/reachability.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace brhpo {
@@ -70,8 +71,9 @@ float GoalDistance(const Eigen::Ref<const Eigen::VectorXf>& a,
 
 float Reachability(const Eigen::Ref<const Eigen::VectorXf>& start,
                    const Eigen::Ref<const Eigen::VectorXf>& end,
-                   const Eigen::Ref<const Eigen::VectorXf>& subgoal, DistanceKind kind, float eps) {
-  const float initial = GoalDistance(start, subgoal, kind);
+                   const Eigen::Ref<const Eigen::VectorXf>& subgoal, DistanceKind kind, float eps,
+                   float floor) {
+  const float initial = std::max(GoalDistance(start, subgoal, kind), floor);
   if (!(initial >= eps)) return 0.0f;  // also catches a zero initial distance
   return GoalDistance(end, subgoal, kind) / initial;
 }
@@ -79,7 +81,8 @@ float Reachability(const Eigen::Ref<const Eigen::VectorXf>& start,
 float ReachabilityTilde(const Eigen::Ref<const Eigen::VectorXf>& start,
                         const Eigen::Ref<const Eigen::VectorXf>& end,
                         const Eigen::Ref<const Eigen::VectorXf>& relative_subgoal,
-                        DistanceKind kind, float eps, Eigen::Ref<Eigen::VectorXf> grad) {
+                        DistanceKind kind, float eps, Eigen::Ref<Eigen::VectorXf> grad,
+                        float floor) {
   const int d = static_cast<int>(relative_subgoal.size());
   // Fixed-capacity scratch on the stack: goal spaces are at most a few dimensions.
   constexpr int kMaxDim = 16;
@@ -87,7 +90,11 @@ float ReachabilityTilde(const Eigen::Ref<const Eigen::VectorXf>& start,
   Eigen::Matrix<float, Eigen::Dynamic, 1, 0, kMaxDim, 1> diff(d), gn(d), gd(d);
 
   // Denominator ||g|| and numerator D(p', p + g) = ||p' - p - g||.
-  const float den = NormAndGradient(relative_subgoal, kind, gd);
+  float den = NormAndGradient(relative_subgoal, kind, gd);
+  if (den < floor) {  // the floored denominator is a constant there
+    den = floor;
+    gd.setZero();
+  }
   if (!(den >= eps)) {
     grad.setZero();
     return 0.0f;

@@ -25,9 +25,13 @@ float GoalDistance(const Eigen::Ref<const Eigen::VectorXf>& a,
 // Paper Eq. 4: R = D(psi(s_end), g) / D(psi(s_start), g) for the subtask with absolute subgoal
 // g that began at psi(s_start) and ended at psi(s_end) (the state it actually ended in, also when
 // the episode cut it short). A denominator below eps (in particular 0) gives R = 0.
+// floor > 0 (the `reach_floor` key, not the paper's) takes max(D(psi(s_start), g), floor) as the
+// denominator: a subgoal that starts within floor of psi(s) ("stay here") then scores the drift
+// in units of floor instead of an unbounded ratio.
 float Reachability(const Eigen::Ref<const Eigen::VectorXf>& start,
                    const Eigen::Ref<const Eigen::VectorXf>& end,
-                   const Eigen::Ref<const Eigen::VectorXf>& subgoal, DistanceKind kind, float eps);
+                   const Eigen::Ref<const Eigen::VectorXf>& subgoal, DistanceKind kind, float eps,
+                   float floor = 0.0f);
 
 // The differentiable reachability of the high-level regularization (docs/algorithm.md,
 // "The mutual response mechanism"): with p = psi(s), p' = psi(s') and a relative subgoal g_rel,
@@ -35,9 +39,13 @@ float Reachability(const Eigen::Ref<const Eigen::VectorXf>& start,
 // Returns R~ and writes dR~/d(g_rel) into *grad (size goal_dim). A denominator below eps gives
 // R~ = 0 and a zero gradient. Where a norm is not differentiable (a zero difference, an L1 zero
 // coordinate, an Linf tie) the subgradient 0 (resp. the first maximal coordinate) is used.
+// floor > 0: the denominator is max(||g_rel||, floor), constant (no gradient) below floor, so
+// the term no longer pushes small subgoals outwards (R~ ~ drift / ||g_rel|| grows without bound
+// as g_rel -> 0).
 float ReachabilityTilde(const Eigen::Ref<const Eigen::VectorXf>& start,
                         const Eigen::Ref<const Eigen::VectorXf>& end,
                         const Eigen::Ref<const Eigen::VectorXf>& relative_subgoal,
-                        DistanceKind kind, float eps, Eigen::Ref<Eigen::VectorXf> grad);
+                        DistanceKind kind, float eps, Eigen::Ref<Eigen::VectorXf> grad,
+                        float floor = 0.0f);
 
 }  // namespace brhpo

@@ -5,10 +5,11 @@
 namespace brhpo {
 
 ReachabilityTerm::ReachabilityTerm(float lambda1, DistanceKind kind, float eps, int goal_dim,
-                                   Eigen::VectorXf center, Eigen::VectorXf half)
+                                   Eigen::VectorXf center, Eigen::VectorXf half, float floor)
     : lambda1_(lambda1),
       kind_(kind),
       eps_(eps),
+      floor_(floor),
       goal_dim_(goal_dim),
       center_(std::move(center)),
       half_(std::move(half)),
@@ -28,7 +29,7 @@ float ReachabilityTerm::Evaluate(const Eigen::MatrixXf& actions, const Batch& ba
     }
     sum += ReachabilityTilde(batch.extra.col(b).head(goal_dim_),
                              batch.extra.col(b).segment(goal_dim_, goal_dim_), g_, kind_, eps_,
-                             grad->col(b));
+                             grad->col(b), floor_);
     if (normalized) grad->col(b) = grad->col(b).cwiseProduct(half_);
   }
   *grad *= w;

@@ -16,8 +16,9 @@ namespace brhpo {
 
 class ReachabilityTerm final : public ActorExtraTerm {
  public:
+  // floor: ReachabilityTilde's denominator floor (the `reach_floor` key; 0 = the paper's R~).
   ReachabilityTerm(float lambda1, DistanceKind kind, float eps, int goal_dim,
-                   Eigen::VectorXf center = {}, Eigen::VectorXf half = {});
+                   Eigen::VectorXf center = {}, Eigen::VectorXf half = {}, float floor = 0.0f);
   float Evaluate(const Eigen::MatrixXf& actions, const Batch& batch,
                  Eigen::MatrixXf* grad) override;
 
@@ -25,6 +26,7 @@ class ReachabilityTerm final : public ActorExtraTerm {
   float lambda1_;
   DistanceKind kind_;
   float eps_;
+  float floor_;
   int goal_dim_;
   Eigen::VectorXf center_, half_;
   Eigen::VectorXf g_;  // scratch

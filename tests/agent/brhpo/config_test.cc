@@ -84,6 +84,18 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_EQ(arm.low_relabel, 0);
   EXPECT_FALSE(arm.clip_reach);
   EXPECT_EQ(arm.high_target_entropy, -1.0f);
+  EXPECT_EQ(arm.reach_floor, 0.0f);
+  // reach_floor is a key (0 = the paper's R) and takes no negative value.
+  BrhpoConfig f = DefaultConfigFor("Reacher3D");
+  SetConfigValue(&f, "reach_floor", "0.1", Location{"x.txt", 3, 0, ""});
+  EXPECT_FLOAT_EQ(f.reach_floor, 0.1f);
+  EXPECT_EQ(GetConfigValue(f, "reach_floor"), "0.1");
+  ApplyPreset(&f, "paper");
+  EXPECT_EQ(f.reach_floor, 0.0f);
+  EXPECT_THAT(ErrorOf([&] {
+                SetConfigValue(&f, "reach_floor", "-1", Location{"x.txt", 3, 0, ""});
+              }),
+              ::testing::HasSubstr("reach_floor"));
   BrhpoConfig d = DefaultConfigFor("PointMaze");
   ApplyPreset(&d, "default");
   EXPECT_EQ(ConfigToText(d), ConfigToText(DefaultConfigFor("PointMaze")));

@@ -88,6 +88,55 @@ TEST(ReachabilityTilde, GradientMatchesFiniteDifferences) {
   }
 }
 
+// reach_floor: the denominator is max(D(start, g), floor). Above the floor nothing changes; below
+// it the drift is measured in units of the floor, and a zero start distance is no longer 0.
+TEST(Reachability, FloorBoundsTheDenominator) {
+  // Start 4 from the subgoal: a floor of 1 changes nothing.
+  EXPECT_FLOAT_EQ(Reachability(V(0, 0), V(3, 0), V(4, 0), DistanceKind::kL2, 1e-6f, 1.0f), 0.25f);
+  // "Stay here": the subgoal 0.01 from the start, the end 0.2 from it. Unfloored R = 20.
+  EXPECT_FLOAT_EQ(Reachability(V(0, 0), V(0.21f, 0), V(0.01f, 0), DistanceKind::kL2, 1e-6f), 20.0f);
+  EXPECT_NEAR(Reachability(V(0, 0), V(0.21f, 0), V(0.01f, 0), DistanceKind::kL2, 1e-6f, 0.1f), 2.0f,
+              1e-5);
+  // A subgoal at the start: drift / floor, where the unfloored R is 0 by the guard.
+  EXPECT_NEAR(Reachability(V(1, 1), V(1, 1.05f), V(1, 1), DistanceKind::kL2, 1e-6f, 0.1f), 0.5f,
+              1e-5);
+}
+
+TEST(ReachabilityTilde, FloorValueAndGradient) {
+  Eigen::VectorXf grad(2), unfloored(2);
+  const Eigen::VectorXf p = V(0.3f, -0.2f), p2 = V(0.35f, -0.1f);
+  // Above the floor: value and gradient are the paper's.
+  const Eigen::VectorXf far = V(0.4f, 0.3f);
+  const float paper = ReachabilityTilde(p, p2, far, DistanceKind::kL2, 1e-6f, unfloored);
+  EXPECT_FLOAT_EQ(ReachabilityTilde(p, p2, far, DistanceKind::kL2, 1e-6f, grad, 0.1f), paper);
+  EXPECT_TRUE(grad.isApprox(unfloored));
+  // Below it: ||p' - p - g|| / floor, and its gradient -(p' - p - g) / (||.|| floor), which
+  // points the subgoal at what the low level reached (no outward push from the denominator).
+  const Eigen::VectorXf g = V(0.02f, -0.01f);
+  const Eigen::VectorXf diff = p2 - p - g;
+  EXPECT_NEAR(ReachabilityTilde(p, p2, g, DistanceKind::kL2, 1e-6f, grad, 0.1f), diff.norm() / 0.1f,
+              1e-5);
+  const Eigen::VectorXf expected = -diff / (diff.norm() * 0.1f);
+  EXPECT_NEAR((grad - expected).norm(), 0.0f, 1e-4);
+  // Finite differences of the floored value, both sides of the floor.
+  for (const Eigen::VectorXf& at : {g, far}) {
+    ReachabilityTilde(p, p2, at, DistanceKind::kL2, 1e-6f, grad, 0.1f);
+    for (int i = 0; i < 2; ++i) {
+      const float h = 1e-3f;
+      Eigen::VectorXf gp = at, gm = at, unused(2);
+      gp[i] += h;
+      gm[i] -= h;
+      const double fd = (ReachabilityTilde(p, p2, gp, DistanceKind::kL2, 1e-6f, unused, 0.1f) -
+                         ReachabilityTilde(p, p2, gm, DistanceKind::kL2, 1e-6f, unused, 0.1f)) /
+                        (2.0 * h);
+      EXPECT_NEAR(grad[i], fd, 2e-2 * std::max(1.0, std::abs(fd))) << "coord " << i;
+    }
+  }
+  // The unfloored R~ grows without bound as g -> 0; the floored one stays bounded.
+  EXPECT_GT(ReachabilityTilde(p, p2, V(1e-3f, 0), DistanceKind::kL2, 1e-6f, grad), 50.0f);
+  EXPECT_LT(ReachabilityTilde(p, p2, V(1e-3f, 0), DistanceKind::kL2, 1e-6f, grad, 0.1f), 1.2f);
+}
+
 // The actor term of Eq. 7 over a batch, in env units and in the normalized units of a high
 // level that acts in [-1, 1] (g~ = center + half * u): its value is the mean R~ times lambda1,
 // and its gradient with respect to the actions matches central differences of that value.

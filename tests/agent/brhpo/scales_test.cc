@@ -219,6 +219,38 @@ TEST_F(ScalesTest, BonusClipsR) {
   }
 }
 
+// reach_floor: the bonus learns from R with the denominator floored, the reported R (train.csv,
+// eval.csv) stays the paper's.
+TEST_F(ScalesTest, ReachFloorBoundsTheBonusNotTheReportedR) {
+  for (float floor : {0.0f, 1.0f}) {
+    BrhpoConfig c = Paper();
+    c.reach_floor = floor;
+    EnvSpec spec = spec_;
+    spec.subgoal_space.low = Eigen::Vector2f(0.05f, 0.05f);
+    spec.subgoal_space.high = Eigen::Vector2f(0.1f, 0.1f);
+    Rng init(3), rng(4);
+    BrhpoAgent agent(c, spec, init);
+    const Eigen::VectorXf ag0 = Eigen::Vector2f(0, 0);
+    agent.BeginEpisode(StartAt(ag0));
+    const auto path = Drive(&agent, ag0, 4, Eigen::Vector2f(-0.5f, -0.5f), false, rng);
+    const SubtaskSummary& s = agent.last_subtask();
+    const float start = (s.start - s.subgoal).norm(), end = (s.end - s.subgoal).norm();
+    ASSERT_LT(start, floor + 0.2f);  // a subgoal inside the floor when there is one
+    EXPECT_NEAR(s.reachability, end / start, 1e-4) << "the reported R is Eq. 4's";
+    const float learnt = floor > 0 ? end / std::max(start, floor) : end / start;
+    if (floor > 0) {
+      EXPECT_LT(learnt, 0.5f * s.reachability);
+    }
+    Batch b = agent.low_replay().MakeBatch(64);
+    agent.low_replay().Sample(rng, &b);
+    for (int i = 0; i < b.size(); ++i) {
+      const int j = static_cast<int>(b.obs(2, i));  // step tag
+      const float rl = -(path[j + 1] - s.subgoal).norm();
+      EXPECT_NEAR(b.reward[i], rl - c.lambda2 * learnt, 1e-3) << "floor " << floor;
+    }
+  }
+}
+
 TEST_F(ScalesTest, ObserveAchievedAppendsPsiToBothLevelsObservations) {
   BrhpoConfig c = Paper();
   c.observe_achieved = true;

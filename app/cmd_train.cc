@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "agent/brhpo/checkpoint_eval.h"
+#include "agent/brhpo/goal_approach.h"
 #include "agent/brhpo/run_directory.h"
 #include "agent/brhpo/train_run.h"
 #include "app/commands.h"
@@ -58,6 +59,21 @@ void RunEval(const EvalArgs& a) {
   }
 }
 
+struct SubtasksArgs {
+  std::string run;
+  int64_t from = 0, to = -1;
+};
+
+void RunSubtasks(const SubtasksArgs& a) {
+  const BrhpoConfig config = ReadRunConfig(a.run);
+  const double radius = LoadWorldByNameOrPath(config.world).success_radius;
+  const std::vector<Trajectory> t = ReadRecordedTrajectoriesBetween(a.run, a.from, a.to);
+  std::printf("%s: %zu recorded evaluation episodes, steps %lld to %lld, success radius %g\n",
+              a.run.c_str(), t.size(), static_cast<long long>(t.front().train_step),
+              static_cast<long long>(t.back().train_step), radius);
+  std::printf("%s", FormatGoalApproach(GoalApproach(t, radius)).c_str());
+}
+
 }  // namespace
 
 void RegisterTrainCommands(CLI::App& app) {
@@ -96,6 +112,18 @@ void RegisterTrainCommands(CLI::App& app) {
                  "sample actions at both levels as in training, not the policies' means (a "
                  "diagnostic; the run's eval.csv is always deterministic)");
   eval->callback([e] { RunEval(*e); });
+
+  auto st = std::make_shared<SubtasksArgs>();
+  CLI::App* subtasks = app.add_subcommand(
+      "subtasks",
+      "Subtasks of a run's recorded evaluation episodes grouped by their start's distance to "
+      "the goal: how far the subgoals asked to go, where they lay against the goal, where the "
+      "subtasks ended (does the agent stay in the goal's ball once there?)");
+  subtasks->add_option("run", st->run, "run directory")->required();
+  subtasks->add_option("--from", st->from, "first training step (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  subtasks->add_option("--to", st->to, "last training step (default: the last recorded)");
+  subtasks->callback([st] { RunSubtasks(*st); });
 }
 
 }  // namespace brhpo::app

@@ -6,6 +6,7 @@ add_library(brhpo_brhpo STATIC
   brhpo_config.cc
   checkpoint_eval.cc
   evaluate.cc
+  goal_approach.cc
   reachability.cc
   reachability_term.cc
   run_directory.cc

@@ -271,9 +271,10 @@ BrhpoConfig ReadRunConfig(const std::string& run) {
   return config;
 }
 
-std::vector<Trajectory> ReadRecordedTrajectories(const std::string& run, int64_t step,
-                                                 int episodes) {
-  const fs::path dir = fs::path(run) / "trajectories";
+namespace {
+
+// Every *.json trajectory of <run>/trajectories/, in file-name order.
+std::vector<Trajectory> ReadAllRecorded(const fs::path& dir) {
   if (!fs::is_directory(dir)) {
     throw Error(Location{dir.string(), 0, 0, ""},
                 "no recorded trajectories (train records them at each evaluation)");
@@ -286,6 +287,33 @@ std::vector<Trajectory> ReadRecordedTrajectories(const std::string& run, int64_t
   std::vector<Trajectory> all;
   for (const std::string& f : files) all.push_back(ReadTrajectory(f));
   if (all.empty()) throw Error(Location{dir.string(), 0, 0, ""}, "no *.json trajectories");
+  return all;
+}
+
+}  // namespace
+
+std::vector<Trajectory> ReadRecordedTrajectoriesBetween(const std::string& run, int64_t from,
+                                                        int64_t to) {
+  const fs::path dir = fs::path(run) / "trajectories";
+  std::vector<Trajectory> picked;
+  for (Trajectory& t : ReadAllRecorded(dir)) {
+    if (t.train_step >= from && (to < 0 || t.train_step <= to)) picked.push_back(std::move(t));
+  }
+  if (picked.empty()) {
+    throw Error(Location{dir.string(), 0, 0, "--from"},
+                "no trajectory recorded at steps " + std::to_string(from) + " to " +
+                    (to < 0 ? std::string("the end") : std::to_string(to)));
+  }
+  std::stable_sort(picked.begin(), picked.end(), [](const Trajectory& x, const Trajectory& y) {
+    return x.train_step != y.train_step ? x.train_step < y.train_step : x.episode < y.episode;
+  });
+  return picked;
+}
+
+std::vector<Trajectory> ReadRecordedTrajectories(const std::string& run, int64_t step,
+                                                 int episodes) {
+  const fs::path dir = fs::path(run) / "trajectories";
+  std::vector<Trajectory> all = ReadAllRecorded(dir);
   int64_t chosen = step;
   if (chosen < 0) {
     for (const Trajectory& t : all) chosen = std::max(chosen, t.train_step);

@@ -86,6 +86,11 @@ BrhpoConfig ReadRunConfig(const std::string& run_path);
 // trajectory, or holds none at `step` (field --step); and ReadTrajectory's errors.
 std::vector<Trajectory> ReadRecordedTrajectories(const std::string& run_path, int64_t step,
                                                  int episodes = 0);
+// Every trajectory recorded at a training step in [from, to] (to < 0: no upper end), ordered by
+// step, then episode. Throws like ReadRecordedTrajectories, and (field --from) when none lies
+// in the window.
+std::vector<Trajectory> ReadRecordedTrajectoriesBetween(const std::string& run_path, int64_t from,
+                                                        int64_t to);
 
 // What `brhpo plot` reads of a path it is given: a run directory's eval.csv with the run's
 // world, algorithm and config (ConfigValues) when it holds a config.txt, or an eval.csv file

@@ -16,6 +16,7 @@ brhpo_add_test(agent_brhpo_crash_resume_test SOURCES crash_resume_test.cc LIBS b
 add_dependencies(agent_brhpo_crash_resume_test brhpo)
 target_compile_definitions(agent_brhpo_crash_resume_test PRIVATE BRHPO_BINARY="$<TARGET_FILE:brhpo>")
 brhpo_add_test(agent_brhpo_run_directory_test SOURCES run_directory_test.cc LIBS brhpo_brhpo)
+brhpo_add_test(agent_brhpo_goal_approach_test SOURCES goal_approach_test.cc LIBS brhpo_brhpo)
 brhpo_add_test(agent_brhpo_scales_test SOURCES scales_test.cc LIBS brhpo_brhpo)
 brhpo_add_test(agent_brhpo_evaluate_test SOURCES evaluate_test.cc LIBS brhpo_brhpo)
 # EvaluateCheckpoint, EvalJson and TrainRun on the analytic PointEnv (a few hundred steps).

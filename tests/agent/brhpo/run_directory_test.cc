@@ -154,6 +154,17 @@ TEST_F(BestCheckpointTest, RecordedTrajectoriesOfTheNewestOrAGivenStepByEpisode)
   EXPECT_EQ(older[1].episode, 2);
   EXPECT_EQ(ErrorOf([&] { ReadRecordedTrajectories(run, 150); }),
             folder + ": error: --step: no trajectory recorded at step 150");
+  // A window of steps (`brhpo subtasks --from --to`): by step, then by episode.
+  const std::vector<Trajectory> all = ReadRecordedTrajectoriesBetween(run, 0, -1);
+  ASSERT_EQ(all.size(), 6u);
+  EXPECT_EQ(all[0].train_step, 100);
+  EXPECT_EQ(all[2].episode, 10);
+  EXPECT_EQ(all[3].train_step, 200);
+  EXPECT_EQ(all[3].episode, 0);
+  EXPECT_EQ(ReadRecordedTrajectoriesBetween(run, 150, -1).size(), 3u);
+  EXPECT_EQ(ReadRecordedTrajectoriesBetween(run, 0, 100).size(), 3u);
+  EXPECT_EQ(ErrorOf([&] { ReadRecordedTrajectoriesBetween(run, 300, 400); }),
+            folder + ": error: --from: no trajectory recorded at steps 300 to 400");
 }
 
 TEST_F(BestCheckpointTest, FindEvalLogOfARunAFileAndNeither) {

@@ -92,6 +92,19 @@ TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
   EXPECT_EQ(eval_old.code, 0) << eval_old.output;
   EXPECT_NE(eval_old.output.find("step 500"), std::string::npos) << eval_old.output;
 
+  // `brhpo subtasks`: the recorded evaluation episodes' subtasks, grouped (PointMaze's radius).
+  const CliRun subtasks = Brhpo("subtasks " + out + " --from 1000");
+  ASSERT_EQ(subtasks.code, 0) << subtasks.output;
+  EXPECT_NE(subtasks.output.find("recorded evaluation episodes, steps 1000 to 1000"),
+            std::string::npos)
+      << subtasks.output;
+  EXPECT_NE(subtasks.output.find("start in the goal ball"), std::string::npos) << subtasks.output;
+  const CliRun none = Brhpo("subtasks " + out + " --from 5000");
+  EXPECT_EQ(none.code, 1) << none.output;
+  EXPECT_NE(none.output.find("--from: no trajectory recorded at steps 5000 to the end"),
+            std::string::npos)
+      << none.output;
+
   // The resolved config reads back through --config.
   const std::string again = out + "_again";
   fs::remove_all(again);

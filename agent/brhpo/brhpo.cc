@@ -106,6 +106,7 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
     SacConfig high_config = LevelConfig(config_, net_obs_dim_, d, high_box, config_.high_alpha,
                                         config_.high_auto_entropy);
     high_config.target_entropy = config_.high_target_entropy * static_cast<float>(d);
+    if (config_.high_gamma > 0.0f) high_config.gamma = config_.high_gamma;
     high_ = std::make_unique<Sac>(high_config, init_rng);
     high_replay_ = std::make_unique<ReplayBuffer>(config_.high_replay, net_obs_dim_, d, d, 2 * d);
     high_batch_ = high_replay_->MakeBatch(config_.batch_size);

@@ -163,6 +163,7 @@ const std::vector<Key>& Keys() {
     k.push_back(IntKey("hidden_width", &BrhpoConfig::hidden_width, 1));
     k.push_back(IntKey("hidden_layers", &BrhpoConfig::hidden_layers, 1));
     k.push_back(FloatKey("gamma", &BrhpoConfig::gamma, 0.0f));
+    k.push_back(FloatKey("high_gamma", &BrhpoConfig::high_gamma, 0.0f));
     k.push_back(FloatKey("tau", &BrhpoConfig::tau, 0.0f));
     k.push_back(IntKey("target_update_interval", &BrhpoConfig::target_update_interval, 1));
     k.push_back(FloatKey("critic_lr", &BrhpoConfig::critic_lr, 0.0f));
@@ -227,6 +228,7 @@ void BrhpoConfig::Validate() const {
   if (k < 1) fail("k", "must be >= 1");
   if (lambda1 < 0 || lambda2 < 0) fail(lambda1 < 0 ? "lambda1" : "lambda2", "must be >= 0");
   if (!(gamma >= 0 && gamma <= 1)) fail("gamma", "must be in [0, 1]");
+  if (!(high_gamma >= 0 && high_gamma <= 1)) fail("high_gamma", "must be in [0, 1] (0: gamma)");
   if (!(tau > 0 && tau <= 1)) fail("tau", "must be in (0, 1]");
   if (threads != 1 && threads != 2) fail("threads", "must be 1 or 2");
   if (batch_size > low_replay) fail("batch_size", "must not exceed low_replay");
@@ -354,6 +356,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->high_relabel = 0;
   c->low_relabel = 0;
   c->low_alpha = 0.2f;
+  c->high_gamma = 0.0f;
 }
 
 void SetConfigValue(BrhpoConfig* config, const std::string& key, const std::string& value,

@@ -110,12 +110,16 @@ struct BrhpoConfig {
   bool value_cap = false;  //  false   false
 
   // ---- SAC, both levels (paper appendix) ----
-  int batch_size = 128;            // samples per update (paper)
-  int64_t high_replay = 100000;    // capacity of D_h (paper 1e5)
-  int64_t low_replay = 1000000;    // capacity of D_l (paper 1e6); also the flat SAC's buffer
-  int hidden_width = 256;          // units per hidden layer (paper)
-  int hidden_layers = 2;           // hidden layers (paper)
-  float gamma = 0.99f;             // discount per transition at each level (paper)
+  int batch_size = 128;          // samples per update (paper)
+  int64_t high_replay = 100000;  // capacity of D_h (paper 1e5)
+  int64_t low_replay = 1000000;  // capacity of D_l (paper 1e6); also the flat SAC's buffer
+  int hidden_width = 256;        // units per hidden layer (paper)
+  int hidden_layers = 2;         // hidden layers (paper)
+  float gamma = 0.99f;           // discount per transition at each level (paper)
+  // The high level's discount per subtask, when > 0 (0: gamma, the paper's). Both levels
+  // bootstrap through the time limit, so with gamma 0.99 per subtask the high level's horizon
+  // is about 100 subtasks, many episodes (agent/brhpo/README.md, "Reacher3D", eighth sitting).
+  float high_gamma = 0.0f;
   float tau = 0.005f;              // Polyak factor (paper)
   int target_update_interval = 2;  // updates between target updates (paper)
   float critic_lr = 1e-3f;         // Q learning rate (paper)

@@ -192,6 +192,22 @@ TEST_F(ScalesTest, HighTargetEntropyIsPerSubgoalDimension) {
                   -static_cast<float>(spec_.action_dim));
 }
 
+TEST_F(ScalesTest, HighGammaIsTheHighLevelsDiscountOnly) {
+  BrhpoConfig c = Paper();
+  EXPECT_FLOAT_EQ(BrhpoAgent(c, spec_, init_).high()->config().gamma, c.gamma);  // 0: gamma
+  c.high_gamma = 0.9f;
+  BrhpoAgent agent(c, spec_, init_);
+  EXPECT_FLOAT_EQ(agent.high()->config().gamma, 0.9f);
+  EXPECT_FLOAT_EQ(agent.low().config().gamma, c.gamma);
+  c.high_gamma = 1.5f;
+  try {
+    c.Validate();
+    ADD_FAILURE() << "high_gamma 1.5 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("high_gamma"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(ScalesTest, BonusClipsR) {
   // The achieved goal runs away from the subgoal: R = D(end, g) / D(start, g) > 2 for a
   // subgoal close to the start.

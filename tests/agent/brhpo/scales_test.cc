@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -208,30 +209,38 @@ TEST_F(ScalesTest, HighGammaIsTheHighLevelsDiscountOnly) {
   }
 }
 
+// One subtask whose achieved goal runs away from a subgoal next to its start (subgoal box
+// [0.05, 0.1]^2, R = D(end, g) / D(start, g) > 5), then every low-level reward stored for it
+// checked against r_l - lambda2 * r_used(s). Returns the subtask.
+SubtaskSummary CheckRunAwayBonus(const BrhpoConfig& c, EnvSpec spec,
+                                 const std::function<float(const SubtaskSummary&)>& r_used,
+                                 const std::string& what) {
+  spec.subgoal_space.low = Eigen::Vector2f(0.05f, 0.05f);
+  spec.subgoal_space.high = Eigen::Vector2f(0.1f, 0.1f);
+  Rng init(3), rng(4);
+  BrhpoAgent agent(c, spec, init);
+  const Eigen::VectorXf ag0 = Eigen::Vector2f(0, 0);
+  agent.BeginEpisode(StartAt(ag0));
+  const auto path = Drive(&agent, ag0, 4, Eigen::Vector2f(-0.5f, -0.5f), false, rng);
+  const SubtaskSummary s = agent.last_subtask();
+  EXPECT_GT(s.reachability, 5.0f) << what;
+  Batch b = agent.low_replay().MakeBatch(64);
+  agent.low_replay().Sample(rng, &b);
+  for (int i = 0; i < b.size(); ++i) {
+    const int j = static_cast<int>(b.obs(2, i));  // step tag
+    const float rl = -(path[j + 1] - s.subgoal).norm();
+    EXPECT_NEAR(b.reward[i], rl - c.lambda2 * r_used(s), 1e-3) << what;
+  }
+  return s;
+}
+
 TEST_F(ScalesTest, BonusClipsR) {
-  // The achieved goal runs away from the subgoal: R = D(end, g) / D(start, g) > 2 for a
-  // subgoal close to the start.
   for (float r_max : {0.0f, 2.0f}) {
     BrhpoConfig c = Paper();
     c.bonus_r_max = r_max;
-    EnvSpec spec = spec_;
-    spec.subgoal_space.low = Eigen::Vector2f(0.05f, 0.05f);
-    spec.subgoal_space.high = Eigen::Vector2f(0.1f, 0.1f);
-    Rng init(3), rng(4);
-    BrhpoAgent agent(c, spec, init);
-    const Eigen::VectorXf ag0 = Eigen::Vector2f(0, 0);
-    agent.BeginEpisode(StartAt(ag0));
-    const auto path = Drive(&agent, ag0, 4, Eigen::Vector2f(-0.5f, -0.5f), false, rng);
-    const SubtaskSummary& s = agent.last_subtask();
-    ASSERT_GT(s.reachability, 5.0f);
-    Batch b = agent.low_replay().MakeBatch(64);
-    agent.low_replay().Sample(rng, &b);
-    for (int i = 0; i < b.size(); ++i) {
-      const int j = static_cast<int>(b.obs(2, i));  // step tag
-      const float rl = -(path[j + 1] - s.subgoal).norm();
-      const float r_used = r_max > 0 ? r_max : s.reachability;
-      EXPECT_NEAR(b.reward[i], rl - c.lambda2 * r_used, 1e-3) << "r_max " << r_max;
-    }
+    CheckRunAwayBonus(
+        c, spec_, [r_max](const SubtaskSummary& s) { return r_max > 0 ? r_max : s.reachability; },
+        "r_max " + std::to_string(r_max));
   }
 }
 
@@ -241,28 +250,16 @@ TEST_F(ScalesTest, ReachFloorBoundsTheBonusNotTheReportedR) {
   for (float floor : {0.0f, 1.0f}) {
     BrhpoConfig c = Paper();
     c.reach_floor = floor;
-    EnvSpec spec = spec_;
-    spec.subgoal_space.low = Eigen::Vector2f(0.05f, 0.05f);
-    spec.subgoal_space.high = Eigen::Vector2f(0.1f, 0.1f);
-    Rng init(3), rng(4);
-    BrhpoAgent agent(c, spec, init);
-    const Eigen::VectorXf ag0 = Eigen::Vector2f(0, 0);
-    agent.BeginEpisode(StartAt(ag0));
-    const auto path = Drive(&agent, ag0, 4, Eigen::Vector2f(-0.5f, -0.5f), false, rng);
-    const SubtaskSummary& s = agent.last_subtask();
+    auto learnt = [floor](const SubtaskSummary& s) {
+      const float start = (s.start - s.subgoal).norm(), end = (s.end - s.subgoal).norm();
+      return end / std::max(start, floor);
+    };
+    const SubtaskSummary s = CheckRunAwayBonus(c, spec_, learnt, "floor " + std::to_string(floor));
     const float start = (s.start - s.subgoal).norm(), end = (s.end - s.subgoal).norm();
-    ASSERT_LT(start, floor + 0.2f);  // a subgoal inside the floor when there is one
+    ASSERT_LT(start, 0.2f);  // a subgoal inside the floor
     EXPECT_NEAR(s.reachability, end / start, 1e-4) << "the reported R is Eq. 4's";
-    const float learnt = floor > 0 ? end / std::max(start, floor) : end / start;
     if (floor > 0) {
-      EXPECT_LT(learnt, 0.5f * s.reachability);
-    }
-    Batch b = agent.low_replay().MakeBatch(64);
-    agent.low_replay().Sample(rng, &b);
-    for (int i = 0; i < b.size(); ++i) {
-      const int j = static_cast<int>(b.obs(2, i));  // step tag
-      const float rl = -(path[j + 1] - s.subgoal).norm();
-      EXPECT_NEAR(b.reward[i], rl - c.lambda2 * learnt, 1e-3) << "floor " << floor;
+      EXPECT_LT(learnt(s), 0.5f * s.reachability);
     }
   }
 }

@@ -325,8 +325,20 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     // +-0.3 m box that failed above had raw observations and no hindsight subgoals).
     c.low_relabel = 4;
     c.clip_reach = true;
-    c.high_target_entropy = 0.0f;
+    c.high_target_entropy = 0.0f;  // the measured target, should high_auto_entropy be set again
     c.subgoal_range = 0.4f;
+    // The high level's side of the arm (agent/brhpo/README.md, "Reacher3D", eighth and ninth
+    // sittings). reach_floor: near the target the ratio's singularity for a "stay here" subgoal
+    // pushed the subgoals outwards and 26 % of the subtasks that started in the goal ball ended
+    // outside it; floored, 99 % stayed. A fixed temperature of 1 and a discount of 0.9 per
+    // subtask: at gamma 0.99 the high critic bootstrapped towards a fixed point near -400 and
+    // diverged late (seed 2: loss 95 -> 6,500, Q -61 -> +316 for rewards <= 0; 0.00 over the
+    // last three evaluations); at 0.9 it stayed bounded (loss 90, Q about -10). Seeds 1-3 with
+    // the three keys: trials/r3-rf01-ha1-hg09-s1..3 (the suite's Reacher3D BrHPO rows).
+    c.reach_floor = 0.1f;
+    c.high_auto_entropy = false;
+    c.high_alpha = 1.0f;
+    c.high_gamma = 0.9f;
   }
   return c;
 }
@@ -357,6 +369,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->low_relabel = 0;
   c->low_alpha = 0.2f;
   c->high_gamma = 0.0f;
+  c->high_alpha = 0.2f;
 }
 
 void SetConfigValue(BrhpoConfig* config, const std::string& key, const std::string& value,

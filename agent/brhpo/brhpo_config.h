@@ -81,7 +81,7 @@ struct BrhpoConfig {
   // lambda1 term); the reported R (train.csv, eval.csv) stays the paper's. Without it a
   // "stay here" subgoal scores drift / ~0: the bonus saturates whatever the low level does and
   // the lambda1 term pushes the high level's subgoals away from psi(s). 0 = off.
-  float reach_floor = 0.0f;  //  0       0
+  float reach_floor = 0.0f;  //  0       Reacher3D: 0.1
   // Both levels observe [obs; psi(s)] (the arm's tip is not in its observation).
   bool observe_achieved = false;  //  false   arms: true
   // Both levels' networks see the observation normalized by the running statistics of every
@@ -119,15 +119,15 @@ struct BrhpoConfig {
   // The high level's discount per subtask, when > 0 (0: gamma, the paper's). Both levels
   // bootstrap through the time limit, so with gamma 0.99 per subtask the high level's horizon
   // is about 100 subtasks, many episodes (agent/brhpo/README.md, "Reacher3D", eighth sitting).
-  float high_gamma = 0.0f;
+  float high_gamma = 0.0f;         // paper 0; Reacher3D default 0.9
   float tau = 0.005f;              // Polyak factor (paper)
   int target_update_interval = 2;  // updates between target updates (paper)
   float critic_lr = 1e-3f;         // Q learning rate (paper)
   float policy_lr = 1e-4f;         // policy learning rate (paper)
   float alpha_lr = 3e-4f;          // log-alpha learning rate when auto-tuning (paper)
-  float high_alpha = 0.2f;         // high-level entropy temperature (initial when auto)
+  float high_alpha = 0.2f;         // high-level temperature (initial when auto); Reacher3D: 1
   float low_alpha = 0.2f;          // low-level entropy temperature (initial when auto)
-  bool high_auto_entropy = false;  // paper table: on for AntPush and AntFall only
+  bool high_auto_entropy = false;  // paper: AntPush, AntFall only; default: all but Reacher3D
   // The high level's automatic-entropy target per subgoal dimension (SAC's -dim: -1; in the
   // normalized units of high_normalized the uniform policy has log 2 = 0.69 per dimension).
   float high_target_entropy = -1.0f;

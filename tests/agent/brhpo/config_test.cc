@@ -65,6 +65,13 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_TRUE(reacher.clip_reach);
   EXPECT_EQ(reacher.high_target_entropy, 0.0f);
   EXPECT_EQ(reacher.subgoal_range, 0.4f);
+  EXPECT_EQ(reacher.reach_floor, 0.1f);
+  EXPECT_FALSE(reacher.high_auto_entropy);
+  EXPECT_EQ(reacher.high_alpha, 1.0f);
+  EXPECT_EQ(reacher.high_gamma, 0.9f);
+  EXPECT_EQ(c.reach_floor, 0.0f);
+  EXPECT_EQ(c.high_alpha, 0.2f);
+  EXPECT_EQ(c.high_gamma, 0.0f);
   EXPECT_EQ(c.low_relabel, 0);
   EXPECT_FALSE(c.clip_reach);
   ApplyPreset(&c, "paper");
@@ -85,6 +92,9 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_FALSE(arm.clip_reach);
   EXPECT_EQ(arm.high_target_entropy, -1.0f);
   EXPECT_EQ(arm.reach_floor, 0.0f);
+  EXPECT_FALSE(arm.high_auto_entropy);
+  EXPECT_EQ(arm.high_alpha, 0.2f);
+  EXPECT_EQ(arm.high_gamma, 0.0f);
   // reach_floor is a key (0 = the paper's R) and takes no negative value.
   BrhpoConfig f = DefaultConfigFor("Reacher3D");
   SetConfigValue(&f, "reach_floor", "0.1", Location{"x.txt", 3, 0, ""});

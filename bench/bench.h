@@ -68,6 +68,9 @@ void RegisterRenderBenchmarks();   // bench_render.cc
 // Time helpers: seconds since an arbitrary epoch (steady clock).
 double NowSeconds();
 
+// printf-style formatting into a string (for Report::Line).
+std::string Fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
 // CPU seconds used by this process so far (all threads). On a shared machine a wall-clock rate
 // depends on the other jobs; a rate per CPU-second hardly does. Inline so that the LibTorch
 // comparator module, which does not link this library, can use it too.

@@ -63,12 +63,6 @@ struct Rate {
   }
 };
 
-std::string Fmt(const char* format, double a, double b = 0, double c = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, a, b, c);
-  return buf;
-}
-
 // GFLOP/s of single-precision products on `threads` threads at once (each thread its own
 // products, each product single-threaded): the best of a 1024^3 Eigen product and of a 256^3
 // product (the networks' largest, in cache) with the GEMM kernel the networks use.
@@ -268,7 +262,7 @@ void RunSacBenchmark(const Options& opts, Report& report) {
       report.Note("libtorch", std::string("LibTorch failed: ") + error);
       return;
     }
-    report.Line(Fmt("LibTorch, %.0f thread(s): best %.0f, worst %.0f updates/s", threads,
+    report.Line(Fmt("LibTorch, %d thread(s): best %.0f, worst %.0f updates/s", threads,
                     r.updates_per_s, r.worst_updates_per_s));
     if (r.updates_per_s > torch_best.updates_per_s) torch_best = r;
     if (threads == 1) torch_one = r;

@@ -1,36 +1,37 @@
 #include "bench/random_actions.h"
 
-#include <Eigen/Core>
-
 #include "bench/bench.h"
-#include "common/rng.h"
 
 namespace brhpo::bench {
 
-double RandomActionStepsPerSecond(GoalEnv& env, double seconds, uint64_t seed, int64_t min_steps) {
-  Rng rng(seed), action_rng(seed + 1);
-  ResetResult reset;
-  StepResult step;
-  const BoxSpace& box = env.action_space();
-  Eigen::VectorXf action(box.dim());
-  env.Reset(rng, GoalMode::kTrain, &reset);
-  const auto one_step = [&] {
+RandomActionStepper::RandomActionStepper(GoalEnv& env, uint64_t seed)
+    : env_(env), rng_(seed), action_rng_(seed + 1), action_(env.action_space().dim()) {
+  env_.Reset(rng_, GoalMode::kTrain, &reset_);
+}
+
+void RandomActionStepper::Steps(int64_t n) {
+  const BoxSpace& box = env_.action_space();
+  for (int64_t k = 0; k < n; ++k) {
     for (int i = 0; i < box.dim(); ++i) {
-      action[i] = static_cast<float>(action_rng.Uniform(box.low[i], box.high[i]));
+      action_[i] = static_cast<float>(action_rng_.Uniform(box.low[i], box.high[i]));
     }
-    env.Step(action, &step);
-    if (step.terminated || step.truncated || step.physics_failed) {
-      env.Reset(rng, GoalMode::kTrain, &reset);
+    env_.Step(action_, &step_);
+    if (step_.terminated || step_.truncated || step_.physics_failed) {
+      env_.Reset(rng_, GoalMode::kTrain, &reset_);
     }
-  };
-  for (int i = 0; i < 50; ++i) one_step();  // warm-up, not timed
+  }
+}
+
+double RandomActionStepsPerSecond(GoalEnv& env, double seconds, uint64_t seed, int64_t min_steps) {
+  RandomActionStepper stepper(env, seed);
+  stepper.Steps(50);  // warm-up, not timed
 
   // Timed, in batches of 50 steps between clock reads.
   int64_t steps = 0;
   const double start = NowSeconds();
   double now = start;
   while (now - start < seconds || steps < min_steps) {
-    for (int i = 0; i < 50; ++i) one_step();
+    stepper.Steps(50);
     steps += 50;
     now = NowSeconds();
   }

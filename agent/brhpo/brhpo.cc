@@ -471,8 +471,16 @@ void BrhpoAgent::SampleBatch(const ReplayBuffer& replay, Rng& rng, Batch* batch)
 // actor loss + lambda1 * R~ (Eq. 7); its critic learns from the task reward only.
 void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   if (env_step % config_.low_update_every == 0 && low_replay_->size() >= config_.batch_size) {
+    const double t0 = profile_ != nullptr ? StepProfile::Now() : 0.0;
     SampleBatch(*low_replay_, rng, &low_batch_);
+    const double t1 = profile_ != nullptr ? StepProfile::Now() : 0.0;
     const SacUpdateStats s = low_->Update(low_batch_, rng);
+    if (profile_ != nullptr) {
+      const double t2 = StepProfile::Now();
+      profile_->low_sample += t1 - t0;
+      profile_->low_update += t2 - t1;
+      ++profile_->low_updates;
+    }
     RequireFiniteUpdate(s, "low", env_step);
     ++totals_.low_updates;
     totals_.low_critic_loss += s.critic_loss;
@@ -484,8 +492,16 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   }
   if (!hierarchical()) return;
   if (env_step % config_.HighUpdateEvery() == 0 && high_replay_->size() >= config_.batch_size) {
+    const double t0 = profile_ != nullptr ? StepProfile::Now() : 0.0;
     SampleBatch(*high_replay_, rng, &high_batch_);
+    const double t1 = profile_ != nullptr ? StepProfile::Now() : 0.0;
     const SacUpdateStats s = high_->Update(high_batch_, rng, reachability_term_.get());
+    if (profile_ != nullptr) {
+      const double t2 = StepProfile::Now();
+      profile_->high_sample += t1 - t0;
+      profile_->high_update += t2 - t1;
+      ++profile_->high_updates;
+    }
     RequireFiniteUpdate(s, "high", env_step);
     ++totals_.high_updates;
     totals_.high_critic_loss += s.critic_loss;
@@ -497,6 +513,17 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
     totals_.high_q_grad += s.q_grad_norm;
     totals_.high_reg_grad += s.extra_grad_norm;
     totals_.high_value_capped += s.value_capped;
+  }
+}
+
+void BrhpoAgent::ExtraLowUpdate(Rng& rng) {
+  if (low_replay_->size() < config_.batch_size) {
+    throw Error("BrhpoAgent::ExtraLowUpdate: D_l holds fewer transitions than a batch");
+  }
+  SampleBatch(*low_replay_, rng, &low_batch_);
+  const SacUpdateStats s = low_->Update(low_batch_, rng);
+  if (!std::isfinite(s.critic_loss) || !std::isfinite(s.actor_loss)) {
+    throw Error("BrhpoAgent::ExtraLowUpdate: the update gave a non-finite loss");
   }
 }
 

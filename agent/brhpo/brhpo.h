@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 
@@ -83,6 +84,22 @@ struct UpdateTotals {
   double low_value_capped = 0, high_value_capped = 0;
 };
 
+// Wall-clock seconds that training steps spend in each of their parts, filled while a
+// profile is set (Trainer::set_profile; `brhpo bench train` prints it). The agent fills the
+// updates' parts, the trainer the rest; `total` is the whole Step, so total minus the parts is
+// the bookkeeping.
+struct StepProfile {
+  double total = 0, act = 0, env = 0, observe = 0;
+  double low_sample = 0, low_update = 0, high_sample = 0, high_update = 0;
+  int64_t steps = 0, low_updates = 0, high_updates = 0;
+
+  // Seconds on the steady clock.
+  static double Now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+};
+
 class BrhpoAgent {
  public:
   // Validates config (brhpo::Error naming a bad field) and builds the levels; all weights
@@ -108,6 +125,12 @@ class BrhpoAgent {
   // one low-level update per low_update_every steps once D_l holds a batch, one high-level
   // update per high_update_every steps once D_h holds a batch.
   void UpdateAfterStep(int64_t env_step, Rng& rng);
+  // One low-level update outside the schedule (a batch from D_l and a SAC step), for
+  // benchmarks that time updates back to back. Requires D_l to hold a batch.
+  void ExtraLowUpdate(Rng& rng);
+  // While profile is not null, UpdateAfterStep adds the seconds of its batch draws and SAC
+  // steps to it (not owned; null turns profiling off).
+  void set_profile(StepProfile* profile) { profile_ = profile; }
 
   // ---- State ----
   const BrhpoConfig& config() const { return config_; }
@@ -158,6 +181,7 @@ class BrhpoAgent {
   // normalize_obs: the statistics of every training observation; the networks' observation
   // inputs (Act's and the sampled batches') go through it. Null otherwise.
   std::unique_ptr<ObsNormalizer> obs_norm_;
+  StepProfile* profile_ = nullptr;                     // set_profile
   Eigen::VectorXf net_input_;                          // NetInput's scratch (net_obs_dim_)
   std::unique_ptr<ActorExtraTerm> reachability_term_;  // lambda1 * R~ (null when lambda1 = 0)
 

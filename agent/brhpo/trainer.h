@@ -88,6 +88,10 @@ class Trainer {
   // and at an episode end the evaluation due. Returns false, without stepping, once training
   // is done.
   bool Step();
+  // While profile is not null, every Step adds the seconds of its parts to it (StepProfile;
+  // not owned; null turns profiling off). For benchmarks: it reads the clock about eight times
+  // a step.
+  void set_profile(StepProfile* profile);
 
   bool done() const;
   bool at_episode_boundary() const { return !episode_open_; }
@@ -127,9 +131,10 @@ class Trainer {
   GoalEnv* eval_env_;
   std::function<void(GoalEnv&)> before_eval_;
   std::unique_ptr<BrhpoAgent> agent_;
-  Rng env_rng_;     // episode resets
-  Rng act_rng_;     // exploration noise and the start phase's uniform draws
-  Rng update_rng_;  // replay sampling and update noise
+  StepProfile* profile_ = nullptr;  // set_profile
+  Rng env_rng_;                     // episode resets
+  Rng act_rng_;                     // exploration noise and the start phase's uniform draws
+  Rng update_rng_;                  // replay sampling and update noise
 
   int64_t env_steps_ = 0;
   int64_t episodes_ = 0;

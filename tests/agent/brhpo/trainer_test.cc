@@ -149,6 +149,42 @@ TEST(Trainer, SameSeedSameRunAndOtherSeedOtherRun) {
   EXPECT_NE(runs[0].episodes.back().episode_return, runs[2].episodes.back().episode_return);
 }
 
+// A profiled run (`bench train`'s StepProfile) counts every step and update, its parts add up
+// to no more than the whole, and profiling changes nothing the run does.
+TEST(Trainer, ProfileCountsThePartsAndChangesNothing) {
+  Recorded plain, profiled;
+  {
+    PointEnv env, eval_env;
+    Trainer t(TinyConfig(Algo::kBrhpo), &env, &eval_env);
+    RunToEnd(&t, &plain);
+  }
+  PointEnv env, eval_env;
+  Trainer t(TinyConfig(Algo::kBrhpo), &env, &eval_env);
+  StepProfile profile;
+  t.set_profile(&profile);
+  RunToEnd(&t, &profiled);
+  ASSERT_EQ(plain.episodes.size(), profiled.episodes.size());
+  for (size_t i = 0; i < plain.episodes.size(); ++i) {
+    ExpectSameEpisode(plain.episodes[i], profiled.episodes[i]);
+  }
+  EXPECT_EQ(profile.steps, 200);
+  EXPECT_EQ(profile.low_updates, 181);  // the schedule of UpdateCountsPerLevel
+  EXPECT_EQ(profile.high_updates, 25);
+  const double parts = profile.act + profile.env + profile.observe + profile.low_sample +
+                       profile.low_update + profile.high_sample + profile.high_update;
+  EXPECT_GT(profile.low_update, 0.0);
+  EXPECT_GT(profile.high_update, 0.0);
+  EXPECT_GT(profile.env, 0.0);
+  EXPECT_LE(parts, profile.total);
+  // Turned off, nothing more is counted; ExtraLowUpdate adds one update outside the schedule.
+  t.set_profile(nullptr);
+  const int64_t before = t.agent().low().update_count();
+  Rng rng(3);
+  t.agent().ExtraLowUpdate(rng);
+  EXPECT_EQ(t.agent().low().update_count(), before + 1);
+  EXPECT_EQ(profile.low_updates, 181);
+}
+
 TEST(Trainer, ResumeEqualsUninterrupted) {
   // The paper preset, the project's defaults (hindsight copies drawn at episode ends, the
   // normalized high level) and flat SAC.

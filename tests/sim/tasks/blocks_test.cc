@@ -1,7 +1,10 @@
 // Movable blocks behave as the tasks need: AntPush's block slides when pushed and stops at
 // walls; AntFall's block drops into the chasm when pushed over it and then bears the ant.
 // The pushing is done by the point robot under a scripted controller in copies of the shipped
-// worlds (only the robot replaced), the bearing by the shipped AntFall with its ant.
+// worlds (only the robot replaced), the bearing by the shipped AntFall with its ant. Each runs
+// at the worlds' 0.01 s physics substep and at 0.02 s (MuJoCo's ant timestep; issue 12 asks
+// whether the slower worlds can take it): the same tolerances hold at both, but for the drop
+// (below).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,12 +17,21 @@
 namespace brhpo {
 namespace {
 
-std::unique_ptr<TaskEnv> PointCopyOf(const std::string& world) {
+// The shipped world's text at the given physics substep (s).
+std::string AtSubstep(const std::string& world, double substep) {
   std::string text = tasks_test::ReadShippedWorld(world);
+  EXPECT_EQ(text.find("\nphysics_substep:"), std::string::npos) << world << " sets its own";
+  return text + "physics_substep: " + std::to_string(substep) + "\n";
+}
+
+std::unique_ptr<TaskEnv> PointCopyOf(const std::string& world, double substep) {
+  std::string text = AtSubstep(world, substep);
   text = tasks_test::ReplaceKey(text, "robot", "robots/models/point/point.urdf");
   text = tasks_test::ReplaceKey(text, "episode_steps", "600");
   return MakeEnv(LoadWorldFromString(text, world + "_point.yaml"));
 }
+
+class BlocksTest : public ::testing::TestWithParam<double> {};
 
 // Drives the point along `waypoints` for `steps` control steps, calling watch() after each.
 template <typename Watch>
@@ -38,8 +50,8 @@ void Drive(TaskEnv& env, const std::vector<Eigen::Vector2d>& waypoints, int step
   }
 }
 
-TEST(BlocksTest, AntPushBlockSlidesWhenPushedAndStopsAtTheWall) {
-  auto made = PointCopyOf("AntPush");
+TEST_P(BlocksTest, AntPushBlockSlidesWhenPushedAndStopsAtTheWall) {
+  auto made = PointCopyOf("AntPush", GetParam());
   auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
   ASSERT_NE(env, nullptr);
   ASSERT_EQ(env->blocks().size(), 1u);
@@ -60,8 +72,12 @@ TEST(BlocksTest, AntPushBlockSlidesWhenPushedAndStopsAtTheWall) {
   EXPECT_LT(env->physics().BlockVelocity(block).norm(), 0.05) << "it must be at rest";
 }
 
-TEST(BlocksTest, AntFallBlockDropsIntoTheChasmWhenPushed) {
-  auto made = PointCopyOf("AntFall");
+// At the worlds' substep only: at 0.02 s the point snags on the seam between two of the
+// platform's floor tiles (x = 4, on its way to the cell behind the block) and never reaches
+// the block (measured 2026-12-22; bench/README.md, "Physics substep"), so the worlds keep
+// 0.01 s.
+TEST(BlocksAtWorldSubstep, AntFallBlockDropsIntoTheChasmWhenPushed) {
+  auto made = PointCopyOf("AntFall", 0.01);
   auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
   ASSERT_NE(env, nullptr);
   const int block = env->blocks()[0];
@@ -72,13 +88,16 @@ TEST(BlocksTest, AntFallBlockDropsIntoTheChasmWhenPushed) {
   // From the start to the cell behind the block, then push it +y over the chasm.
   Drive(*env, {{0, 0}, {8, 0}, {8, 15}}, 450, [] {});
   const Eigen::Vector3d end = env->physics().BlockPosition(block);
-  EXPECT_NEAR(end.y(), 16.0, 0.1) << "the block must slide the full 8 m of its y travel";
+  Eigen::VectorXd pusher(env->physics().num_joints(env->robot()));
+  env->physics().GetJointPositions(env->robot(), pusher);  // the point's x and y slides
+  EXPECT_NEAR(end.y(), 16.0, 0.1) << "the block must slide the full 8 m of its y travel (the "
+                                  << "point ended at " << pusher.transpose() << ")";
   EXPECT_NEAR(end.z(), 2.0, 0.1) << "the block must have dropped 4 m, its top flush at z = 4";
   EXPECT_NEAR(end.x(), 8.0, 1e-6) << "the block has no x joint";
 }
 
-TEST(BlocksTest, AntFallBlockInTheChasmBearsTheAnt) {
-  auto made = MakeEnv("AntFall");
+TEST_P(BlocksTest, AntFallBlockInTheChasmBearsTheAnt) {
+  auto made = MakeEnv(LoadWorldFromString(AtSubstep("AntFall", GetParam()), "AntFall.yaml"));
   auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
   ASSERT_NE(env, nullptr);
   PhysicsWorld& p = env->physics();
@@ -105,6 +124,12 @@ TEST(BlocksTest, AntFallBlockInTheChasmBearsTheAnt) {
   EXPECT_NEAR(p.BlockPosition(block).z(), 2.0, 0.05);
   EXPECT_LT(torso_after(0.0, 16.0), 2.0) << "the open pit must not";
 }
+
+INSTANTIATE_TEST_SUITE_P(Substeps, BlocksTest, ::testing::Values(0.01, 0.02),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           return info.param < 0.015 ? std::string("substep10ms")
+                                                     : std::string("substep20ms");
+                         });
 
 }  // namespace
 }  // namespace brhpo

@@ -23,6 +23,7 @@
 
 #include "agent/sac/detail_sac.h"
 #include "agent/sac/gemm.h"
+#include "agent/sac/replay_buffer.h"
 #include "agent/sac/sac.h"
 #include "bench/bench.h"
 #include "bench/bench_sac_libtorch.h"
@@ -281,7 +282,50 @@ void RunSacBenchmark(const Options& opts, Report& report) {
 
 }  // namespace
 
+// Replay gathers: microseconds per batch of 128 drawn from a full replay of the paper's 1M
+// transitions (AntMaze's sizes: obs 29, goal 2, action 8), where nearly every sample misses the
+// caches, against one holding 4,096 (the few thousand of a `bench train` window, which fit in
+// them). --set obs=, capacity=.
+void RunReplayBenchmark(const Options& opts, Report& report) {
+  const int obs = static_cast<int>(opts.Param("obs", 29)), goal = 2, action = 8, batch = 128;
+  const int64_t capacity = static_cast<int64_t>(opts.Param("capacity", 1000000));
+  Rng fill_rng(1);
+  Eigen::VectorXf o(obs), g(goal), a(action);
+  double us[2] = {0, 0};
+  const int64_t sizes[2] = {capacity, 4096};
+  for (int which = 0; which < 2; ++which) {
+    ReplayBuffer replay(capacity, obs, goal, action);
+    for (int64_t i = 0; i < sizes[which]; ++i) {
+      for (int j = 0; j < obs; ++j) o[j] = static_cast<float>(fill_rng.Uniform(-1, 1));
+      g.setConstant(static_cast<float>(i % 7));
+      a.setConstant(0.5f);
+      replay.Add(o, g, a, -1.0f, o, g, 1.0f);
+    }
+    Batch b = replay.MakeBatch(batch);
+    Rng rng(2);
+    for (int i = 0; i < 200; ++i) replay.Sample(rng, &b);  // warm-up
+    int64_t n = 0;
+    const double start = NowSeconds();
+    double now = start;
+    while (now - start < opts.seconds / 2 || n < 1000) {
+      for (int i = 0; i < 100; ++i) replay.Sample(rng, &b);
+      n += 100;
+      now = NowSeconds();
+    }
+    us[which] = 1e6 * (now - start) / static_cast<double>(n);
+  }
+  report.Line(Fmt("batch of %d from %lld transitions: %.1f us; from 4,096: %.1f us", batch,
+                  static_cast<long long>(capacity), us[0], us[1]));
+  report.Figure("sample_us_full", us[0], "us per batch");
+  report.Figure("sample_us_4096", us[1], "us per batch");
+  report.Figure("full_vs_4096", us[0] / us[1], "");
+}
+
 void RegisterSacBenchmarks() {
+  Register({"replay",
+            "microseconds per 128-sample batch from a full 1M-transition replay and from a "
+            "4,096-transition one",
+            RunReplayBenchmark});
   Register({"sac",
             "SAC updates/s and batch-1 actions/s at the paper's sizes, GFLOP/s vs measured peak, "
             "and the same update in LibTorch where available",

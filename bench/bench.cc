@@ -1,11 +1,11 @@
 #include "bench/bench.h"
 
-#include <chrono>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
+#include "common/clock.h"
 #include "common/error.h"
 
 namespace brhpo::bench {
@@ -89,10 +89,7 @@ const Benchmark* Find(const std::string& name) {
   return nullptr;
 }
 
-double NowSeconds() {
-  using Clock = std::chrono::steady_clock;
-  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
-}
+double NowSeconds() { return SteadySeconds(); }
 
 std::string Fmt(const char* format, ...) {
   char buf[512];

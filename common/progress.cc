@@ -3,8 +3,9 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <utility>
+
+#include "common/clock.h"
 
 namespace brhpo {
 
@@ -33,14 +34,6 @@ void ProgressLine::Break() {
   open_ = false;
   open_length_ = 0;
 }
-
-namespace {
-
-double SteadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-}  // namespace
 
 ProgressCounter::ProgressCounter(std::string label, std::string unit, ProgressLine line,
                                  std::function<double()> clock)

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <thread>
 
+#include "common/clock.h"
 #include "common/error.h"
 #include "common/text.h"
 #include "experiments/run_state.h"
@@ -28,10 +29,6 @@ std::atomic<int> g_signal_count{0};
 extern "C" void OnRunnerSignal(int sig) {
   g_signal.store(sig);
   g_signal_count.fetch_add(1);
-}
-
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::string UtcNow() {
@@ -141,7 +138,7 @@ class LocalRunner {
 LocalRunSummary LocalRunner::Run() {
   ProbeAll();
   InstallSignalHandlers();
-  start_ = Now();
+  start_ = SteadySeconds();
   start_steps_ = Progress();
   for (const PlannedRun& r : sweep_.runs) total_steps_ += r.steps;
 
@@ -238,7 +235,7 @@ void LocalRunner::Print(bool force) {
   }
   size_t queued = 0;
   for (size_t i = next_; i < n_; ++i) queued += Queued(i);
-  const double elapsed = Now() - start_;
+  const double elapsed = SteadySeconds() - start_;
   const int64_t now_steps = Progress();
   const double rate = elapsed > 0 ? (now_steps - start_steps_) / elapsed : 0;
   // The counts decide whether this is news; the rate and ETA alone do not.
@@ -248,7 +245,8 @@ void LocalRunner::Print(bool force) {
                 summary_.busy_elsewhere > 0
                     ? (", " + std::to_string(summary_.busy_elsewhere) + " busy elsewhere").c_str()
                     : "");
-  if (!force && counts == last_line_ && Now() - last_print_ < options_.progress_seconds) return;
+  if (!force && counts == last_line_ && SteadySeconds() - last_print_ < options_.progress_seconds)
+    return;
   char line[256];
   std::snprintf(line, sizeof(line), "%s; %.0f steps/s; ETA %s", counts, rate,
                 rate > 0 ? FormatDuration((total_steps_ - now_steps) / rate).c_str() : "?");
@@ -259,7 +257,7 @@ void LocalRunner::Print(bool force) {
   }
   std::fflush(options_.out);
   last_line_ = counts;
-  last_print_ = Now();
+  last_print_ = SteadySeconds();
 }
 
 // Starts queued runs while a slot is free (none after a signal).

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "agent/brhpo/reachability_term.h"
+#include "common/clock.h"
 #include "common/error.h"
 
 namespace brhpo {
@@ -471,12 +472,12 @@ void BrhpoAgent::SampleBatch(const ReplayBuffer& replay, Rng& rng, Batch* batch)
 // actor loss + lambda1 * R~ (Eq. 7); its critic learns from the task reward only.
 void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   if (env_step % config_.low_update_every == 0 && low_replay_->size() >= config_.batch_size) {
-    const double t0 = profile_ != nullptr ? StepProfile::Now() : 0.0;
+    const double t0 = profile_ != nullptr ? SteadySeconds() : 0.0;
     SampleBatch(*low_replay_, rng, &low_batch_);
-    const double t1 = profile_ != nullptr ? StepProfile::Now() : 0.0;
+    const double t1 = profile_ != nullptr ? SteadySeconds() : 0.0;
     const SacUpdateStats s = low_->Update(low_batch_, rng);
     if (profile_ != nullptr) {
-      const double t2 = StepProfile::Now();
+      const double t2 = SteadySeconds();
       profile_->low_sample += t1 - t0;
       profile_->low_update += t2 - t1;
       ++profile_->low_updates;
@@ -492,12 +493,12 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   }
   if (!hierarchical()) return;
   if (env_step % config_.HighUpdateEvery() == 0 && high_replay_->size() >= config_.batch_size) {
-    const double t0 = profile_ != nullptr ? StepProfile::Now() : 0.0;
+    const double t0 = profile_ != nullptr ? SteadySeconds() : 0.0;
     SampleBatch(*high_replay_, rng, &high_batch_);
-    const double t1 = profile_ != nullptr ? StepProfile::Now() : 0.0;
+    const double t1 = profile_ != nullptr ? SteadySeconds() : 0.0;
     const SacUpdateStats s = high_->Update(high_batch_, rng, reachability_term_.get());
     if (profile_ != nullptr) {
-      const double t2 = StepProfile::Now();
+      const double t2 = SteadySeconds();
       profile_->high_sample += t1 - t0;
       profile_->high_update += t2 - t1;
       ++profile_->high_updates;

@@ -19,7 +19,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <chrono>
 #include <cstdint>
 #include <memory>
 
@@ -92,12 +91,6 @@ struct StepProfile {
   double total = 0, act = 0, env = 0, observe = 0;
   double low_sample = 0, low_update = 0, high_sample = 0, high_update = 0;
   int64_t steps = 0, low_updates = 0, high_updates = 0;
-
-  // Seconds on the steady clock.
-  static double Now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-  }
 };
 
 class BrhpoAgent {

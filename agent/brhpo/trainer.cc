@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "common/clock.h"
 #include "common/error.h"
 
 namespace brhpo {
@@ -140,19 +141,19 @@ bool Trainer::Step() {
   episode_finished_ = eval_finished_ = checkpoint_due_ = false;
   if (done()) return false;
   const bool timed = profile_ != nullptr;
-  const double t0 = timed ? StepProfile::Now() : 0.0;
+  const double t0 = timed ? SteadySeconds() : 0.0;
   if (!episode_open_) BeginEpisode();
-  const double t1 = timed ? StepProfile::Now() : 0.0;
+  const double t1 = timed ? SteadySeconds() : 0.0;
 
   // Act (uniformly during the start phase), step, learn.
   const ActMode mode = env_steps_ < config_.start_steps ? ActMode::kRandom : ActMode::kExplore;
   const Eigen::VectorXf& action =
       agent_->Act(state_.observation, state_.achieved_goal, mode, act_rng_);
-  const double t2 = timed ? StepProfile::Now() : 0.0;
+  const double t2 = timed ? SteadySeconds() : 0.0;
   env_->Step(action, &step_);
-  const double t3 = timed ? StepProfile::Now() : 0.0;
+  const double t3 = timed ? SteadySeconds() : 0.0;
   const bool subtask_ended = agent_->Observe(step_, /*learn=*/true, &update_rng_);
-  const double t4 = timed ? StepProfile::Now() : 0.0;
+  const double t4 = timed ? SteadySeconds() : 0.0;
   ++env_steps_;
   agent_->UpdateAfterStep(env_steps_, update_rng_);
 
@@ -168,7 +169,7 @@ bool Trainer::Step() {
   state_.achieved_goal = step_.achieved_goal;
   if (step_.terminated || step_.truncated || step_.physics_failed) EndEpisode(step_);
   if (timed) {
-    profile_->total += StepProfile::Now() - t0;
+    profile_->total += SteadySeconds() - t0;
     profile_->env += (t1 - t0) + (t3 - t2);  // the reset at an episode start counts as env
     profile_->act += t2 - t1;
     profile_->observe += t4 - t3;

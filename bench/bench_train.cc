@@ -120,19 +120,19 @@ void RunTrainBench(const Options& options, Report& report) {
               std::to_string(LoadAverage()) + " after the timed window; training used " +
               std::to_string(train_cpu_s / train_s) + " CPUs on average");
   const double us = 1e6 / steps;  // microseconds per training step, per second of a part
-  const double low_us = profile.low_updates > 0 ? 1e6 / profile.low_updates : 0.0;
+  const double low_us = profile.low.count > 0 ? 1e6 / profile.low.count : 0.0;
   const double rest = profile.total - profile.act - profile.env - profile.observe -
-                      profile.low_sample - profile.low_update - profile.high_sample -
-                      profile.high_update;
+                      profile.low.sample - profile.low.step - profile.high.sample -
+                      profile.high.step;
   report.Line(
       Fmt("a training step, %.0f us: env %.0f, act %.0f, observe %.0f, low update %.0f "
           "(batch draw %.0f), high update %.0f per step (batch draw %.0f), the rest %.0f",
           profile.total * us, profile.env * us, profile.act * us, profile.observe * us,
-          (profile.low_sample + profile.low_update) * us, profile.low_sample * us,
-          (profile.high_sample + profile.high_update) * us, profile.high_sample * us, rest * us));
+          (profile.low.sample + profile.low.step) * us, profile.low.sample * us,
+          (profile.high.sample + profile.high.step) * us, profile.high.sample * us, rest * us));
   const double update_alone_us = 1e6 * update_s / extra_updates;
   const double env_alone_us = 1e6 * env_s / probe_steps;
-  const double in_loop_update_us = (profile.low_sample + profile.low_update) * low_us;
+  const double in_loop_update_us = (profile.low.sample + profile.low.step) * low_us;
   const double in_loop_env_us = profile.env * us;
   report.Line(
       Fmt("the same parts alone: low update %.0f us back to back (%.0f in training), env "
@@ -156,7 +156,7 @@ void RunTrainBench(const Options& options, Report& report) {
   // The step's time outside the env step and the low update (acting, storing, the high
   // update, bookkeeping), as a share of the step.
   report.Figure("other_share",
-                1.0 - (profile.env + profile.low_sample + profile.low_update) / profile.total, "");
+                1.0 - (profile.env + profile.low.sample + profile.low.step) / profile.total, "");
   // Load-independent: steps per CPU-second of the training blocks, and the rate that would
   // give on `threads` otherwise idle cores (an estimate: a waiting thread's spin counts as CPU
   // time, a sleeping one's does not).

@@ -472,16 +472,8 @@ void BrhpoAgent::SampleBatch(const ReplayBuffer& replay, Rng& rng, Batch* batch)
 // actor loss + lambda1 * R~ (Eq. 7); its critic learns from the task reward only.
 void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   if (env_step % config_.low_update_every == 0 && low_replay_->size() >= config_.batch_size) {
-    const double t0 = profile_ != nullptr ? SteadySeconds() : 0.0;
-    SampleBatch(*low_replay_, rng, &low_batch_);
-    const double t1 = profile_ != nullptr ? SteadySeconds() : 0.0;
-    const SacUpdateStats s = low_->Update(low_batch_, rng);
-    if (profile_ != nullptr) {
-      const double t2 = SteadySeconds();
-      profile_->low_sample += t1 - t0;
-      profile_->low_update += t2 - t1;
-      ++profile_->low_updates;
-    }
+    const SacUpdateStats s = SampleAndStep(*low_replay_, *low_, &low_batch_, rng, nullptr,
+                                           profile_ != nullptr ? &profile_->low : nullptr);
     RequireFiniteUpdate(s, "low", env_step);
     ++totals_.low_updates;
     totals_.low_critic_loss += s.critic_loss;
@@ -493,16 +485,9 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   }
   if (!hierarchical()) return;
   if (env_step % config_.HighUpdateEvery() == 0 && high_replay_->size() >= config_.batch_size) {
-    const double t0 = profile_ != nullptr ? SteadySeconds() : 0.0;
-    SampleBatch(*high_replay_, rng, &high_batch_);
-    const double t1 = profile_ != nullptr ? SteadySeconds() : 0.0;
-    const SacUpdateStats s = high_->Update(high_batch_, rng, reachability_term_.get());
-    if (profile_ != nullptr) {
-      const double t2 = SteadySeconds();
-      profile_->high_sample += t1 - t0;
-      profile_->high_update += t2 - t1;
-      ++profile_->high_updates;
-    }
+    const SacUpdateStats s =
+        SampleAndStep(*high_replay_, *high_, &high_batch_, rng, reachability_term_.get(),
+                      profile_ != nullptr ? &profile_->high : nullptr);
     RequireFiniteUpdate(s, "high", env_step);
     ++totals_.high_updates;
     totals_.high_critic_loss += s.critic_loss;
@@ -517,12 +502,28 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
   }
 }
 
+SacUpdateStats BrhpoAgent::SampleAndStep(const ReplayBuffer& replay, Sac& sac, Batch* batch,
+                                         Rng& rng, ActorExtraTerm* extra,
+                                         StepProfile::Updates* timing) {
+  if (timing == nullptr) {
+    SampleBatch(replay, rng, batch);
+    return sac.Update(*batch, rng, extra);
+  }
+  const double t0 = SteadySeconds();
+  SampleBatch(replay, rng, batch);
+  const double t1 = SteadySeconds();
+  const SacUpdateStats s = sac.Update(*batch, rng, extra);
+  timing->sample += t1 - t0;
+  timing->step += SteadySeconds() - t1;
+  ++timing->count;
+  return s;
+}
+
 void BrhpoAgent::ExtraLowUpdate(Rng& rng) {
   if (low_replay_->size() < config_.batch_size) {
     throw Error("BrhpoAgent::ExtraLowUpdate: D_l holds fewer transitions than a batch");
   }
-  SampleBatch(*low_replay_, rng, &low_batch_);
-  const SacUpdateStats s = low_->Update(low_batch_, rng);
+  const SacUpdateStats s = SampleAndStep(*low_replay_, *low_, &low_batch_, rng, nullptr, nullptr);
   if (!std::isfinite(s.critic_loss) || !std::isfinite(s.actor_loss)) {
     throw Error("BrhpoAgent::ExtraLowUpdate: the update gave a non-finite loss");
   }

@@ -88,9 +88,14 @@ struct UpdateTotals {
 // updates' parts, the trainer the rest; `total` is the whole Step, so total minus the parts is
 // the bookkeeping.
 struct StepProfile {
+  // One level's updates: seconds drawing batches, seconds in SAC steps, and their number.
+  struct Updates {
+    double sample = 0, step = 0;
+    int64_t count = 0;
+  };
   double total = 0, act = 0, env = 0, observe = 0;
-  double low_sample = 0, low_update = 0, high_sample = 0, high_update = 0;
-  int64_t steps = 0, low_updates = 0, high_updates = 0;
+  Updates low, high;
+  int64_t steps = 0;
 };
 
 class BrhpoAgent {
@@ -161,6 +166,10 @@ class BrhpoAgent {
   // Draws a batch from `replay` into `batch`, its observations normalized when the agent
   // normalizes them (the same map NetInput applies before Act).
   void SampleBatch(const ReplayBuffer& replay, Rng& rng, Batch* batch) const;
+  // A batch from `replay` into *batch and one step of `sac` on it, timed into *timing unless
+  // that is null.
+  SacUpdateStats SampleAndStep(const ReplayBuffer& replay, Sac& sac, Batch* batch, Rng& rng,
+                               ActorExtraTerm* extra, StepProfile::Updates* timing);
   void NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
                       Eigen::VectorXf* out) const;
   // The episode's hindsight copies of its subtasks into D_h (high_relabel > 0).

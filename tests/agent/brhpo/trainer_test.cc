@@ -168,12 +168,12 @@ TEST(Trainer, ProfileCountsThePartsAndChangesNothing) {
     ExpectSameEpisode(plain.episodes[i], profiled.episodes[i]);
   }
   EXPECT_EQ(profile.steps, 200);
-  EXPECT_EQ(profile.low_updates, 181);  // the schedule of UpdateCountsPerLevel
-  EXPECT_EQ(profile.high_updates, 25);
-  const double parts = profile.act + profile.env + profile.observe + profile.low_sample +
-                       profile.low_update + profile.high_sample + profile.high_update;
-  EXPECT_GT(profile.low_update, 0.0);
-  EXPECT_GT(profile.high_update, 0.0);
+  EXPECT_EQ(profile.low.count, 181);  // the schedule of UpdateCountsPerLevel
+  EXPECT_EQ(profile.high.count, 25);
+  const double parts = profile.act + profile.env + profile.observe + profile.low.sample +
+                       profile.low.step + profile.high.sample + profile.high.step;
+  EXPECT_GT(profile.low.step, 0.0);
+  EXPECT_GT(profile.high.step, 0.0);
   EXPECT_GT(profile.env, 0.0);
   EXPECT_LE(parts, profile.total);
   // Turned off, nothing more is counted; ExtraLowUpdate adds one update outside the schedule.
@@ -182,7 +182,7 @@ TEST(Trainer, ProfileCountsThePartsAndChangesNothing) {
   Rng rng(3);
   t.agent().ExtraLowUpdate(rng);
   EXPECT_EQ(t.agent().low().update_count(), before + 1);
-  EXPECT_EQ(profile.low_updates, 181);
+  EXPECT_EQ(profile.low.count, 181);
 }
 
 TEST(Trainer, ResumeEqualsUninterrupted) {

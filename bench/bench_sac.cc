@@ -292,7 +292,7 @@ void RunReplayBenchmark(const Options& opts, Report& report) {
   Rng fill_rng(1);
   Eigen::VectorXf o(obs), g(goal), a(action);
   double us[2] = {0, 0};
-  const int64_t sizes[2] = {capacity, 4096};
+  const int64_t sizes[2] = {capacity, std::min<int64_t>(capacity, 4096)};
   for (int which = 0; which < 2; ++which) {
     ReplayBuffer replay(capacity, obs, goal, action);
     for (int64_t i = 0; i < sizes[which]; ++i) {
@@ -314,8 +314,9 @@ void RunReplayBenchmark(const Options& opts, Report& report) {
     }
     us[which] = 1e6 * (now - start) / static_cast<double>(n);
   }
-  report.Line(Fmt("batch of %d from %lld transitions: %.1f us; from 4,096: %.1f us", batch,
-                  static_cast<long long>(capacity), us[0], us[1]));
+  report.Line(Fmt("batch of %d from %lld transitions: %.1f us; from %lld: %.1f us", batch,
+                  static_cast<long long>(capacity), us[0], static_cast<long long>(sizes[1]),
+                  us[1]));
   report.Figure("sample_us_full", us[0], "us per batch");
   report.Figure("sample_us_4096", us[1], "us per batch");
   report.Figure("full_vs_4096", us[0] / us[1], "");

@@ -334,7 +334,7 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     // subtask: at gamma 0.99 the high critic bootstrapped towards a fixed point near -400 and
     // diverged late (seed 2: loss 95 -> 6,500, Q -61 -> +316 for rewards <= 0; 0.00 over the
     // last three evaluations); at 0.9 it stayed bounded (loss 90, Q about -10). Seeds 1-3 with
-    // the three keys: trials/r3-rf01-ha1-hg09-s1..3 (the suite's Reacher3D BrHPO rows).
+    // these four keys: bench/results/learning/Reacher3D-brhpo-s1..3 (0.90 / 0.73 / 1.00).
     c.reach_floor = 0.1f;
     c.high_auto_entropy = false;
     c.high_alpha = 1.0f;

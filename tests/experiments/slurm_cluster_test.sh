@@ -136,15 +136,20 @@ done
 [ -n "$idle" ] || fail "the node did not become idle (sinfo: ${state:-nothing})"
 echo "slurm_cluster_test: cluster up (slurmctld port $ctld_port, $cpus CPUs, ${mem} MB)"
 
-# ---- The sweep: two tiny PointMaze runs (small networks, a checkpoint every 500 steps).
+# ---- The sweep: two small PointMaze runs (small networks, a checkpoint at every evaluation).
+# Task 1 must still be running when it is requeued, between its first checkpoint and its last
+# evaluations: $steps steps leave a window of 8 evaluations (several seconds on a fast machine,
+# where 3,000 steps took one second in all and the test's 0.5 s polling missed it in CI).
+steps=20000
+every=2000
 sweep="$tmp/sweep.yaml"
 cat > "$sweep" << YAML
 name: brhpo_slurm_test_$$
 out: $tmp/out
-steps: 3000
+steps: $steps
 seeds: [1, 2]
-set: {start_steps: 300, eval_every: 500, eval_episodes: 2, hidden_width: 32, batch_size: 32,
-      low_replay: 20000, high_replay: 5000, threads: 1, checkpoint_every: 500}
+set: {start_steps: 300, eval_every: $every, eval_episodes: 2, hidden_width: 32, batch_size: 32,
+      low_replay: 20000, high_replay: 5000, threads: 1, checkpoint_every: $every}
 worlds: [PointMaze]
 slurm: {cpus_per_task: 1, signal_seconds: 60}
 YAML
@@ -167,17 +172,17 @@ job_gone() {
 # ---- Requeue task 1 in the middle of its run: after its first checkpoint, before its end.
 run1="$tmp/out/PointMaze-brhpo-s2"
 requeued=""
-for _ in $(seq 1 600); do
+for _ in $(seq 1 3000); do
   job_gone && fail "job $job left the queue before task 1 reached the middle of its run" \
     "(last evaluation: ${last:-none})"
   last=$(tail -n 1 "$run1/eval.csv" 2> /dev/null | cut -d, -f1)
-  if [ -f "$run1/checkpoints/latest.ckpt" ] && [ "$last" -ge 500 ] 2> /dev/null &&
-    [ "$last" -lt 2000 ]; then
+  if [ -f "$run1/checkpoints/latest.ckpt" ] && [ "$last" -ge "$every" ] 2> /dev/null &&
+    [ "$last" -lt $((steps - every)) ]; then
     scontrol requeue "${job}_1" || fail "scontrol requeue ${job}_1"
     requeued=$last
     break
   fi
-  sleep 0.5
+  sleep 0.1
 done
 [ -n "$requeued" ] || fail "task 1 never reached the middle of its run"
 echo "slurm_cluster_test: requeued task 1 at evaluation step $requeued"
@@ -224,7 +229,7 @@ for run in PointMaze-brhpo-s1 PointMaze-brhpo-s2; do
       fail "$run/$f differs between Slurm and the local run: $(head -n 20 "$tmp/diff")"
   done
 done
-[ "$(tail -n 1 "$tmp/out/PointMaze-brhpo-s2/eval.csv" | cut -d, -f1)" = 3000 ] ||
-  fail "run 2 did not reach 3000 steps"
+[ "$(tail -n 1 "$tmp/out/PointMaze-brhpo-s2/eval.csv" | cut -d, -f1)" = "$steps" ] ||
+  fail "run 2 did not reach $steps steps"
 echo "slurm_cluster_test: ok (job $job: both tasks done, task 1 requeued at step $requeued and" \
   "resumed; eval.csv and train.csv equal the local runs)"

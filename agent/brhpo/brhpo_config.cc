@@ -312,6 +312,16 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
   // and success_final reached 0.9-1.0 at 150-160k (bench/results/trials/r3-sac-a02-norm,
   // r3-norm-s2; agent/brhpo/README.md). Pusher's observation has the same velocities.
   if (name == "Reacher3D" || name == "Pusher") c.normalize_obs = true;
+  // The ant's observation has the same kind of scales (joint velocities, an unbounded torso
+  // position). Raw, AntMazeSmall seed 2's low critic diverged (loss 65,000, Q +2,960 for
+  // rewards <= 0) and success_final stayed 0 from 550k; normalized, the critic stayed bounded
+  // (loss 47-56, Q about -500) and the seed scored 1.00 over its last three evaluations at 1M
+  // (bench/results/learning/AntMazeSmall-brhpo-s2 against trials/ams-raw-s2). Every ant world
+  // shares the robot and its observation.
+  if (name == "AntMazeSmall" || name == "AntMaze" || name == "AntBigMaze" || name == "AntPush" ||
+      name == "AntFall") {
+    c.normalize_obs = true;
+  }
   // Reacher3D observes q, the target and qd, not the tip psi(s) (Pusher observes it).
   if (name == "Reacher3D") c.observe_achieved = true;
   if (name == "Pusher") c.high_relabel = 0;  // psi(s) is the tip, the task judges the puck
@@ -334,10 +344,12 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     // subtask: at gamma 0.99 the high critic bootstrapped towards a fixed point near -400 and
     // diverged late (seed 2: loss 95 -> 6,500, Q -61 -> +316 for rewards <= 0; 0.00 over the
     // last three evaluations); at 0.9 it stayed bounded (loss 90, Q about -10). Seeds 1-3 with
-    // these four keys: bench/results/learning/Reacher3D-brhpo-s1..3 (0.90 / 0.73 / 1.00).
+    // these four keys and high_alpha 1: 0.90 / 0.73 / 1.00 (trials/r3-ninth-defaults-s1..3);
+    // with 0.3, a fixed temperature that lets the high level place its "stay" subgoals closer
+    // to the target, 1.00 / 0.83 / 0.97 (bench/results/learning/Reacher3D-brhpo-s1..3).
     c.reach_floor = 0.1f;
     c.high_auto_entropy = false;
-    c.high_alpha = 1.0f;
+    c.high_alpha = 0.3f;
     c.high_gamma = 0.9f;
   }
   return c;

@@ -88,7 +88,7 @@ struct BrhpoConfig {
   // training observation, clip((x - mean) / std, -5, 5) (HER's normalizer; goals and subgoals
   // stay in task units). The arms observe joint velocities of 10-70 rad/s and roll angles
   // that wind up to +-50 rad; raw, their critics diverged (agent/brhpo/README.md).
-  bool normalize_obs = false;  //  false   arms: true
+  bool normalize_obs = false;  //  false   arms and ant worlds: true
   // A physics failure stops the bootstrap like a real termination (true: the failure is worth
   // 0, more than any negative return; false: it bootstraps like a time limit).
   bool failure_terminal = false;  //  true    false
@@ -125,7 +125,7 @@ struct BrhpoConfig {
   float critic_lr = 1e-3f;         // Q learning rate (paper)
   float policy_lr = 1e-4f;         // policy learning rate (paper)
   float alpha_lr = 3e-4f;          // log-alpha learning rate when auto-tuning (paper)
-  float high_alpha = 0.2f;         // high-level temperature (initial when auto); Reacher3D: 1
+  float high_alpha = 0.2f;         // high-level temperature (initial when auto); Reacher3D: 0.3
   float low_alpha = 0.2f;          // low-level entropy temperature (initial when auto)
   bool high_auto_entropy = false;  // paper: AntPush, AntFall only; default: all but Reacher3D
   // The high level's automatic-entropy target per subgoal dimension (SAC's -dim: -1; in the

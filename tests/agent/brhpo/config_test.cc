@@ -60,6 +60,13 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_FALSE(c.normalize_obs);
   EXPECT_TRUE(DefaultConfigFor("Reacher3D").normalize_obs);
   EXPECT_TRUE(DefaultConfigFor("Pusher").normalize_obs);
+  for (const char* ant : {"AntMazeSmall", "AntMaze", "AntBigMaze", "AntPush", "AntFall"}) {
+    EXPECT_TRUE(DefaultConfigFor(ant).normalize_obs) << ant;
+    BrhpoConfig paper = DefaultConfigFor(ant);
+    ApplyPreset(&paper, "paper");
+    EXPECT_FALSE(paper.normalize_obs) << ant;
+  }
+  EXPECT_FALSE(DefaultConfigFor("HumanoidMaze").normalize_obs);
   const BrhpoConfig reacher = DefaultConfigFor("Reacher3D");
   EXPECT_EQ(reacher.low_relabel, 4);
   EXPECT_TRUE(reacher.clip_reach);
@@ -67,7 +74,7 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_EQ(reacher.subgoal_range, 0.4f);
   EXPECT_EQ(reacher.reach_floor, 0.1f);
   EXPECT_FALSE(reacher.high_auto_entropy);
-  EXPECT_EQ(reacher.high_alpha, 1.0f);
+  EXPECT_EQ(reacher.high_alpha, 0.3f);
   EXPECT_EQ(reacher.high_gamma, 0.9f);
   EXPECT_EQ(c.reach_floor, 0.0f);
   EXPECT_EQ(c.high_alpha, 0.2f);

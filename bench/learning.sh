@@ -4,7 +4,8 @@
 # train.csv. A benchmark, not a test.
 #
 #   bench/learning.sh suite [TASK...]       # the suite below (all tasks, or the ones named)
-#   bench/learning.sh run TASK ALGO SEED    # one run of it
+#   bench/learning.sh paper [TASK...]       # the paper's other tasks and the ablations (below)
+#   bench/learning.sh run TASK ALGO SEED    # one run of either
 #   bench/learning.sh table                 # only the tables, from the runs already there
 #   bench/learning.sh collect               # copy every run's small files (config.txt,
 #                                           #   eval.csv, train.csv) to bench/results/learning/
@@ -17,6 +18,13 @@
 #   AntMazeSmall  1M     brhpo and sac, seeds 1-3
 #   AntMaze       2M     brhpo, seeds 1-2
 #   Reacher3D     200k   brhpo and sac, seeds 1-3
+# The paper's other tasks and its ablations (issue 12; `paper`):
+#   AntPush       2M     brhpo and sac, seeds 1-2
+#   AntFall       2M     brhpo, seeds 1-2
+#   AntBigMaze    3M     brhpo, seed 1
+#   HumanoidMaze  2M     brhpo, seed 1
+#   Pusher        500k   brhpo and sac, seeds 1-2
+#   AntMazeSmall  1M     noreg, nobonus and vanilla, seeds 1-2 (brhpo's seeds are the suite's)
 # A 2-core machine does this over several sittings: every run checkpoints (checkpoint_every
 # below) and a run directory with a checkpoint short of its budget is continued with
 # `brhpo train --resume`; a finished one is skipped.
@@ -46,20 +54,51 @@ STEPS_PointMaze=${STEPS_PointMaze:-200000}
 STEPS_AntMazeSmall=${STEPS_AntMazeSmall:-1000000}
 STEPS_AntMaze=${STEPS_AntMaze:-2000000}
 STEPS_Reacher3D=${STEPS_Reacher3D:-200000}
+STEPS_AntPush=${STEPS_AntPush:-2000000}
+STEPS_AntFall=${STEPS_AntFall:-2000000}
+STEPS_AntBigMaze=${STEPS_AntBigMaze:-3000000}
+STEPS_HumanoidMaze=${STEPS_HumanoidMaze:-2000000}
+STEPS_Pusher=${STEPS_Pusher:-500000}
 EVAL_PointMaze=10000
 EVAL_AntMazeSmall=25000
 EVAL_AntMaze=50000
 EVAL_Reacher3D=10000
+EVAL_AntPush=50000
+EVAL_AntFall=50000
+EVAL_AntBigMaze=50000
+EVAL_HumanoidMaze=50000
+EVAL_Pusher=25000
 CKPT_PointMaze=10000
 CKPT_AntMazeSmall=25000
 CKPT_AntMaze=50000
 CKPT_Reacher3D=10000
-ALL_TASKS=(PointMaze AntMazeSmall AntMaze Reacher3D)
+CKPT_AntPush=50000
+CKPT_AntFall=50000
+CKPT_AntBigMaze=50000
+CKPT_HumanoidMaze=50000
+CKPT_Pusher=25000
+SUITE_TASKS=(PointMaze AntMazeSmall AntMaze Reacher3D)
+PAPER_TASKS=(AntPush AntFall AntBigMaze HumanoidMaze Pusher AntMazeSmall)
+ALL_TASKS=(PointMaze AntMazeSmall AntMaze Reacher3D AntPush AntFall AntBigMaze HumanoidMaze Pusher)
 
 var() { local v="$1_$2"; echo "${!v}"; }
-seeds_of() { case "$1" in PointMaze) echo 1 2 3 4 5 ;; AntMaze) echo 1 2 ;; *) echo 1 2 3 ;; esac; }
-algos_of() { case "$1" in PointMaze | AntMaze) echo brhpo ;; *) echo brhpo sac ;; esac; }
+# The suite's seeds and algorithms of a task, and the paper rows' ($2 = paper).
+seeds_of() {
+  if [ "${2:-}" = paper ]; then
+    case "$1" in AntBigMaze | HumanoidMaze) echo 1 ;; *) echo 1 2 ;; esac
+  else
+    case "$1" in PointMaze) echo 1 2 3 4 5 ;; AntMaze) echo 1 2 ;; *) echo 1 2 3 ;; esac
+  fi
+}
+algos_of() {
+  if [ "${2:-}" = paper ]; then
+    case "$1" in AntPush | Pusher) echo brhpo sac ;; AntMazeSmall) echo noreg nobonus vanilla ;; *) echo brhpo ;; esac
+  else
+    case "$1" in PointMaze | AntMaze) echo brhpo ;; *) echo brhpo sac ;; esac
+  fi
+}
 known_task() { local t; for t in "${ALL_TASKS[@]}"; do [ "$t" = "$1" ] && return 0; done; return 1; }
+in_list() { local t=$1 x; shift; for x in "$@"; do [ "$x" = "$t" ] && return 0; done; return 1; }
 
 last_step() { tail -n 1 "$1/eval.csv" 2> /dev/null | cut -d, -f1; }
 
@@ -161,15 +200,16 @@ case "$mode" in
       echo "collected $dest ($(($(wc -l < "$dir/eval.csv") - 1)) evaluations)"
     done
     ;;
-  suite)
+  suite | paper)
     shift || true
     tasks=("$@")
-    [ ${#tasks[@]} -eq 0 ] && tasks=("${ALL_TASKS[@]}")
+    if [ "$mode" = paper ]; then known=("${PAPER_TASKS[@]}"); else known=("${SUITE_TASKS[@]}"); fi
+    [ ${#tasks[@]} -eq 0 ] && tasks=("${known[@]}")
     jobs_file=$(mktemp)
     for task in "${tasks[@]}"; do
-      known_task "$task" || { echo "learning.sh: unknown task '$task' (${ALL_TASKS[*]})" >&2; exit 2; }
-      for seed in $(seeds_of "$task"); do
-        for algo in $(algos_of "$task"); do echo "$task $algo $seed" >> "$jobs_file"; done
+      in_list "$task" "${known[@]}" || { echo "learning.sh: '$task' is not one of $mode's tasks (${known[*]})" >&2; exit 2; }
+      for seed in $(seeds_of "$task" "$mode"); do
+        for algo in $(algos_of "$task" "$mode"); do echo "$task $algo $seed" >> "$jobs_file"; done
       done
     done
     status=0
@@ -181,7 +221,7 @@ case "$mode" in
   *)
     # Compatibility: bench/learning.sh TASK... trains seed $SEED of brhpo and sac.
     for task in "$@"; do
-      known_task "$task" || { echo "learning.sh: unknown argument '$task' (suite, run, table, collect, readme, or tasks: ${ALL_TASKS[*]})" >&2; exit 2; }
+      known_task "$task" || { echo "learning.sh: unknown argument '$task' (suite, paper, run, table, collect, readme, or tasks: ${SUITE_TASKS[*]})" >&2; exit 2; }
       for algo in brhpo sac; do run_one "$task" "$algo" "$SEED"; done
     done
     tables

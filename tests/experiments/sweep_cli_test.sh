@@ -46,6 +46,13 @@ grep -q "^19 runs, 12200000 env steps in all, into runs/paper/" <<< "$paper" ||
 [ "$(grep -c " brhpo train --world " <<< "$paper")" = 19 ] ||
   fail "bench/sweeps/paper.yaml: not 19 run lines: $paper"
 grep -q "AntMaze-brhpo-s2 .*--steps 2000000 " <<< "$paper" || fail "bench/sweeps/paper.yaml: $paper"
+# And the paper's other tasks with the ablations (issue 12): 18 runs, 25M steps.
+rest=$("$brhpo" sweep plan "$root/bench/sweeps/paper-tasks.yaml" 2>&1) ||
+  fail "plan of bench/sweeps/paper-tasks.yaml exited $?: $rest"
+grep -q "^18 runs, 25000000 env steps in all, into runs/paper-tasks/" <<< "$rest" ||
+  fail "bench/sweeps/paper-tasks.yaml plan total: $rest"
+grep -q "AntMazeSmall-nobonus-s2 .*--algo nobonus --seed 2 --steps 1000000 " <<< "$rest" ||
+  fail "bench/sweeps/paper-tasks.yaml: $rest"
 
 # ---- bad files: located errors, exit 1
 printf 'steps: 10\nworlds: [PointMase]\n' > bad.yaml

@@ -49,7 +49,7 @@ void RunRender(const RenderArgs& a) {
                   "no checkpoint (train the run first, or pass --recorded to draw the "
                   "trajectories it recorded)");
     }
-    EnvOptions env_options;
+    EnvOptions env_options = NoiseOptions(config.noise_sigma);
     env_options.record_poses = true;
     env = MakeEnv(spec, env_options);
     env->set_eval_episode(0);

@@ -20,8 +20,8 @@ namespace {
 // The tasks (sim/tasks) and the world files' agent blocks (worlds/) a training run needs.
 TrainWorld TaskWorld() {
   TrainWorld world;
-  world.make_env = [](const std::string& name) -> std::unique_ptr<GoalEnv> {
-    return MakeEnv(name);
+  world.make_env = [](const std::string& name, double noise_sigma) -> std::unique_ptr<GoalEnv> {
+    return MakeEnv(name, NoiseOptions(noise_sigma));
   };
   world.before_eval = [](GoalEnv& e) { static_cast<TaskEnv&>(e).set_eval_episode(0); };
   world.agent_block = [](const std::string& w) {
@@ -42,7 +42,7 @@ struct EvalArgs {
 void RunEval(const EvalArgs& a) {
   RunDirectory dir = RunDirectory::Open(a.run);
   const std::string path = ResolveCheckpoint(a.run, a.checkpoint);
-  auto env = MakeEnv(dir.config().world);
+  auto env = MakeEnv(dir.config().world, NoiseOptions(dir.config().noise_sigma));
   env->set_eval_episode(0);
   CheckpointEvalOptions options;
   options.episodes = a.episodes > 0 ? a.episodes : dir.config().eval_episodes;

@@ -128,6 +128,21 @@ const std::vector<Key>& Keys() {
                    c->seed = static_cast<uint64_t>(ParseInt(w, v, 0));
                  }});
     k.push_back(Int64Key("steps", &BrhpoConfig::steps, 1));
+    k.push_back({"noise_sigma",
+                 [](const BrhpoConfig& c) {
+                   return c.noise_sigma < 0 ? std::string("world") : FloatText(c.noise_sigma);
+                 },
+                 [](BrhpoConfig* c, const std::string& v, const Location& w) {
+                   if (v == "world") {
+                     c->noise_sigma = -1.0f;
+                     return;
+                   }
+                   try {
+                     c->noise_sigma = ParseFloat(w, v, 0.0f);
+                   } catch (const Error& e) {
+                     throw Error(w, e.message() + " (or 'world': the world file's noise_sigma)");
+                   }
+                 }});
     k.push_back(IntKey("k", &BrhpoConfig::k, 1));
     k.push_back(FloatKey("lambda1", &BrhpoConfig::lambda1, 0.0f));
     k.push_back(FloatKey("lambda2", &BrhpoConfig::lambda2, 0.0f));

@@ -39,6 +39,10 @@ struct BrhpoConfig {
   Algo algo = Algo::kBrhpo;       // variant or baseline to train
   uint64_t seed = 1;              // one seed drives every random draw of the run
   int64_t steps = 3000000;        // env steps of training (paper: 3e6 mazes, 5e5 arm tasks)
+  // Gaussian noise (m) on the robot's (x, y) after every step, in training and evaluation (the
+  // paper's stochastic variants: 0.01, 0.05, 0.1); negative = the world file's own
+  // `noise_sigma` (0 in every shipped world). Written and read as "world" or a number >= 0.
+  float noise_sigma = -1.0f;
 
   // ---- BrHPO (paper sections 2-3) ----
   int k = 20;             // subtask horizon, env steps (paper table: 20 mazes, 10 arms)

@@ -34,8 +34,8 @@ TrainLoopResult TrainRun(const TrainRequest& request, const TrainWorld& world) {
     config = ResolveConfig(a, world.agent_block);
   }
 
-  auto env = world.make_env(config.world);
-  auto eval_env = world.make_env(config.world);
+  auto env = world.make_env(config.world, config.noise_sigma);
+  auto eval_env = world.make_env(config.world, config.noise_sigma);
   Trainer trainer(config, env.get(), eval_env.get());
   if (world.before_eval) trainer.set_before_eval(world.before_eval);
 

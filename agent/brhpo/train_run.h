@@ -31,8 +31,9 @@ struct TrainRequest {
 // What training needs from outside the agent: the tasks (sim/) and world files (worlds/),
 // which the caller joins.
 struct TrainWorld {
-  // A fresh environment of the world named (called twice: training and evaluation).
-  std::function<std::unique_ptr<GoalEnv>(const std::string& world)> make_env;
+  // A fresh environment of the config's world, with its noise_sigma (negative: the world's
+  // own); called twice: training and evaluation.
+  std::function<std::unique_ptr<GoalEnv>(const std::string& world, double noise_sigma)> make_env;
   // Called with the evaluation environment before every evaluation (Trainer::set_before_eval).
   std::function<void(GoalEnv&)> before_eval;
   // The world file's `agent:` block (ResolveConfig).

@@ -10,6 +10,12 @@
 
 namespace brhpo {
 
+EnvOptions NoiseOptions(double sigma) {
+  EnvOptions options;
+  if (sigma >= 0.0) options.noise_sigma = sigma;
+  return options;
+}
+
 std::unique_ptr<TaskEnv> MakeEnv(const WorldSpec& spec, const EnvOptions& options) {
   // Missing robot files are reported with the world file's location, before the URDF loader.
   const std::vector<Error> problems = CheckWorldFiles(spec);

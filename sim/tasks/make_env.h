@@ -33,6 +33,10 @@ struct EnvOptions {
   bool record_poses = false;
 };
 
+// Options whose noise_sigma overrides the world's when sigma >= 0; a negative sigma keeps the
+// world's own (the training config's "world", BrhpoConfig::noise_sigma).
+EnvOptions NoiseOptions(double sigma);
+
 // A GoalEnv built from a WorldSpec, with the extras the trainer and renderer may use.
 // Everything GoalEnv promises holds; in addition:
 //   - name() is the world's name (WorldSpec::name, e.g. "AntMaze");

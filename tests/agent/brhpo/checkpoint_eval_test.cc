@@ -179,9 +179,10 @@ int LineCount(const std::string& path) {
   return n;
 }
 
-TrainWorld PointWorld(int* evaluations) {
+TrainWorld PointWorld(int* evaluations, std::vector<double>* sigmas = nullptr) {
   TrainWorld world;
-  world.make_env = [](const std::string& name) -> std::unique_ptr<GoalEnv> {
+  world.make_env = [sigmas](const std::string& name, double sigma) -> std::unique_ptr<GoalEnv> {
+    if (sigmas) sigmas->push_back(sigma);
     if (name != "PointTest") throw Error("unknown test world '" + name + "'");
     return std::make_unique<PointEnv>();
   };
@@ -204,7 +205,11 @@ TEST(TrainRun, ANewRunThenItsResumeWithALargerBudget) {
                           "hidden_width=16", "threads=1",       "start_steps=60",
                           "eval_every=100",  "eval_episodes=1", "checkpoint_every=100"};
   request.out = run;
-  const TrainLoopResult first = TrainRun(request, PointWorld(&evaluations));
+  std::vector<double> sigmas;
+  const TrainLoopResult first = TrainRun(request, PointWorld(&evaluations, &sigmas));
+  // Both environments (training, evaluation) with the config's noise_sigma: the world's.
+  EXPECT_EQ(sigmas.size(), 2u);
+  for (double s : sigmas) EXPECT_LT(s, 0.0);
   EXPECT_FALSE(first.interrupted);
   // The numbered checkpoint of the budget's step, written after latest.ckpt.
   EXPECT_EQ(first.last_checkpoint, run + "/checkpoints/step_000000100.ckpt");
@@ -221,8 +226,10 @@ TEST(TrainRun, ANewRunThenItsResumeWithALargerBudget) {
   TrainRequest resume;
   resume.resume = run;
   resume.sources.steps = 200;
-  resume.sources.sets = {"eval_episodes=2"};
-  const TrainLoopResult second = TrainRun(resume, PointWorld(&evaluations));
+  resume.sources.sets = {"eval_episodes=2", "noise_sigma=0.05"};
+  sigmas.clear();
+  const TrainLoopResult second = TrainRun(resume, PointWorld(&evaluations, &sigmas));
+  EXPECT_EQ(sigmas, (std::vector<double>{0.05f, 0.05f}));
   EXPECT_FALSE(second.interrupted);
   EXPECT_EQ(evaluations, 2);
   EXPECT_EQ(RunDirectory::Open(run).config().steps, 200);

@@ -155,6 +155,32 @@ TEST(BrhpoConfig, SetAndGet) {
   EXPECT_EQ(GetConfigValue(c, "lambda1"), "0.25");
 }
 
+// noise_sigma: "world" (the world file's own, the default) or a number >= 0, which the
+// training and evaluation environments take (app/cmd_train.cc, NoiseOptions).
+TEST(BrhpoConfig, NoiseSigmaIsTheWorldsUnlessSet) {
+  BrhpoConfig c = DefaultConfigFor("AntMazeSmall");
+  EXPECT_LT(c.noise_sigma, 0.0f);
+  EXPECT_EQ(GetConfigValue(c, "noise_sigma"), "world");
+  ApplyConfigAssignment(&c, "noise_sigma=0.05");
+  EXPECT_EQ(c.noise_sigma, 0.05f);
+  EXPECT_EQ(GetConfigValue(c, "noise_sigma"), "0.05");
+  BrhpoConfig back;
+  ApplyConfigText(&back, ConfigToText(c), "config.txt");
+  EXPECT_EQ(back.noise_sigma, 0.05f);
+  ApplyConfigAssignment(&c, "noise_sigma=0");
+  EXPECT_EQ(c.noise_sigma, 0.0f);
+  ApplyConfigAssignment(&c, "noise_sigma=world");
+  EXPECT_LT(c.noise_sigma, 0.0f);
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigAssignment(&c, "noise_sigma=-0.1"); }),
+              HasSubstr("noise_sigma: must be >= 0, got -0.1 (or 'world'"));
+  EXPECT_THAT(ErrorOf([&] { ApplyConfigAssignment(&c, "noise_sigma=wrld"); }),
+              HasSubstr("noise_sigma: 'wrld' is not a number (or 'world'"));
+  // The paper preset keeps it: it is the task's, not one of the paper's constants.
+  ApplyConfigAssignment(&c, "noise_sigma=0.1");
+  ApplyPreset(&c, "paper");
+  EXPECT_EQ(c.noise_sigma, 0.1f);
+}
+
 TEST(BrhpoConfig, RefusesBadKeysAndValuesNamingTheKey) {
   BrhpoConfig c;
   EXPECT_THAT(ErrorOf([&] { ApplyConfigAssignment(&c, "lamda1=2"); }),

@@ -351,6 +351,11 @@ TEST(TaskEnvTest, WorldFileNoiseSigmaIsUsedAndEnvOptionsOverrideIt) {
   double sum2 = 0;
   for (double x : d) sum2 += x * x;
   EXPECT_NEAR(std::sqrt(sum2 / double(d.size())), 0.05, 0.006);
+  // NoiseOptions, the training config's noise_sigma: negative keeps the world's, >= 0 sets it.
+  EXPECT_DOUBLE_EQ(MakeEnv(noisy_world, NoiseOptions(-1.0))->noise_sigma(), 0.05);
+  EXPECT_DOUBLE_EQ(MakeEnv(noisy_world, NoiseOptions(0.0))->noise_sigma(), 0.0);
+  EXPECT_DOUBLE_EQ(MakeEnv("PointMaze", NoiseOptions(0.1))->noise_sigma(), 0.1);
+  EXPECT_FALSE(NoiseOptions(-1.0).noise_sigma.has_value());
 }
 
 TEST(TaskEnvTest, AntNoiseMovesTheTorsoByTheSample) {

@@ -10,8 +10,11 @@
 # seeds); antmazesmall (draws the AntMazeSmall runs of `bench/learning.sh AntMazeSmall`, which
 # take about an hour each, so they are not retrained here: AMS_RUNS, default
 # runs/learning/AntMazeSmall-{brhpo,sac}-s1; the best evaluated BrHPO checkpoint's episode as a
-# still and a video, and both runs' curves). Runs go to runs/media/ (not committed); media/ stays
-# a few hundred KB.
+# still and a video, and both runs' curves); antmaze (draws the AntMaze BrHPO runs of
+# `bench/learning.sh suite AntMaze`, 2M steps each, about 80 minutes a run: AM_RUNS, default
+# runs/learning/AntMaze-brhpo-s*; seed 1's final checkpoint's whole evaluation episode, all 500
+# steps as success_final counts it, as a still and a video, and the curves over the seeds). Runs
+# go to runs/media/ (not committed); media/ stays a few hundred KB.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 brhpo=${1:-build/app/brhpo}
@@ -75,8 +78,17 @@ for part in $parts; do
       "$brhpo" plot "${dirs[@]}" -o media/antmazesmall-curves.png --size 900x360 --right final_distance \
         --title "AntMazeSmall, seed 1"
       ;;
+    antmaze)
+      runs=${AM_RUNS:-$(ls -d runs/learning/AntMaze-brhpo-s* 2> /dev/null | tr '\n' ' ')}
+      read -r -a dirs <<< "$runs"
+      [[ ${#dirs[@]} -gt 0 ]] || { echo "make-media: no AntMaze runs (bench/learning.sh suite AntMaze)" >&2; exit 1; }
+      "$brhpo" render "${dirs[0]}" --camera top --size 480x480 --fps 25 \
+        -o media/antmaze-trained.mp4
+      "$brhpo" plot "${dirs[@]}" -o media/antmaze-curves.png --size 900x360 \
+        --title "BrHPO on AntMaze, S = 8 (${#dirs[@]} seeds, mean +- s.e.)"
+      ;;
     *)
-      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall)" >&2
+      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze)" >&2
       exit 1
       ;;
   esac

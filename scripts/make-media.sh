@@ -13,8 +13,11 @@
 # still and a video, and both runs' curves); antmaze (draws the AntMaze BrHPO runs of
 # `bench/learning.sh suite AntMaze`, 2M steps each, about 80 minutes a run: AM_RUNS, default
 # runs/learning/AntMaze-brhpo-s*; seed 1's final checkpoint's whole evaluation episode, all 500
-# steps as success_final counts it, as a still and a video, and the curves over the seeds). Runs
-# go to runs/media/ (not committed); media/ stays a few hundred KB.
+# steps as success_final counts it, as a still and a video, and the curves over the seeds);
+# antpush (the AntPush BrHPO run of `bench/learning.sh paper AntPush`, AP_RUN, default
+# runs/learning/AntPush-brhpo-s1: its best evaluated checkpoint's first evaluation episode as a
+# video and still, and its second episode's still, media/antpush-trap.png). Runs
+# go to runs/media/ (not committed); media/ stays about a megabyte.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 brhpo=${1:-build/app/brhpo}
@@ -87,8 +90,16 @@ for part in $parts; do
       "$brhpo" plot "${dirs[@]}" -o media/antmaze-curves.png --size 900x360 \
         --title "BrHPO on AntMaze, S = 8 (${#dirs[@]} seeds, mean +- s.e.)"
       ;;
+    antpush)
+      run=${AP_RUN:-runs/learning/AntPush-brhpo-s1}
+      [[ -d "$run" ]] || { echo "make-media: no AntPush run at $run (bench/learning.sh paper AntPush)" >&2; exit 1; }
+      "$brhpo" render "$run" --checkpoint best --episodes 1 --camera top --size 480x480 \
+        -o media/antpush-trained.mp4
+      "$brhpo" render "$run" --checkpoint best --episodes 2 -o runs/media/antpush.mp4
+      cp runs/media/antpush-ep1.png media/antpush-trap.png
+      ;;
     *)
-      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze)" >&2
+      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze, antpush)" >&2
       exit 1
       ;;
   esac

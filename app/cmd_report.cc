@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "agent/brhpo/brhpo_config.h"
+#include "agent/brhpo/run_directory.h"
 #include "app/commands.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -78,7 +80,17 @@ void RunReport(const ReportArgs& a) {
   options.seed = a.seed;
   options.last_evals = a.last;
   std::vector<ex::RunResult> runs;
-  for (const std::string& dir : ex::FindRunDirs(a.runs)) runs.push_back(ex::ReadRunResult(dir));
+  for (const std::string& dir : ex::FindRunDirs(a.runs)) {
+    runs.push_back(ex::ReadRunResult(dir));
+    // The settings as resume, eval and plot read them (ReadRunConfig): a key that an older
+    // config.txt lacks takes the value it had before the key existed, so that runs of one
+    // configuration written by two builds form one group. A config this build cannot read is
+    // grouped as written.
+    try {
+      runs.back().config = ConfigValues(ReadRunConfig(dir));
+    } catch (const Error&) {
+    }
+  }
   const ex::Report report = ex::BuildReport(std::move(runs), options);
   const std::string md = ex::FormatMarkdown(report);
   std::fputs(md.c_str(), stdout);

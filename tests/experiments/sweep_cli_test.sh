@@ -132,6 +132,12 @@ grep -q "| PointMaze | brhpo | 2 | 2 | 2000 |" <<< "$out" || fail "report table:
 if ! grep -q "no picture: built with BRHPO_WITH_RENDER=OFF" <<< "$out"; then
   [ -s rep.png ] || fail "no rep.png: $out"
 fi
+# A config.txt written before a key existed groups with one that has the key at the value it
+# had then (noise_sigma: the world's): one group of two seeds, as resume and plot read them.
+sed -i '/^noise_sigma = /d' out/PointMaze-brhpo-s1/config.txt
+grep -q "^noise_sigma = world$" out/PointMaze-brhpo-s2/config.txt || fail "no noise_sigma line"
+out=$("$brhpo" report out -o rep2 --no-picture 2>&1) || fail "report: $out"
+grep -q "| PointMaze | brhpo | 2 | 2 | 2000 |" <<< "$out" || fail "report across builds: $out"
 # ---- report errors name the path and exit 1
 out=$("$brhpo" report out/logs 2>&1)
 [ $? = 1 ] || fail "report of a folder without runs: exit code: $out"

@@ -97,8 +97,8 @@ algos_of() {
     case "$1" in PointMaze | AntMaze) echo brhpo ;; *) echo brhpo sac ;; esac
   fi
 }
-known_task() { local t; for t in "${ALL_TASKS[@]}"; do [ "$t" = "$1" ] && return 0; done; return 1; }
 in_list() { local t=$1 x; shift; for x in "$@"; do [ "$x" = "$t" ] && return 0; done; return 1; }
+known_task() { in_list "$1" "${ALL_TASKS[@]}"; }
 
 last_step() { tail -n 1 "$1/eval.csv" 2> /dev/null | cut -d, -f1; }
 

@@ -46,6 +46,7 @@ void AddMazeGeometry(const WorldSpec& spec, PhysicsWorld* physics, std::vector<i
       if (!moves[a]) continue;
       BlockJointSpec j;
       j.axis = axes[a];
+      j.damping = block.damping;
       j.limited = std::isfinite(block.travel_low[a]) && std::isfinite(block.travel_high[a]);
       j.lower = j.limited ? block.travel_low[a] : 0.0;
       j.upper = j.limited ? block.travel_high[a] : 0.0;

@@ -107,6 +107,7 @@ TEST(WorldGeometry, ElevatedWorldPlatformsWallsAndBlock) {
   EXPECT_FALSE(b.moves_x);
   EXPECT_TRUE(b.moves_y);
   EXPECT_TRUE(b.moves_z);
+  EXPECT_EQ(b.damping, 0.0);  // undamped: a shove glides it over the chasm, as in the original
   EXPECT_EQ(b.travel_low, Eigen::Vector3d(0, -8, -4));
   EXPECT_EQ(b.travel_high, Eigen::Vector3d(0, 8, 0));
   EXPECT_EQ(BlockInitialBox(b).center, b.initial_center);

@@ -283,6 +283,26 @@ TEST(WorldLoaderErrors, BlockDeclarations) {
             "w.yaml:6:25: error: blocks.C.travel.x: the block does not move in x (axes: y)");
   EXPECT_EQ(ErrorOf(kGrid + "blocks:\n  C: {axes: y, mass: 0}\n"),
             "w.yaml:6:22: error: blocks.C.mass: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf(kGrid + "blocks:\n  C: {axes: y, damping: -1}\n"),
+            "w.yaml:6:25: error: blocks.C.damping: must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf(kGrid + "blocks:\n  C: {axes: y, damping: fast}\n").substr(0, 46),
+            "w.yaml:6:25: error: blocks.C.damping: expected");
+}
+
+// A block's physical keys and their defaults (worlds/README.md, "Blocks").
+TEST(WorldLoader, BlockMassFrictionAndDamping) {
+  const std::string grid = "layout: |\n  #####\n  #SBG#\n  #####\nblocks:\n";
+  const WorldSpec plain = LoadWorldFromString(grid + "  B: {axes: x}\n", "w.yaml");
+  ASSERT_EQ(plain.blocks.size(), 1u);
+  EXPECT_EQ(plain.blocks[0].mass, 0.5);
+  EXPECT_EQ(plain.blocks[0].friction, 0.1);
+  EXPECT_EQ(plain.blocks[0].damping, 0.0);  // the original's undamped slides
+  const WorldSpec set = LoadWorldFromString(
+      grid + "  B: {axes: x, mass: 2, friction: 0.3, damping: 1.5}\n", "w.yaml");
+  ASSERT_EQ(set.blocks.size(), 1u);
+  EXPECT_EQ(set.blocks[0].mass, 2.0);
+  EXPECT_EQ(set.blocks[0].friction, 0.3);
+  EXPECT_EQ(set.blocks[0].damping, 1.5);
 }
 
 // ---- Keys, types, ranges --------------------------------------------------------------------

@@ -80,8 +80,8 @@ TEST(WorldReport, TextPreviewDrawsTheGridWithCoordinates) {
                       "x of columns 0..4: -16 to 16 step 8\n"),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find("block B: centre (0, 8, 2), half-size (4, 4, 2), axes xy, mass 0.5 kg, x "
-                      "unlimited, y unlimited\n"),
+  EXPECT_NE(text.find("block B: centre (0, 8, 2), half-size (4, 4, 2), axes xy, mass 0.5 kg, "
+                      "friction 0.1, damping 0.5 N s/m, x unlimited, y unlimited\n"),
             std::string::npos)
       << text;
   EXPECT_NE(text.find("evaluation goals (cycle): (0, 19)\n"), std::string::npos);

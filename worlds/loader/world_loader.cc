@@ -286,6 +286,7 @@ struct BlockTemplate {
   bool x = false, y = false, z = false;
   double mass = 0.5;
   double friction = 0.1;
+  double damping = 0.0;
   double shrink = -1.0;  // < 0: default (0.99 if z else 1)
   // Per axis: explicit [lo, hi], "unlimited", or default (absent).
   std::optional<std::pair<double, double>> travel[3];
@@ -305,7 +306,8 @@ std::map<char, BlockTemplate> ParseBlockTemplates(const Ctx& ctx, const YAML::No
                "a block is named by one upper-case letter other than 'S', got '" + key + "'");
     }
     if (out.count(key[0])) ctx.Fail(it->first, field, "duplicate key");
-    MapReader m(ctx, it->second, field, {"axes", "mass", "friction", "shrink", "travel"});
+    MapReader m(ctx, it->second, field,
+                {"axes", "mass", "friction", "damping", "shrink", "travel"});
     BlockTemplate b;
     b.symbol = key[0];
     b.line = it->first.Mark().line + 1;
@@ -330,6 +332,7 @@ std::map<char, BlockTemplate> ParseBlockTemplates(const Ctx& ctx, const YAML::No
     }
     b.mass = OptPositive(ctx, m, "mass", b.mass);
     b.friction = OptNonNegative(ctx, m, "friction", b.friction);
+    b.damping = OptNonNegative(ctx, m, "damping", b.damping);
     if (m.Has("shrink")) {
       b.shrink = ParseNumber(ctx, m.Get("shrink"), m.Field("shrink"));
       if (!(b.shrink > 0 && b.shrink <= 1)) {
@@ -550,6 +553,7 @@ void ParseBlocks(const Ctx& ctx, const MapReader& top,
       b.moves_z = t.z;
       b.mass = t.mass;
       b.friction = t.friction;
+      b.damping = t.damping;
       const double shrink = t.shrink > 0 ? t.shrink : (t.z ? 0.99 : 1.0);
       b.half_size = {0.5 * spec.cell_size * shrink, 0.5 * spec.cell_size * shrink,
                      0.5 * spec.wall_height};

@@ -150,7 +150,9 @@ std::string TextPreview(const WorldSpec& spec) {
     }
     for (const BlockSpec& b : spec.blocks) {
       o << "block " << b.symbol << ": centre " << Point(b.initial_center) << ", half-size "
-        << Point(b.half_size) << ", axes " << Axes(b) << ", mass " << FormatNumber(b.mass) << " kg";
+        << Point(b.half_size) << ", axes " << Axes(b) << ", mass " << FormatNumber(b.mass)
+        << " kg, friction " << FormatNumber(b.friction) << ", damping " << FormatNumber(b.damping)
+        << " N s/m";
       const char* names[3] = {"x", "y", "z"};
       const bool moves[3] = {b.moves_x, b.moves_y, b.moves_z};
       for (int a = 0; a < 3; ++a) {

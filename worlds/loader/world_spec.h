@@ -82,6 +82,7 @@ struct BlockSpec {
   Eigen::Vector3d initial_center = Eigen::Vector3d::Zero();  // m, world frame, at reset
   double mass = 0.0;                                         // kg, > 0
   double friction = 0.0;                                     // Coulomb coefficient, >= 0
+  double damping = 0.0;  // N s/m, viscous, on each of its slide joints, >= 0 (0: the original's)
   // Travel of the slide joints relative to initial_center, m, per axis (x, y, z). An axis the
   // block does not move on has low = high = 0; an unlimited axis has -inf / +inf.
   Eigen::Vector3d travel_low = Eigen::Vector3d::Zero();

@@ -1,13 +1,16 @@
-// Movable blocks behave as the tasks need: AntPush's block slides when pushed and stops at
-// walls; AntFall's block drops into the chasm when pushed over it and then bears the ant.
-// The pushing is done by the point robot under a scripted controller in copies of the shipped
-// worlds (only the robot replaced), the bearing by the shipped AntFall with its ant. Each runs
-// at the worlds' 0.01 s physics substep and at 0.02 s (MuJoCo's ant timestep; issue 12 asks
-// whether the slower worlds can take it): the same tolerances hold at both, but for the drop
+// Movable blocks behave as the tasks need: AntPush's block slides when pushed, stops at
+// walls and comes to rest when left; AntFall's block drops into the chasm when pushed over it and
+// then bears the ant. The pushing is done by the point robot under a scripted controller in copies
+// of the shipped worlds (only the robot replaced), the bearing by the shipped AntFall with its ant.
+// Each runs at the worlds' 0.01 s physics substep and at 0.02 s (MuJoCo's ant timestep; issue 12
+// asks whether the slower worlds can take it): the same tolerances hold at both, but for the drop
 // (below).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
 
 #include "sim/tasks/maze_env.h"
 #include "tests/sim/tasks/point_controller.h"
@@ -70,6 +73,60 @@ TEST_P(BlocksTest, AntPushBlockSlidesWhenPushedAndStopsAtTheWall) {
   EXPECT_NEAR(end.y(), 8.0, 0.5);
   EXPECT_NEAR(end.z(), start.z(), 0.05);
   EXPECT_LT(env->physics().BlockVelocity(block).norm(), 0.05) << "it must be at rest";
+}
+
+// A block the robot stops pushing comes to rest near where it was left, and one shoved into a
+// wall stays there. The joints carry the block's weight, so the floor's friction never acts on
+// it; the world's joint damping (AntPush: 0.5 N s/m on 0.5 kg) is what stops it. Undamped
+// (measured 2026-12-23), the block shoved at 2.2 m/s rebounds off the wall at 0.3 m/s and
+// glides back across both cells to the left-hand wall, into the goal corridor's way again.
+TEST_P(BlocksTest, AntPushBlockComesToRestWhenLeft) {
+  for (const double release_x : {-1.5, 3.5}) {  // block centre about 2.5 (mid-cell), and 8
+    SCOPED_TRACE("the point lets go at x = " + std::to_string(release_x));
+    auto made = PointCopyOf("AntPush", GetParam());
+    auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
+    ASSERT_NE(env, nullptr);
+    const int block = env->blocks()[0];
+    Rng rng(1);
+    ResetResult r;
+    env->Reset(rng, GoalMode::kEval, &r);
+    // Around the block on the left, shove it +x, then go back the way it came.
+    tasks_test::WaypointFollower push({{0, 0}, {-8, 0}, {-8, 8}, {release_x + 1, 8}}, 0.5);
+    tasks_test::WaypointFollower back({{-8, 8}, {-8, 0}}, 0.5);
+    Eigen::VectorXf obs = r.observation;
+    StepResult s;
+    int released_at = -1;
+    double left_x = 0.0, speed_at_release = 0.0;
+    std::vector<double> xs;
+    for (int t = 0; t < 500; ++t) {
+      const bool pushing = released_at < 0;
+      const Eigen::Vector2f target = pushing ? push.Target(obs) : back.Target(obs);
+      env->Step(tasks_test::PointAction(*env, obs, target), &s);
+      ASSERT_FALSE(s.physics_failed);
+      obs = s.observation;
+      const PhysicsWorld& p = env->physics();
+      xs.push_back(p.BlockPosition(block).x());
+      if (pushing && obs[1] > 7.0 && obs[0] > release_x) {
+        released_at = t;
+        left_x = p.BlockPosition(block).x();
+        speed_at_release = p.BlockVelocity(block).norm();
+      }
+    }
+    ASSERT_GE(released_at, 0) << "the point never reached the block";
+    ASSERT_LT(released_at, 300);
+    EXPECT_GT(speed_at_release, 1.0) << "a shove, not a nudge";
+    const double end_x = xs.back();
+    // Coasting: about v m / b = 1 s at the speed it was left with (plus the point's own
+    // follow-through as it turns back); a rebound off the wall is lost within 0.5 m.
+    EXPECT_LT(std::abs(end_x - left_x), 2.5) << "left at " << left_x << ", ended at " << end_x;
+    EXPECT_LE(end_x, 8.1) << "the block went into the wall";
+    if (release_x > 0) {
+      EXPECT_GT(end_x, 7.5) << "shoved to the wall, it must stay near it";
+    }
+    EXPECT_LT(env->physics().BlockVelocity(block).norm(), 0.01) << "it must be at rest";
+    const double x_100_later = xs[static_cast<size_t>(released_at + 100)];
+    EXPECT_NEAR(end_x, x_100_later, 0.05) << "it kept drifting after it had stopped";
+  }
 }
 
 // At the worlds' substep only: at 0.02 s the point snags on the seam between two of the

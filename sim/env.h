@@ -40,6 +40,7 @@ struct StepResult {
   bool terminated = false;        // a real termination (stops bootstrapping)
   bool truncated = false;         // time limit reached (bootstraps)
   bool physics_failed = false;    // state went non-finite or left the world; episode over
+  bool fallen = false;  // the robot is down this step (GoalEnv::counts_falls); no termination
 };
 
 class GoalEnv {
@@ -105,6 +106,9 @@ class GoalEnv {
                            const Eigen::Ref<const Eigen::VectorXf>& desired) const = 0;
 
   // A snapshot of every visual for rendering (shapes and world poses, plain data).
+  // Whether StepResult::fallen means anything here (a maze world with `fall_height`, e.g.
+  // HumanoidMaze); false: it is always false.
+  virtual bool counts_falls() const { return false; }
   virtual Scene Snapshot() const = 0;
 };
 

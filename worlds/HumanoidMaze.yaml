@@ -18,4 +18,7 @@ subgoal_box: 5
 episode_steps: 1000
 control_period: 0.05
 physics_substep: 0.005
+# A step with the torso below 1 m counts as a fall (gym's humanoid is healthy above 1 m); the
+# episode goes on, train.csv and eval.csv count the falls.
+fall_height: 1.0
 agent: {k: 20, lambda1: 2, lambda2: 10, start_steps: 5000, eval_every: 25000}

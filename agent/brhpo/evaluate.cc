@@ -1,5 +1,6 @@
 #include "agent/brhpo/evaluate.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "agent/brhpo/subtask_stats.h"
@@ -12,7 +13,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   out.train_step = train_step;
   ResetResult reset;
   StepResult step;
-  double success = 0, success_final = 0, final_distance = 0, total_return = 0;
+  double success = 0, success_final = 0, final_distance = 0, total_return = 0, falls = 0;
   // Every subtask of every episode (at most ceil(T / k) + 1 an episode).
   SubtaskStats stats(episodes * (env.max_episode_steps() / agent.config().k + 2));
   Rng unused_noise(0);  // deterministic acting draws nothing; Act still takes an Rng
@@ -38,7 +39,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
       traj.desired_goal = reset.desired_goal;
       traj.achieved.push_back(reset.achieved_goal);
     }
-    bool any_success = false;
+    bool any_success = false, fell = false;
     float ret = 0.0f;
     int t = 0;
     int subtask_start = 0;
@@ -52,6 +53,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
       const bool ended = agent.Observe(step, /*learn=*/false);
       ret += step.reward;
       any_success = any_success || step.success;
+      fell = fell || step.fallen;
       over = step.terminated || step.truncated || step.physics_failed;
       if (recording) traj.achieved.push_back(step.achieved_goal);
       if (ended) {
@@ -79,6 +81,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
       reset.achieved_goal = step.achieved_goal;
     }
     success += any_success ? 1 : 0;
+    falls += fell ? 1 : 0;
     success_final += step.success ? 1 : 0;
     final_distance += step.distance;
     total_return += ret;
@@ -102,6 +105,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   out.metrics.r_max = stats.RQuantile(1.0);
   out.metrics.saturation = stats.Saturation();
   out.metrics.subgoal_free = stats.FreeShare();
+  out.metrics.fell = env.counts_falls() ? static_cast<float>(falls / n) : std::nanf("");
   return out;
 }
 
@@ -113,7 +117,12 @@ std::string FormatEvalLine(const std::string& label, const EvalResult& e) {
                 "%.2f  reachability %.3f  (%d episodes)",
                 label.c_str(), static_cast<long long>(e.train_step), m.success_final, m.success,
                 m.final_distance, m.episode_return, m.reachability, m.episodes);
-  return line;
+  std::string text = line;
+  if (std::isfinite(m.fell)) {
+    std::snprintf(line, sizeof(line), "  fell %.2f", m.fell);
+    text += line;
+  }
+  return text;
 }
 
 }  // namespace brhpo

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,9 @@ struct EvalMetrics {
   float r_p50 = 0, r_p90 = 0, r_max = 0;
   float saturation = 0;
   float subgoal_free = 0;
+  // Share of episodes in which the robot was down at some step (GoalEnv::counts_falls); NaN
+  // where the world does not count falls.
+  float fell = std::numeric_limits<float>::quiet_NaN();
 };
 
 struct EvalResult {
@@ -67,7 +71,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
 
 // One line of an evaluation's metrics, as `brhpo train` and `brhpo eval` print it:
 // "<label> step N: success_final S  (any step A)  final_distance D  return G  reachability R
-// (E episodes)".
+// (E episodes)", then "  fell F" where the world counts falls.
 std::string FormatEvalLine(const std::string& label, const EvalResult& eval);
 
 }  // namespace brhpo

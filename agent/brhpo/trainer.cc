@@ -1,5 +1,6 @@
 #include "agent/brhpo/trainer.h"
 
+#include <cmath>
 #include <string>
 
 #include "common/clock.h"
@@ -132,6 +133,7 @@ void Trainer::BeginEpisode() {
   episode_length_ = 0;
   episode_return_ = 0;
   episode_success_ = false;
+  episode_fell_ = false;
   episode_stats_.Clear();
   episode_random_ = env_steps_ < config_.start_steps;
   episode_start_step_ = env_steps_;
@@ -161,6 +163,7 @@ bool Trainer::Step() {
   ++episode_length_;
   episode_return_ += step_.reward;
   episode_success_ = episode_success_ || step_.success;
+  episode_fell_ = episode_fell_ || step_.fallen;
   if (subtask_ended) {
     const SubtaskSummary& sub = agent_->last_subtask();
     episode_stats_.Add(sub, env_->IsFreeGoal(sub.subgoal));
@@ -205,6 +208,7 @@ void Trainer::EndEpisode(const StepResult& last) {
   m.reach = episode_stats_.Reach();
   m.subgoal_free = episode_stats_.FreeShare();
   m.subgoal_clipped = episode_stats_.ClippedShare();
+  m.fell = env_->counts_falls() ? (episode_fell_ ? 1.0f : 0.0f) : std::nanf("");
   m.updates = agent_->TakeUpdateTotals();
   episode_finished_ = true;
 

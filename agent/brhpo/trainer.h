@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 
 #include "agent/brhpo/brhpo.h"
@@ -75,6 +76,9 @@ struct EpisodeMetrics {
   float reach = 0;                        // mean |psi(s_end) - psi(s_start)|
   float subgoal_free = 0;                 // share of subgoals in free space
   float subgoal_clipped = 0;              // share clipped to the world's extent
+  // 1 when the robot was down at some step (GoalEnv::counts_falls: HumanoidMaze), else 0; NaN
+  // where the world does not count falls.
+  float fell = std::numeric_limits<float>::quiet_NaN();
 };
 
 class Trainer {
@@ -147,6 +151,7 @@ class Trainer {
   int episode_length_ = 0;
   float episode_return_ = 0;
   bool episode_success_ = false;
+  bool episode_fell_ = false;
   SubtaskStats episode_stats_;  // the episode's subtasks: R, saturation, ...
   bool episode_random_ = false;
   int64_t episode_start_step_ = 0;

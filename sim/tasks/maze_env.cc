@@ -132,6 +132,12 @@ MazeEnv::MazeEnv(WorldSpec spec, RobotModel robot, const EnvOptions& options)
     point_link_ = model.joints[static_cast<size_t>(joints.back())].child_link;
     observation_dim = 2 + (num_joints_ - 2) + num_joints_;
   }
+  if (spec_.fall_height > 0.0 && !floating_) {
+    throw Error(Location{spec_.source_file, spec_.fall_height_line, spec_.fall_height_column,
+                         "fall_height"},
+                "only for a floating-base robot (an ant, a humanoid): robot '" + model.name +
+                    "' slides on the floor and cannot fall");
+  }
   if (physics_->num_actuators(robot_) == 0) {
     throw Error(Location{spec_.source_file, spec_.robot.line, spec_.robot.column, "robot"},
                 "robot '" + model.name + "' has no actuators (no <limit effort> > 0)");
@@ -181,6 +187,10 @@ void MazeEnv::ResetPhysics(Rng& rng, const Eigen::VectorXf& /*goal*/) {
   }
   physics_->SetJointPositions(robot_, q_);
   physics_->SetJointVelocities(robot_, qd_);
+}
+
+bool MazeEnv::Fallen() const {
+  return floating_ && physics_->BasePosition(robot_).z() < spec_.elevation + spec_.fall_height;
 }
 
 bool MazeEnv::AdvancePhysics(const Eigen::VectorXf& action) {

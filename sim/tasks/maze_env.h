@@ -32,6 +32,8 @@ class MazeEnv final : public TaskEnvBase {
   MazeEnv(WorldSpec spec, RobotModel robot, const EnvOptions& options);
 
   Scene Snapshot() const override;
+  // With the world's fall_height: the base below it above the start's floor.
+  bool counts_falls() const override { return spec_.fall_height > 0.0; }
 
   // For tests and scripted controllers: the physics and the handles in it.
   PhysicsWorld& physics() { return *physics_; }
@@ -47,6 +49,7 @@ class MazeEnv final : public TaskEnvBase {
   void ApplyNoise(const Eigen::Vector3d& noise) override;
   void Observe(Eigen::VectorXf* observation, Eigen::VectorXf* achieved) override;
   void WriteVisualPoses(Eigen::VectorXf* poses) const override;
+  bool Fallen() const override;
 
  private:
   std::unique_ptr<PhysicsWorld> physics_;

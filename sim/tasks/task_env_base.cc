@@ -171,6 +171,7 @@ void TaskEnvBase::FillResult(StepResult* out, bool physics_failed) {
     out->reward = out->success ? 0.0f : -1.0f;
   }
   out->physics_failed = physics_failed;
+  out->fallen = counts_falls() && Fallen();
   out->terminated = physics_failed;
   out->truncated = !physics_failed && steps_ >= spec_.episode_steps;
   if (out->terminated || out->truncated) running_ = false;

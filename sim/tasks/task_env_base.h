@@ -73,6 +73,8 @@ class TaskEnvBase : public TaskEnv {
   virtual float TaskDistance(const Eigen::VectorXf& achieved, const Eigen::VectorXf& goal) const;
   // Writes 7 numbers per visual (px, py, pz, qw, qx, qy, qz) into poses, in Snapshot() order.
   virtual void WriteVisualPoses(Eigen::VectorXf* poses) const = 0;
+  // Whether the robot is down in the current state (only asked when counts_falls()).
+  virtual bool Fallen() const { return false; }
 
   const WorldSpec spec_;
 

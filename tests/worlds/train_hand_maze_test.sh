@@ -37,7 +37,13 @@ head -1 "$run/eval.csv" | grep -q "^step,episodes,success_final,success,final_di
   fail "eval.csv header: $(head -1 "$run/eval.csv")"
 [ "$(cut -d, -f1,2 "$run/eval.csv" | tail -2 | tr '\n' ' ')" = "400,2 800,2 " ] ||
   fail "eval.csv steps: $(cat "$run/eval.csv")"
-grep -qi "nan\|inf" <(tail -2 "$run/eval.csv") && fail "non-finite eval numbers: $(cat "$run/eval.csv")"
+# Every number finite but `fell`, which is nan: this world does not count falls.
+finite_but_fell() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "fell") c = i; next }
+    { for (i = 1; i <= NF; ++i) if (i == c ? $i != "nan" : tolower($i) ~ /nan|inf/) bad = 1 }
+    END { exit !(c > 0 && !bad) }' "$1"
+}
+finite_but_fell "$run/eval.csv" || fail "non-finite eval numbers (or a fell column): $(cat "$run/eval.csv")"
 # The evaluation episodes ran on the hand-written world's goals, in the file's order (G, A).
 for ep in 0 1; do
   [ -s "$run/trajectories/step_000000800_ep$ep.json" ] || fail "no trajectory of episode $ep"

@@ -56,7 +56,13 @@ done
 [ "$(wc -l < "$run/eval.csv")" = 3 ] || fail "eval.csv rows: $(cat "$run/eval.csv")"
 [ "$(cut -d, -f1,2 "$run/eval.csv" | tail -2 | tr '\n' ' ')" = "300,2 600,2 " ] ||
   fail "eval.csv steps: $(cat "$run/eval.csv")"
-grep -qi "nan\|inf" <(tail -2 "$run/eval.csv") && fail "non-finite eval numbers: $(cat "$run/eval.csv")"
-grep -qi "nan\|inf" <(tail -n +2 "$run/train.csv") && fail "non-finite train numbers"
+# Every number finite but `fell`, which is nan: this world does not count falls.
+finite_but_fell() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "fell") c = i; next }
+    { for (i = 1; i <= NF; ++i) if (i == c ? $i != "nan" : tolower($i) ~ /nan|inf/) bad = 1 }
+    END { exit !(c > 0 && !bad) }' "$1"
+}
+finite_but_fell "$run/eval.csv" || fail "non-finite eval numbers (or a fell column): $(cat "$run/eval.csv")"
+finite_but_fell "$run/train.csv" || fail "non-finite train numbers (or a fell column)"
 echo "train_third_party_arm_test: ok"
 cat "$run/eval.csv"

@@ -275,9 +275,10 @@ const std::vector<std::string> kTopKeys = {
     "robot",          "goal_dim",        "train_goals", "eval_goals",
     "success_radius", "reward",          "subgoal_box", "episode_steps",
     "control_period", "physics_substep", "gravity",     "contacts",
-    "noise_sigma",    "table",           "puck",        "agent"};
-const std::vector<std::string> kMazeOnlyKeys = {"layout", "cell_size", "wall_height", "elevation",
-                                                "blocks"};
+    "noise_sigma",    "fall_height",     "table",       "puck",
+    "agent"};
+const std::vector<std::string> kMazeOnlyKeys = {"layout",    "cell_size", "wall_height",
+                                                "elevation", "blocks",    "fall_height"};
 const std::vector<std::string> kArmOnlyKeys = {"table", "puck"};
 
 struct BlockTemplate {
@@ -781,6 +782,12 @@ void ParseTaskNumbers(const Ctx& ctx, const YAML::Node& root, const MapReader& t
   if (top.Has("gravity")) spec.gravity = ParseVector(ctx, top.Get("gravity"), "gravity", 3);
   if (top.Has("contacts")) spec.contacts = ParseBool(ctx, top.Get("contacts"), "contacts");
   spec.noise_sigma = OptNonNegative(ctx, top, "noise_sigma", 0.0);
+  spec.fall_height = OptPositive(ctx, top, "fall_height", 0.0);
+  if (top.Has("fall_height")) {
+    const Location at = ctx.At(top.Get("fall_height"), "fall_height");
+    spec.fall_height_line = at.line;
+    spec.fall_height_column = at.column;
+  }
 }
 
 // An arm world's table and puck.

@@ -205,6 +205,10 @@ struct WorldSpec {
   // Gaussian noise added to the robot's (x, y) after each control step (the tip's x, y, z for
   // arm tasks), m; 0 = off.
   double noise_sigma = 0.0;
+  // Maze worlds with a floating-base robot: a step on which the base (the torso) is lower than
+  // this above the start's floor counts as a fall (HumanoidMaze); m, 0 = falls not counted.
+  double fall_height = 0.0;
+  int fall_height_line = 0, fall_height_column = 0;  // of its value, for messages
 
   // ---- Arm worlds (kind == kArm) ----
   TableSpec table;

@@ -3,7 +3,8 @@
 // psi(s) = (x, y), task reward -||psi(s) - goal||, success within 0.3, subgoal box [-1, 1]^2.
 // Training goals are uniform in [-2, 2]^2, the evaluation goal is (1.5, 1.5); the start is the
 // origin plus U(-0.1, 0.1) noise. `terminate_at` > 0 makes step number terminate_at a real
-// termination (to test bootstrapping).
+// termination (to test bootstrapping). set_fall_below(y) makes it count falls: a step with
+// the point below y is fallen.
 #pragma once
 
 #include <algorithm>
@@ -36,6 +37,8 @@ class PointEnv final : public GoalEnv {
   int max_episode_steps() const override { return max_steps_; }
   float success_radius() const override { return 0.3f; }
   double control_period() const override { return 0.1; }
+  bool counts_falls() const override { return std::isfinite(fall_below_); }
+  void set_fall_below(float y) { fall_below_ = y; }
 
   void Reset(Rng& rng, GoalMode mode, ResetResult* out) override {
     for (int i = 0; i < 2; ++i) pos_[i] = static_cast<float>(rng.Uniform(-0.1, 0.1));
@@ -68,6 +71,7 @@ class PointEnv final : public GoalEnv {
     out->terminated = terminate_at_ > 0 && t_ == terminate_at_;
     out->truncated = !out->terminated && t_ >= max_steps_;
     out->physics_failed = false;
+    out->fallen = counts_falls() && pos_.y() < fall_below_;
   }
 
   float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& achieved,
@@ -82,6 +86,7 @@ class PointEnv final : public GoalEnv {
   BoxSpace action_, subgoal_;
   Eigen::VectorXf pos_, vel_, goal_;  // (2) each
   int t_ = 0;
+  float fall_below_ = std::nanf("");
 };
 
 }  // namespace brhpo::testing

@@ -243,6 +243,40 @@ TEST(Trainer, ResumeEqualsUninterrupted) {
   }
 }
 
+// `fell` (train.csv per episode, eval.csv as a share): NaN where the env counts no falls, else
+// whether the robot was down at some step.
+TEST(Trainer, FallsAreCountedWhereTheEnvCountsThem) {
+  for (const float below : {std::nanf(""), -10.0f, 10.0f}) {
+    SCOPED_TRACE("fallen below y = " + std::to_string(below));
+    const BrhpoConfig c = TinyConfig(Algo::kBrhpo);
+    PointEnv env, eval_env;
+    env.set_fall_below(below);
+    eval_env.set_fall_below(below);
+    Trainer t(c, &env, &eval_env);
+    Recorded run;
+    RunToEnd(&t, &run);
+    ASSERT_FALSE(run.episodes.empty());
+    ASSERT_FALSE(run.evals.empty());
+    for (const EpisodeMetrics& m : run.episodes) {
+      if (std::isnan(below)) {
+        EXPECT_TRUE(std::isnan(m.fell));
+      } else {
+        EXPECT_EQ(m.fell, below > 0 ? 1.0f : 0.0f);  // always down, or never
+      }
+    }
+    for (const EvalResult& e : run.evals) {
+      if (std::isnan(below)) {
+        EXPECT_TRUE(std::isnan(e.metrics.fell));
+        EXPECT_EQ(FormatEvalLine("eval", e).find("fell"), std::string::npos);
+      } else {
+        EXPECT_EQ(e.metrics.fell, below > 0 ? 1.0f : 0.0f);
+        EXPECT_NE(FormatEvalLine("eval", e).find(below > 0 ? "  fell 1.00" : "  fell 0.00"),
+                  std::string::npos);
+      }
+    }
+  }
+}
+
 TEST(Trainer, LoadRefusesAnotherAlgorithm) {
   PointEnv env, eval_env;
   Trainer t(TinyConfig(Algo::kBrhpo), &env, &eval_env);

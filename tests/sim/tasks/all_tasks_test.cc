@@ -316,6 +316,62 @@ TEST(TaskGoalsTest, AntPushAndAntFallTrainOnTheirTaskGoal) {
   }
 }
 
+// Falls (worlds/README.md, `fall_height`): HumanoidMaze counts a step with the torso below 1 m
+// as fallen; without torques the humanoid collapses, and the flag follows the torso's height.
+// The ant worlds do not count falls.
+TEST(TaskFallsTest, HumanoidMazeCountsItsFallsAndTheAntWorldsDoNot) {
+  auto made = MakeEnv("HumanoidMaze");
+  auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
+  ASSERT_NE(env, nullptr);
+  EXPECT_TRUE(env->counts_falls());
+  Rng rng(3);
+  ResetResult r;
+  env->Reset(rng, GoalMode::kEval, &r);
+  EXPECT_GT(env->physics().BasePosition(env->robot()).z(), 1.2) << "it starts upright";
+  StepResult s;
+  const Eigen::VectorXf zero = Eigen::VectorXf::Zero(env->action_dim());
+  int first_fall = -1, up = 0, down = 0;
+  for (int t = 0; t < 100 && !s.truncated; ++t) {  // 5 s
+    env->Step(zero, &s);
+    ASSERT_FALSE(s.physics_failed);
+    ASSERT_FALSE(s.terminated) << "a fall does not end the episode";
+    const double z = env->physics().BasePosition(env->robot()).z();
+    EXPECT_EQ(s.fallen, z < 1.0) << "step " << t << ", torso at " << z;
+    if (s.fallen && first_fall < 0) first_fall = t;
+    (s.fallen ? down : up) += 1;
+  }
+  EXPECT_GE(first_fall, 1) << "upright at its first step";
+  EXPECT_GT(down, 50) << "a humanoid without torques must end up on the floor";
+  EXPECT_GT(up, 0);
+
+  auto ant = MakeEnv("AntMaze");
+  EXPECT_FALSE(ant->counts_falls());
+  ant->Reset(rng, GoalMode::kEval, &r);
+  for (int t = 0; t < 20; ++t) {
+    ant->Step(Eigen::VectorXf::Zero(ant->action_dim()), &s);
+    EXPECT_FALSE(s.fallen);
+  }
+}
+
+TEST(TaskFallsTest, FallHeightErrors) {
+  const auto error_of = [](const std::string& text) -> std::string {
+    try {
+      MakeEnv(LoadWorldFromString(text, "w.yaml"));
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  const std::string maze = "layout: |\n  #####\n  #S.G#\n  #####\n";
+  EXPECT_EQ(error_of(maze + "robot: robots/models/point/point.urdf\nfall_height: 0.5\n"),
+            "w.yaml:6:14: error: fall_height: only for a floating-base robot (an ant, a "
+            "humanoid): robot 'point' slides on the floor and cannot fall");
+  EXPECT_EQ(error_of(maze + "fall_height: 0\n"),
+            "w.yaml:5:14: error: fall_height: must be > 0, got 0");
+  EXPECT_EQ(error_of("kind: arm\nrobot: robots/models/arm/arm.urdf\nfall_height: 1\n"),
+            "w.yaml:3:1: error: fall_height: only for maze worlds (kind is arm)");
+}
+
 TEST(TaskGoalsTest, AntBigMazePicksOneOfTwoEvalGoalsAtRandom) {
   auto env = MakeEnv("AntBigMaze");
   Rng rng(4);

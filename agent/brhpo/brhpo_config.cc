@@ -340,7 +340,7 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
   // Reacher3D observes q, the target and qd, not the tip psi(s) (Pusher observes it).
   if (name == "Reacher3D") c.observe_achieved = true;
   if (name == "Pusher") c.high_relabel = 0;  // psi(s) is the tip, the task judges the puck
-  if (name == "Reacher3D") {
+  if (name == "Reacher3D" || name == "Pusher") {
     // Subgoals the low level can reach and learns to reach. With the world's +-1 m box 57-96 %
     // of the subgoals lay beyond the arm's 0.989 m reach and the low level barely followed
     // them; hindsight subgoals (low_relabel), the reach ball (clip_reach), a wider high-level
@@ -350,7 +350,6 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     // +-0.3 m box that failed above had raw observations and no hindsight subgoals).
     c.low_relabel = 4;
     c.clip_reach = true;
-    c.high_target_entropy = 0.0f;  // the measured target, should high_auto_entropy be set again
     c.subgoal_range = 0.4f;
     // The high level's side of the arm (agent/brhpo/README.md, "Reacher3D", eighth and ninth
     // sittings). reach_floor: near the target the ratio's singularity for a "stay here" subgoal
@@ -362,11 +361,20 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     // these four keys and high_alpha 1: 0.90 / 0.73 / 1.00 (trials/r3-ninth-defaults-s1..3);
     // with 0.3, a fixed temperature that lets the high level place its "stay" subgoals closer
     // to the target, 1.00 / 0.83 / 0.97 (bench/results/learning/Reacher3D-brhpo-s1..3).
+    // Pusher, whose tip is the same kind of arm's: with the generic defaults (the +-1 m box,
+    // no hindsight subgoals, the automatic temperature) its tip was asked to go 0.9-1.0 m a
+    // subtask, covered 0.2 m, and never moved the puck (seeds 1-2 at 500k: 0.20 and 0.00
+    // success_final, R 0.92-0.99; bench/results/trials/pusher-generic-s1, -s2); with these
+    // seven keys (given by --set, the same config) seed 1 reached 0.6-1.0 at 75-200k, then
+    // 0-0.5; 0.40 over all 20 evaluations against 0.08 and 0.01, 0.37 over the last three, R
+    // 0.60 (bench/results/learning/Pusher-brhpo-s1).
     c.reach_floor = 0.1f;
     c.high_auto_entropy = false;
     c.high_alpha = 0.3f;
     c.high_gamma = 0.9f;
   }
+  // The measured target, should high_auto_entropy be set again (Reacher3D's trial above).
+  if (name == "Reacher3D") c.high_target_entropy = 0.0f;
   return c;
 }
 

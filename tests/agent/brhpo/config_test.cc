@@ -67,15 +67,26 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
     EXPECT_FALSE(paper.normalize_obs) << ant;
   }
   EXPECT_FALSE(DefaultConfigFor("HumanoidMaze").normalize_obs);
-  const BrhpoConfig reacher = DefaultConfigFor("Reacher3D");
-  EXPECT_EQ(reacher.low_relabel, 4);
-  EXPECT_TRUE(reacher.clip_reach);
-  EXPECT_EQ(reacher.high_target_entropy, 0.0f);
-  EXPECT_EQ(reacher.subgoal_range, 0.4f);
-  EXPECT_EQ(reacher.reach_floor, 0.1f);
-  EXPECT_FALSE(reacher.high_auto_entropy);
-  EXPECT_EQ(reacher.high_alpha, 0.3f);
-  EXPECT_EQ(reacher.high_gamma, 0.9f);
+  EXPECT_EQ(DefaultConfigFor("Reacher3D").high_target_entropy, 0.0f);
+  EXPECT_EQ(DefaultConfigFor("Pusher").high_target_entropy, -1.0f);  // unused: fixed alpha
+  for (const char* name : {"Reacher3D", "Pusher"}) {                 // the arm keys
+    SCOPED_TRACE(name);
+    const BrhpoConfig arm = DefaultConfigFor(name);
+    EXPECT_EQ(arm.low_relabel, 4);
+    EXPECT_TRUE(arm.clip_reach);
+    EXPECT_EQ(arm.subgoal_range, 0.4f);
+    EXPECT_EQ(arm.reach_floor, 0.1f);
+    EXPECT_FALSE(arm.high_auto_entropy);
+    EXPECT_EQ(arm.high_alpha, 0.3f);
+    EXPECT_EQ(arm.high_gamma, 0.9f);
+    BrhpoConfig paper = arm;
+    ApplyPreset(&paper, "paper");
+    EXPECT_EQ(paper.low_relabel, 0);
+    EXPECT_FALSE(paper.clip_reach);
+    EXPECT_EQ(paper.reach_floor, 0.0f);
+    EXPECT_EQ(paper.high_gamma, 0.0f);
+  }
+  EXPECT_EQ(DefaultConfigFor("Pusher").high_relabel, 0);  // psi is the tip, the task the puck
   EXPECT_EQ(c.reach_floor, 0.0f);
   EXPECT_EQ(c.high_alpha, 0.2f);
   EXPECT_EQ(c.high_gamma, 0.0f);

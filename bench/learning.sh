@@ -113,7 +113,10 @@ run_one() {
     return 0
   fi
   if [ -f "$dir/checkpoints/latest.ckpt" ]; then
-    echo "== $task $algo s$seed: resuming at step $(last_step "$dir") -> $steps ($dir)"
+    # The checkpoint may be older than the last evaluation (a run killed between the two):
+    # brhpo train says where it resumes, and drops the rows after that step.
+    echo "== $task $algo s$seed: resuming from its latest checkpoint (last evaluated at step" \
+      "$(last_step "$dir")) -> $steps ($dir)"
     "$BRHPO" train --resume "$dir" --steps "$steps" >> "$dir.log" 2>&1 || {
       echo "== $task $algo s$seed: FAILED (see $dir.log)"
       return 1

@@ -536,18 +536,24 @@ UpdateTotals BrhpoAgent::TakeUpdateTotals() {
 }
 
 // ---- Checkpoints (between episodes) ----
-void BrhpoAgent::Save(Checkpoint* checkpoint) const {
+void BrhpoAgent::Save(Checkpoint* checkpoint, bool with_replay) const {
   if (subtask_started_) throw Error("BrhpoAgent::Save: a subtask is still open");
   low_->Save(checkpoint, "low");
-  low_replay_->Save(checkpoint, "replay_low");
+  if (with_replay) low_replay_->Save(checkpoint, "replay_low");
   if (obs_norm_) obs_norm_->Save(checkpoint, "obs_norm");
   if (high_) {
     high_->Save(checkpoint, "high");
-    high_replay_->Save(checkpoint, "replay_high");
+    if (with_replay) high_replay_->Save(checkpoint, "replay_high");
   }
 }
 
-void BrhpoAgent::Load(const Checkpoint& checkpoint) {
+void BrhpoAgent::Load(const Checkpoint& checkpoint, bool need_replay) {
+  const bool has_replay = checkpoint.Has("replay_low");
+  if (need_replay && !has_replay) {
+    throw Error(Location{checkpoint.path(), 0, 0, "replay_low"},
+                "holds the policy only (a numbered snapshot), not the replays a run needs to "
+                "go on; resume from checkpoints/latest.ckpt or previous.ckpt");
+  }
   // Presence first, so that a flat checkpoint never half-loads into a hierarchical agent.
   if (high_ && !checkpoint.Has("high/config")) {
     throw Error(Location{checkpoint.path(), 0, 0, "high"},
@@ -568,11 +574,11 @@ void BrhpoAgent::Load(const Checkpoint& checkpoint) {
                 "(normalize_obs=false)");
   }
   low_->Load(checkpoint, "low");
-  low_replay_->Load(checkpoint, "replay_low");
+  if (has_replay) low_replay_->Load(checkpoint, "replay_low");
   if (obs_norm_) obs_norm_->Load(checkpoint, "obs_norm");
   if (high_) {
     high_->Load(checkpoint, "high");
-    high_replay_->Load(checkpoint, "replay_high");
+    if (has_replay) high_replay_->Load(checkpoint, "replay_high");
   }
   subtask_started_ = false;
   subtask_steps_ = 0;

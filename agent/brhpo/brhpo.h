@@ -147,9 +147,11 @@ class BrhpoAgent {
   UpdateTotals TakeUpdateTotals();
 
   // Saves and restores both levels, both replays and the counters. Only between episodes
-  // (no subtask open); Load validates every size before changing anything.
-  void Save(Checkpoint* checkpoint) const;
-  void Load(const Checkpoint& checkpoint);
+  // (no subtask open); Load validates every size before changing anything. Without
+  // with_replay the file holds the policy only (a run's numbered snapshots): Load then leaves
+  // the replays empty when need_replay is false and refuses the file when it is true.
+  void Save(Checkpoint* checkpoint, bool with_replay = true) const;
+  void Load(const Checkpoint& checkpoint, bool need_replay = true);
 
  private:
   void BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved, ActMode mode,

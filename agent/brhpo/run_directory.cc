@@ -16,6 +16,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/atomic_file.h"
@@ -356,25 +357,55 @@ EvalLog FindEvalLog(const std::string& path) {
 
 std::string RunDirectory::LatestCheckpoint() const { return ResolveCheckpoint(path_, ""); }
 
+std::string RunDirectory::PreviousCheckpoint() const {
+  return path_ + "/checkpoints/previous.ckpt";
+}
+
 std::string RunDirectory::SaveCheckpoint(const Trainer& trainer, double wall_s,
                                          bool numbered) const {
-  Checkpoint ckpt;
-  trainer.Save(&ckpt);
-  SectionWriter w;
-  w.F64(wall_s);
-  ckpt.Put("run", w.Take());
-  std::string last = LatestCheckpoint();
-  if (numbered) {
-    last = path_ + "/checkpoints/step_" + Padded(trainer.env_steps()) + ".ckpt";
-    ckpt.Save(last);
+  const auto with_run_section = [&](Checkpoint* c) {
+    SectionWriter w;
+    w.F64(wall_s);
+    c->Put("run", w.Take());
+  };
+  // The full state first. The file it replaces stays as previous.ckpt, a hard link (no copy;
+  // a copy where the file system has none), so a damaged latest.ckpt still leaves a resume
+  // point one checkpoint back; a failed write leaves both as they were.
+  const std::string latest = LatestCheckpoint();
+  {
+    Checkpoint full;
+    trainer.Save(&full);
+    with_run_section(&full);
+    std::error_code ec;
+    if (fs::exists(latest, ec)) {
+      const std::string tmp = PreviousCheckpoint() + ".tmp." + std::to_string(::getpid());
+      fs::remove(tmp, ec);
+      fs::create_hard_link(latest, tmp, ec);
+      if (ec) fs::copy_file(latest, tmp, fs::copy_options::overwrite_existing, ec);
+      if (!ec) fs::rename(tmp, PreviousCheckpoint(), ec);
+      if (ec) {
+        fs::remove(tmp, ec);
+        throw Error(Location{PreviousCheckpoint(), 0, 0, ""},
+                    "cannot keep the previous checkpoint: " + ec.message());
+      }
+    }
+    full.Save(latest);
   }
-  ckpt.Save(LatestCheckpoint());
-  return last;
+  if (!numbered) return latest;
+  // The numbered snapshot: the policy without the replays (for eval, render and `best`; a
+  // fraction of the size of a full state late in a run).
+  Checkpoint snapshot;
+  trainer.Save(&snapshot, /*with_replay=*/false);
+  with_run_section(&snapshot);
+  const std::string path = path_ + "/checkpoints/step_" + Padded(trainer.env_steps()) + ".ckpt";
+  snapshot.Save(path);
+  return path;
 }
 
 ResumePoint FindResumePoint(const std::string& run_path) {
   ResumePoint point;
-  std::vector<std::string> candidates = {ResolveCheckpoint(run_path, "")};
+  std::vector<std::string> candidates = {ResolveCheckpoint(run_path, ""),
+                                         run_path + "/checkpoints/previous.ckpt"};
   std::vector<std::string> numbered;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(fs::path(run_path) / "checkpoints", ec)) {
@@ -392,7 +423,15 @@ ResumePoint FindResumePoint(const std::string& run_path) {
       continue;
     }
     try {
-      point.checkpoint = Checkpoint::Load(path);
+      Checkpoint c = Checkpoint::Load(path);
+      if (!c.Has("replay_low")) {
+        // A numbered snapshot of the policy (since 2026-12-23); older runs' numbered files
+        // hold the full state and are resume points.
+        point.skipped.push_back(
+            Error(Location{path, 0, 0, ""}, "a policy snapshot without the replays").what());
+        continue;
+      }
+      point.checkpoint = std::move(c);
       point.path = path;
       return point;
     } catch (const Error& e) {

@@ -3,8 +3,10 @@
 //   <run>/config.txt            the resolved BrhpoConfig (`key = value`; --config reads it back)
 //   <run>/train.csv             one row per training episode (columns: kTrainColumns)
 //   <run>/eval.csv              one row per evaluation (columns: kEvalColumns)
-//   <run>/checkpoints/latest.ckpt            the newest checkpoint (what --resume loads)
-//   <run>/checkpoints/step_<NNNNNNNNN>.ckpt  numbered checkpoints every checkpoint_every steps
+//   <run>/checkpoints/latest.ckpt            the newest full state (what --resume loads)
+//   <run>/checkpoints/previous.ckpt          the full state before it (--resume's fallback)
+//   <run>/checkpoints/step_<NNNNNNNNN>.ckpt  a snapshot of the policy (no replays) every
+//                                            checkpoint_every steps, for eval, render, best
 //   <run>/trajectories/step_<NNNNNNNNN>_ep<E>.json  recorded evaluation episodes
 //                                               (common/TRAJECTORY.md)
 //
@@ -106,10 +108,11 @@ struct EvalLog {
 // without one, "no such run directory or eval.csv file", or ReadRunConfig's errors.
 EvalLog FindEvalLog(const std::string& path);
 
-// The checkpoint `--resume` continues from: latest.ckpt when it is intact, otherwise the newest
-// intact numbered checkpoint (a file that Checkpoint::Load reads without error: magic, version,
-// sizes, checksum). `skipped` lists each file passed over with the reason ("path: message").
-// Throws brhpo::Error naming the run when no checkpoint is intact.
+// The checkpoint `--resume` continues from: latest.ckpt when it is intact, otherwise
+// previous.ckpt, otherwise the newest intact numbered checkpoint that holds the replays (an
+// older run's; a file that Checkpoint::Load reads without error: magic, version, sizes,
+// checksum). Policy snapshots are passed over. `skipped` lists each file passed over with the
+// reason ("path: message"). Throws brhpo::Error naming the run when no checkpoint is intact.
 struct ResumePoint {
   Checkpoint checkpoint;
   std::string path;
@@ -134,10 +137,11 @@ class RunDirectory {
   void AppendEval(const EvalResult& eval, double wall_s);
   void WriteTrajectories(const EvalResult& eval) const;
 
-  // Saves trainer's state to latest.ckpt (and to the numbered file when numbered); returns the
-  // path written last.
+  // Saves trainer's full state to latest.ckpt (the file it replaces becomes previous.ckpt), and
+  // when numbered a policy snapshot to the numbered file; returns the path written last.
   std::string SaveCheckpoint(const Trainer& trainer, double wall_s, bool numbered) const;
-  std::string LatestCheckpoint() const;  // path of latest.ckpt (may not exist)
+  std::string LatestCheckpoint() const;    // path of latest.ckpt (may not exist)
+  std::string PreviousCheckpoint() const;  // path of previous.ckpt (may not exist)
   // Loads a checkpoint into trainer, drops CSV rows after its step (and a last row that a kill or
   // a full disk left unfinished), removes the temporary files an interrupted atomic write left
   // behind, and returns the checkpoint's wall_s. The caller holds the run's RunLock.

@@ -100,7 +100,7 @@ TrainedPolicy LoadTrainedPolicy(const Checkpoint& checkpoint, const BrhpoConfig&
   TrainedPolicy policy;
   Rng unused(0);  // the weights come from the file
   policy.agent = std::make_unique<BrhpoAgent>(config, spec, unused);
-  policy.agent->Load(checkpoint);
+  policy.agent->Load(checkpoint, /*need_replay=*/false);
   policy.env_steps = CheckpointEnvSteps(checkpoint);
   return policy;
 }
@@ -228,9 +228,9 @@ void Trainer::RunEvaluation() {
   eval_finished_ = true;
 }
 
-void Trainer::Save(Checkpoint* checkpoint) const {
+void Trainer::Save(Checkpoint* checkpoint, bool with_replay) const {
   if (episode_open_) throw Error("Trainer::Save: only between episodes");
-  agent_->Save(checkpoint);
+  agent_->Save(checkpoint, with_replay);
   SectionWriter w;
   w.U32(kTrainerStateVersion);
   w.String(AlgoName(config_.algo));

@@ -120,9 +120,11 @@ class Trainer {
   const BrhpoConfig& config() const { return config_; }
   BrhpoAgent& agent() { return *agent_; }
 
-  // Full state at an episode boundary (brhpo::Error otherwise). Load checks the stored config
-  // against this trainer's (algo, world, sizes) and every section before changing anything.
-  void Save(Checkpoint* checkpoint) const;
+  // Full state at an episode boundary (brhpo::Error otherwise); without with_replay, all but
+  // the replays (a snapshot for eval and render, not for resuming). Load checks the stored
+  // config against this trainer's (algo, world, sizes) and every section before changing
+  // anything, and refuses a snapshot without replays.
+  void Save(Checkpoint* checkpoint, bool with_replay = true) const;
   void Load(const Checkpoint& checkpoint);
 
  private:

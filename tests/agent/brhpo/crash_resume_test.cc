@@ -255,9 +255,10 @@ TEST_F(CrashResume, KilledAtRandomMomentsAndResumedEqualsUninterrupted) {
   fs::remove(log);
 }
 
-// A damaged latest.ckpt: --resume says so, continues from the newest intact numbered checkpoint,
-// and the run still ends equal to the uninterrupted one; with no intact checkpoint it refuses.
-TEST_F(CrashResume, DamagedLatestFallsBackToTheNewestIntactNumberedCheckpoint) {
+// A damaged latest.ckpt: --resume says so, continues from previous.ckpt (the full state one
+// checkpoint back), and the run still ends equal to the uninterrupted one. The numbered files
+// are policy snapshots, never resume points; with no intact full state it refuses.
+TEST_F(CrashResume, DamagedLatestFallsBackToThePreviousCheckpoint) {
   const std::string run = testing::UniqueTempPath("crash_damaged");
   fs::remove_all(run);
   const CliRun first = Brhpo(std::string("train ") + kRun + " --out " + run + " --steps 2000");
@@ -268,17 +269,33 @@ TEST_F(CrashResume, DamagedLatestFallsBackToTheNewestIntactNumberedCheckpoint) {
     bytes[bytes.size() / 2] ^= 0x5a;  // one flipped byte: the checksum no longer matches
     std::ofstream(latest, std::ios::binary) << bytes;
   }
-  fs::remove(run + "/checkpoints/step_000002000.ckpt");  // and the newest numbered one is gone
+  // The snapshots are small: no replays (the 2,000-transition replay alone is larger).
+  const std::string snapshot = run + "/checkpoints/step_000002000.ckpt";
+  EXPECT_FALSE(Checkpoint::Load(snapshot).Has("replay_low"));
+  EXPECT_LT(fs::file_size(snapshot) * 2, fs::file_size(run + "/checkpoints/previous.ckpt"));
   const CliRun resumed = Brhpo("train --resume " + run + " --steps 3000");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("skipped " + latest + ": error: checksum mismatch"),
             std::string::npos)
       << resumed.output;
-  EXPECT_NE(resumed.output.find("resuming from " + run + "/checkpoints/step_000001500.ckpt"),
+  EXPECT_NE(resumed.output.find("resuming from " + run + "/checkpoints/previous.ckpt"),
             std::string::npos)
       << resumed.output;
   EXPECT_NE(resumed.output.find("at step 1500 of 3000"), std::string::npos) << resumed.output;
   ExpectSameRun(*reference_, run);
+
+  // Neither full state intact: the snapshots are passed over, each with its reason.
+  for (const char* f : {"latest.ckpt", "previous.ckpt"}) {
+    std::ofstream(run + "/checkpoints/" + f, std::ios::binary) << "not a checkpoint";
+  }
+  const CliRun snapshots_only = Brhpo("train --resume " + run + " --steps 4000");
+  EXPECT_EQ(snapshots_only.code, 1) << snapshots_only.output;
+  EXPECT_NE(snapshots_only.output.find("no intact checkpoint to resume from"), std::string::npos)
+      << snapshots_only.output;
+  EXPECT_NE(snapshots_only.output.find(
+                "step_000003000.ckpt: error: a policy snapshot without the replays"),
+            std::string::npos)
+      << snapshots_only.output;
 
   // Nothing intact: a refusal that lists what it tried.
   for (const auto& e : fs::directory_iterator(run + "/checkpoints")) {
@@ -294,33 +311,32 @@ TEST_F(CrashResume, DamagedLatestFallsBackToTheNewestIntactNumberedCheckpoint) {
 }
 
 // A file-size limit (RLIMIT_FSIZE: writes fail with EFBIG, as on a full disk) that the growing
-// checkpoint outgrows: the run says which file could not be written and why, exits non-zero,
-// leaves the previous checkpoint intact and no temporary file, and resumes once there is room.
+// full state outgrows at the last checkpoint: the run says which file could not be written and
+// why, exits non-zero, leaves the previous checkpoint intact and no temporary file, and resumes
+// once there is room.
 TEST_F(CrashResume, AFullDiskStopsTheRunCleanlyAndItResumesLater) {
-  const auto size = [&](int64_t step) {
-    char name[64];
-    std::snprintf(name, sizeof(name), "/checkpoints/step_%09lld.ckpt",
-                  static_cast<long long>(step));
-    return fs::file_size(*reference_ + name);
+  const auto size = [&](const char* name) {
+    return fs::file_size(*reference_ + "/checkpoints/" + name);
   };
-  ASSERT_GT(size(2000), size(1500));  // the replay buffer grows
-  const rlim_t limit = (size(1500) + size(2000)) / 2;
+  // The reference's full states at 2500 (previous) and 3000 (latest): the replay grows.
+  ASSERT_GT(size("latest.ckpt"), size("previous.ckpt"));
+  const rlim_t limit = (size("previous.ckpt") + size("latest.ckpt")) / 2;
   const std::string run = testing::UniqueTempPath("crash_full");
   const std::string log = run + ".log";
   fs::remove_all(run);
   const int code = Wait(Start(kFull + " --out " + run, log, limit));
   const std::string out = Read(log);
   EXPECT_EQ(code, 1) << out;
-  EXPECT_NE(out.find("step_000002000.ckpt: error: write failed: File too large"), std::string::npos)
-      << out;
+  EXPECT_NE(out.find("latest.ckpt: error: write failed: File too large"), std::string::npos) << out;
   EXPECT_FALSE(HasTemporaryFile(run + "/checkpoints"));
-  EXPECT_FALSE(fs::exists(run + "/checkpoints/step_000002000.ckpt"));
+  EXPECT_FALSE(fs::exists(run + "/checkpoints/step_000003000.ckpt"));
   const Checkpoint previous = Checkpoint::Load(run + "/checkpoints/latest.ckpt");  // intact
   EXPECT_TRUE(previous.Has("trainer"));
+  EXPECT_TRUE(previous.Has("replay_low"));
 
   const CliRun resumed = Brhpo("train --resume " + run);
   ASSERT_EQ(resumed.code, 0) << resumed.output;
-  EXPECT_NE(resumed.output.find("at step 1500 of 3000"), std::string::npos) << resumed.output;
+  EXPECT_NE(resumed.output.find("at step 2500 of 3000"), std::string::npos) << resumed.output;
   ExpectSameRun(*reference_, run);
   fs::remove_all(run);
   fs::remove(log);

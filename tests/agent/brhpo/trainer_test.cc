@@ -322,6 +322,31 @@ TEST(TrainInRunDirectory, WritesACompleteRunAndResumesExactly) {
   const Trajectory traj = ReadTrajectory(root + "/whole/trajectories/step_000000100_ep0.json");
   EXPECT_EQ(traj.algo, "brhpo");
   EXPECT_EQ(traj.subtasks.size(), 10u);
+  // latest.ckpt and previous.ckpt (200 and 100) hold the full state, the numbered files the
+  // policy: it evaluates, but a trainer refuses to go on from it.
+  const Checkpoint latest = Checkpoint::Load(root + "/whole/checkpoints/latest.ckpt");
+  const Checkpoint previous = Checkpoint::Load(root + "/whole/checkpoints/previous.ckpt");
+  const Checkpoint snapshot = Checkpoint::Load(root + "/whole/checkpoints/step_000000200.ckpt");
+  EXPECT_TRUE(latest.Has("replay_low") && latest.Has("replay_high"));
+  EXPECT_TRUE(previous.Has("replay_low"));
+  EXPECT_EQ(CheckpointEnvSteps(previous), 100);
+  EXPECT_FALSE(snapshot.Has("replay_low") || snapshot.Has("replay_high"));
+  for (const std::string& name : snapshot.SectionNames()) {  // the same policy and counters
+    EXPECT_TRUE(latest.Get(name) == snapshot.Get(name)) << name;
+  }
+  {
+    PointEnv env;
+    const TrainedPolicy policy = LoadTrainedPolicy(snapshot, c, EnvSpec::Of(env));
+    EXPECT_EQ(policy.env_steps, 200);
+    PointEnv train_env, eval_env;
+    Trainer t(c, &train_env, &eval_env);
+    try {
+      t.Load(snapshot);
+      ADD_FAILURE() << "a policy snapshot was taken as a resume point";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("holds the policy only"), std::string::npos) << e.what();
+    }
+  }
   // The resolved config reads back.
   EXPECT_EQ(ConfigToText(RunDirectory::Open(root + "/whole").config()), ConfigToText(c));
   EXPECT_THROW(RunDirectory::Create(root + "/whole", c), Error);

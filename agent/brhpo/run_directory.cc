@@ -361,6 +361,35 @@ std::string RunDirectory::PreviousCheckpoint() const {
   return path_ + "/checkpoints/previous.ckpt";
 }
 
+namespace {
+
+// dst becomes the file src (a hard link, or a copy where the file system has none), atomically:
+// through dst.tmp.<pid>, which Resume's clean-up removes should the process die in between.
+void LinkOver(const std::string& src, const std::string& dst) {
+  const std::string tmp = dst + ".tmp." + std::to_string(::getpid());
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  ec.clear();
+  fs::create_hard_link(src, tmp, ec);
+  if (ec) {
+    ec.clear();
+    fs::copy_file(src, tmp, fs::copy_options::overwrite_existing, ec);
+  }
+  if (!ec) fs::rename(tmp, dst, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw Error(Location{dst, 0, 0, ""}, "cannot make it " + src + ": " + ec.message());
+  }
+}
+
+}  // namespace
+
+void RunDirectory::AdoptAsLatest(const std::string& checkpoint_path) const {
+  if (fs::path(checkpoint_path) == fs::path(LatestCheckpoint())) return;
+  LinkOver(checkpoint_path, LatestCheckpoint());
+}
+
 std::string RunDirectory::SaveCheckpoint(const Trainer& trainer, double wall_s,
                                          bool numbered) const {
   const auto with_run_section = [&](Checkpoint* c) {
@@ -377,18 +406,7 @@ std::string RunDirectory::SaveCheckpoint(const Trainer& trainer, double wall_s,
     trainer.Save(&full);
     with_run_section(&full);
     std::error_code ec;
-    if (fs::exists(latest, ec)) {
-      const std::string tmp = PreviousCheckpoint() + ".tmp." + std::to_string(::getpid());
-      fs::remove(tmp, ec);
-      fs::create_hard_link(latest, tmp, ec);
-      if (ec) fs::copy_file(latest, tmp, fs::copy_options::overwrite_existing, ec);
-      if (!ec) fs::rename(tmp, PreviousCheckpoint(), ec);
-      if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(Location{PreviousCheckpoint(), 0, 0, ""},
-                    "cannot keep the previous checkpoint: " + ec.message());
-      }
-    }
+    if (fs::exists(latest, ec)) LinkOver(latest, PreviousCheckpoint());
     full.Save(latest);
   }
   if (!numbered) return latest;

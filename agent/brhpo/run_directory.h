@@ -142,6 +142,10 @@ class RunDirectory {
   std::string SaveCheckpoint(const Trainer& trainer, double wall_s, bool numbered) const;
   std::string LatestCheckpoint() const;    // path of latest.ckpt (may not exist)
   std::string PreviousCheckpoint() const;  // path of previous.ckpt (may not exist)
+  // After a resume from another file than latest.ckpt (FindResumePoint's fallback): that file
+  // becomes latest.ckpt (a hard link, or a copy), so the damaged one it replaces never becomes
+  // previous.ckpt at the next checkpoint.
+  void AdoptAsLatest(const std::string& checkpoint_path) const;
   // Loads a checkpoint into trainer, drops CSV rows after its step (and a last row that a kill or
   // a full disk left unfinished), removes the temporary files an interrupted atomic write left
   // behind, and returns the checkpoint's wall_s. The caller holds the run's RunLock.

@@ -47,6 +47,7 @@ TrainLoopResult TrainRun(const TrainRequest& request, const TrainWorld& world) {
     }
     if (!point.skipped.empty()) std::printf("resuming from %s\n", point.path.c_str());
     wall_before = dir->Resume(&trainer, point.checkpoint);
+    dir->AdoptAsLatest(point.path);
     dir->WriteConfig(config);
     std::printf("resuming %s at step %lld of %lld\n", dir->path().c_str(),
                 static_cast<long long>(trainer.env_steps()), static_cast<long long>(config.steps));

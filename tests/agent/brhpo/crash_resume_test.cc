@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "agent/brhpo/trainer.h"
 #include "agent/sac/checkpoint.h"
 #include "common/rng.h"
 #include "tests/support/run_captured.h"
@@ -70,6 +71,11 @@ std::vector<std::string> CsvWithoutWallClock(const std::string& path) {
     rows.push_back(row);
   }
   return rows;
+}
+
+// The env steps a checkpoint file was written at (its trainer section).
+int64_t CheckpointSteps(const std::string& path) {
+  return CheckpointEnvSteps(Checkpoint::Load(path));
 }
 
 // Every section but the wall-clock "run" one, byte for byte.
@@ -273,7 +279,7 @@ TEST_F(CrashResume, DamagedLatestFallsBackToThePreviousCheckpoint) {
   const std::string snapshot = run + "/checkpoints/step_000002000.ckpt";
   EXPECT_FALSE(Checkpoint::Load(snapshot).Has("replay_low"));
   EXPECT_LT(fs::file_size(snapshot) * 2, fs::file_size(run + "/checkpoints/previous.ckpt"));
-  const CliRun resumed = Brhpo("train --resume " + run + " --steps 3000");
+  const CliRun resumed = Brhpo("train --resume " + run + " --steps 2000");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("skipped " + latest + ": error: checksum mismatch"),
             std::string::npos)
@@ -281,7 +287,13 @@ TEST_F(CrashResume, DamagedLatestFallsBackToThePreviousCheckpoint) {
   EXPECT_NE(resumed.output.find("resuming from " + run + "/checkpoints/previous.ckpt"),
             std::string::npos)
       << resumed.output;
-  EXPECT_NE(resumed.output.find("at step 1500 of 3000"), std::string::npos) << resumed.output;
+  EXPECT_NE(resumed.output.find("at step 1500 of 2000"), std::string::npos) << resumed.output;
+  // The damaged file did not become previous.ckpt at the next checkpoint: the state it resumed
+  // from did.
+  EXPECT_EQ(CheckpointSteps(run + "/checkpoints/previous.ckpt"), 1500);
+  EXPECT_EQ(CheckpointSteps(latest), 2000);
+  const CliRun finished = Brhpo("train --resume " + run + " --steps 3000");
+  ASSERT_EQ(finished.code, 0) << finished.output;
   ExpectSameRun(*reference_, run);
 
   // Neither full state intact: the snapshots are passed over, each with its reason.

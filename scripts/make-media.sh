@@ -16,7 +16,11 @@
 # steps as success_final counts it, as a still and a video, and the curves over the seeds);
 # antpush (the AntPush BrHPO run of `bench/learning.sh paper AntPush`, AP_RUN, default
 # runs/learning/AntPush-brhpo-s1: its best evaluated checkpoint's first evaluation episode as a
-# video and still, and its second episode's still, media/antpush-trap.png). Runs
+# video and still, and its second episode's still, media/antpush-trap.png; the gallery's
+# pictures of it come from the undamped world's run, bench/results/trials/antpush-undamped-s1);
+# antpush-damped (the same run in today's world, whose block is damped: its best checkpoint's
+# ten evaluation episodes, the first that succeeds as media/antpush-damped.png, the first that
+# fails as media/antpush-damped-fail.png). Runs
 # go to runs/media/ (not committed); media/ stays about a megabyte.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -98,8 +102,20 @@ for part in $parts; do
       "$brhpo" render "$run" --checkpoint best --episodes 2 -o runs/media/antpush.mp4
       cp runs/media/antpush-ep1.png media/antpush-trap.png
       ;;
+    antpush-damped)
+      run=${AP_RUN:-runs/learning/AntPush-brhpo-s1}
+      [[ -d "$run" ]] || { echo "make-media: no AntPush run at $run (bench/learning.sh paper AntPush)" >&2; exit 1; }
+      log=$("$brhpo" render "$run" --checkpoint best --episodes 10 --stride 5 \
+        -o runs/media/antpush-damped.mp4)
+      echo "$log"
+      won=$(sed -n 's/^\(runs\/media\/[^ ]*\.png\) (episode [0-9]*: success yes.*/\1/p' <<< "$log" | head -n 1)
+      lost=$(sed -n 's/^\(runs\/media\/[^ ]*\.png\) (episode [0-9]*: success no.*/\1/p' <<< "$log" | head -n 1)
+      [[ -n "$won" && -n "$lost" ]] || { echo "make-media: no successful and failed episode among the ten" >&2; exit 1; }
+      cp "$won" media/antpush-damped.png
+      cp "$lost" media/antpush-damped-fail.png
+      ;;
     *)
-      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze, antpush)" >&2
+      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze, antpush, antpush-damped)" >&2
       exit 1
       ;;
   esac

@@ -536,6 +536,10 @@ UpdateTotals BrhpoAgent::TakeUpdateTotals() {
 }
 
 // ---- Checkpoints (between episodes) ----
+bool BrhpoAgent::HasReplays(const Checkpoint& checkpoint) {
+  return checkpoint.Has("replay_low");  // written with replay_high (a hierarchical agent's)
+}
+
 void BrhpoAgent::Save(Checkpoint* checkpoint, bool with_replay) const {
   if (subtask_started_) throw Error("BrhpoAgent::Save: a subtask is still open");
   low_->Save(checkpoint, "low");
@@ -548,7 +552,7 @@ void BrhpoAgent::Save(Checkpoint* checkpoint, bool with_replay) const {
 }
 
 void BrhpoAgent::Load(const Checkpoint& checkpoint, bool need_replay) {
-  const bool has_replay = checkpoint.Has("replay_low");
+  const bool has_replay = HasReplays(checkpoint);
   if (need_replay && !has_replay) {
     throw Error(Location{checkpoint.path(), 0, 0, "replay_low"},
                 "holds the policy only (a numbered snapshot), not the replays a run needs to "

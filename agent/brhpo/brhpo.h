@@ -152,6 +152,8 @@ class BrhpoAgent {
   // the replays empty when need_replay is false and refuses the file when it is true.
   void Save(Checkpoint* checkpoint, bool with_replay = true) const;
   void Load(const Checkpoint& checkpoint, bool need_replay = true);
+  // Whether a file BrhpoAgent::Save wrote holds the replays (a full state, not a snapshot).
+  static bool HasReplays(const Checkpoint& checkpoint);
 
  private:
   void BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved, ActMode mode,

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "agent/brhpo/brhpo.h"
 #include "common/atomic_file.h"
 #include "common/csv.h"
 #include "common/error.h"
@@ -357,11 +358,11 @@ EvalLog FindEvalLog(const std::string& path) {
 
 std::string RunDirectory::LatestCheckpoint() const { return ResolveCheckpoint(path_, ""); }
 
-std::string RunDirectory::PreviousCheckpoint() const {
-  return path_ + "/checkpoints/previous.ckpt";
-}
-
 namespace {
+
+std::string PreviousCheckpointIn(const std::string& run_path) {
+  return run_path + "/checkpoints/previous.ckpt";
+}
 
 // dst becomes the file src (a hard link, or a copy where the file system has none), atomically:
 // through dst.tmp.<pid>, which Resume's clean-up removes should the process die in between.
@@ -379,11 +380,13 @@ void LinkOver(const std::string& src, const std::string& dst) {
   if (ec) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
-    throw Error(Location{dst, 0, 0, ""}, "cannot make it " + src + ": " + ec.message());
+    throw Error(Location{dst, 0, 0, ""}, "cannot link or copy " + src + " to it: " + ec.message());
   }
 }
 
 }  // namespace
+
+std::string RunDirectory::PreviousCheckpoint() const { return PreviousCheckpointIn(path_); }
 
 void RunDirectory::AdoptAsLatest(const std::string& checkpoint_path) const {
   if (fs::path(checkpoint_path) == fs::path(LatestCheckpoint())) return;
@@ -423,7 +426,7 @@ std::string RunDirectory::SaveCheckpoint(const Trainer& trainer, double wall_s,
 ResumePoint FindResumePoint(const std::string& run_path) {
   ResumePoint point;
   std::vector<std::string> candidates = {ResolveCheckpoint(run_path, ""),
-                                         run_path + "/checkpoints/previous.ckpt"};
+                                         PreviousCheckpointIn(run_path)};
   std::vector<std::string> numbered;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(fs::path(run_path) / "checkpoints", ec)) {
@@ -442,7 +445,7 @@ ResumePoint FindResumePoint(const std::string& run_path) {
     }
     try {
       Checkpoint c = Checkpoint::Load(path);
-      if (!c.Has("replay_low")) {
+      if (!BrhpoAgent::HasReplays(c)) {
         // A numbered snapshot of the policy (since 2026-12-23); older runs' numbered files
         // hold the full state and are resume points.
         point.skipped.push_back(

@@ -11,6 +11,8 @@ world="$root/tests/worlds/hand_written_maze.yaml"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
+# shellcheck source=tests/support/csv_checks.sh
+. "$(dirname "$0")/../support/csv_checks.sh"
 
 out=$("$brhpo" world check "$world" 2>&1) || fail "world check: $out"
 grep -q ": ok: HandS: maze 7x7 cells of 4 m, robot ant.urdf, goal_dim 2, 2 eval goals" <<< "$out" ||
@@ -37,12 +39,6 @@ head -1 "$run/eval.csv" | grep -q "^step,episodes,success_final,success,final_di
   fail "eval.csv header: $(head -1 "$run/eval.csv")"
 [ "$(cut -d, -f1,2 "$run/eval.csv" | tail -2 | tr '\n' ' ')" = "400,2 800,2 " ] ||
   fail "eval.csv steps: $(cat "$run/eval.csv")"
-# Every number finite but `fell`, which is nan: this world does not count falls.
-finite_but_fell() {
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "fell") c = i; next }
-    { for (i = 1; i <= NF; ++i) if (i == c ? $i != "nan" : tolower($i) ~ /nan|inf/) bad = 1 }
-    END { exit !(c > 0 && !bad) }' "$1"
-}
 finite_but_fell "$run/eval.csv" || fail "non-finite eval numbers (or a fell column): $(cat "$run/eval.csv")"
 # The evaluation episodes ran on the hand-written world's goals, in the file's order (G, A).
 for ep in 0 1; do

@@ -17,6 +17,8 @@ data=$(cd "$data" && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
+# shellcheck source=tests/support/csv_checks.sh
+. "$(dirname "$0")/../support/csv_checks.sh"
 
 out=$("$brhpo" robot info "$data/kuka_iiwa/model.urdf" 2>&1) || fail "robot info: $out"
 grep -q "^  (fixed: the root link 'lbr_iiwa_link_0' has mass 0 (PyBullet's static-base convention))$" \
@@ -56,12 +58,6 @@ done
 [ "$(wc -l < "$run/eval.csv")" = 3 ] || fail "eval.csv rows: $(cat "$run/eval.csv")"
 [ "$(cut -d, -f1,2 "$run/eval.csv" | tail -2 | tr '\n' ' ')" = "300,2 600,2 " ] ||
   fail "eval.csv steps: $(cat "$run/eval.csv")"
-# Every number finite but `fell`, which is nan: this world does not count falls.
-finite_but_fell() {
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "fell") c = i; next }
-    { for (i = 1; i <= NF; ++i) if (i == c ? $i != "nan" : tolower($i) ~ /nan|inf/) bad = 1 }
-    END { exit !(c > 0 && !bad) }' "$1"
-}
 finite_but_fell "$run/eval.csv" || fail "non-finite eval numbers (or a fell column): $(cat "$run/eval.csv")"
 finite_but_fell "$run/train.csv" || fail "non-finite train numbers (or a fell column)"
 echo "train_third_party_arm_test: ok"

@@ -84,10 +84,11 @@ void RunReport(const ReportArgs& a) {
     runs.push_back(ex::ReadRunResult(dir));
     // The settings as resume, eval and plot read them (ReadRunConfig): a key that an older
     // config.txt lacks takes the value it had before the key existed, so that runs of one
-    // configuration written by two builds form one group. A config this build cannot read is
-    // grouped as written.
+    // configuration written by two builds form one group; the keys the run's algorithm never
+    // reads are left out (KeysIgnoredBy). A config this build cannot read is grouped as
+    // written.
     try {
-      runs.back().config = ConfigValues(ReadRunConfig(dir));
+      runs.back().config = ConfigValuesRead(ReadRunConfig(dir));
     } catch (const Error&) {
     }
   }

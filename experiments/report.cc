@@ -425,7 +425,8 @@ std::string FormatMarkdown(const Report& report) {
   const std::string last = std::to_string(o.last_evals);
   std::string md;
   md +=
-      "Per group (world, algorithm and config minus the seed). A run's score is its mean "
+      "Per group (world, algorithm and config minus the seed and the keys the algorithm never "
+      "reads). A run's score is its mean "
       "success_final over the last " +
       last + " evaluations; over the seeds: mean +- standard error, median, and the IQM with its " +
       pct + " % stratified-bootstrap interval (" + std::to_string(o.bootstrap_reps) +

@@ -431,6 +431,54 @@ std::vector<std::pair<std::string, std::string>> ConfigValues(const BrhpoConfig&
   return values;
 }
 
+std::vector<std::string> KeysIgnoredBy(Algo algo) {
+  switch (algo) {
+    case Algo::kSac:
+      return {"k",
+              "lambda1",
+              "lambda2",
+              "distance",
+              "reachability_eps",
+              "subgoal_range",
+              "high_update_every",
+              "high_reward_scale",
+              "high_normalized",
+              "clip_subgoals",
+              "clip_reach",
+              "bonus_r_max",
+              "reach_floor",
+              "high_relabel",
+              "low_relabel",
+              "high_replay",
+              "high_gamma",
+              "high_alpha",
+              "high_auto_entropy",
+              "high_target_entropy"};
+    case Algo::kNoReg:
+      return {"lambda1"};
+    case Algo::kNoBonus:
+      return {"lambda2", "bonus_r_max"};
+    case Algo::kVanilla:
+      return {"lambda1", "lambda2", "bonus_r_max", "reach_floor"};
+    case Algo::kReleased:
+      return {"lambda1", "bonus_r_max", "reach_floor"};
+    case Algo::kBrhpo:
+      break;
+  }
+  return {};
+}
+
+std::vector<std::pair<std::string, std::string>> ConfigValuesRead(const BrhpoConfig& config) {
+  const std::vector<std::string> ignored = KeysIgnoredBy(config.algo);
+  std::vector<std::pair<std::string, std::string>> values;
+  for (auto& kv : ConfigValues(config)) {
+    if (std::find(ignored.begin(), ignored.end(), kv.first) == ignored.end()) {
+      values.push_back(std::move(kv));
+    }
+  }
+  return values;
+}
+
 void ApplyConfigAssignment(BrhpoConfig* config, const std::string& assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos) {

@@ -179,8 +179,18 @@ std::string GetConfigValue(const BrhpoConfig& config, const std::string& key);
 // Every key, in file order.
 std::vector<std::string> ConfigKeys();
 // Every key with its value as text (GetConfigValue), in file order: the config as plain data
-// for code that must not see BrhpoConfig (experiments/ groups runs by it).
+// for code that must not see BrhpoConfig.
 std::vector<std::pair<std::string, std::string>> ConfigValues(const BrhpoConfig& config);
+// The keys an algorithm never reads: for flat SAC every high-level, subgoal and reachability
+// key; for the ablations the weight they switch off and what only that weight uses (nobonus,
+// vanilla: bonus_r_max; vanilla, released: reach_floor). trainer_test checks that changing any
+// of them changes nothing a run does.
+std::vector<std::string> KeysIgnoredBy(Algo algo);
+// ConfigValues less KeysIgnoredBy(config.algo): what tells one run's configuration from
+// another's. `brhpo report` and `plot` group runs by it (experiments/ sees only this plain
+// data), so that flat SAC runs made before and after a world's high-level defaults changed
+// form one group.
+std::vector<std::pair<std::string, std::string>> ConfigValuesRead(const BrhpoConfig& config);
 
 // "key=value" (as given to --set). Throws brhpo::Error naming the text if there is no '='.
 void ApplyConfigAssignment(BrhpoConfig* config, const std::string& assignment);

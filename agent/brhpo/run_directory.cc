@@ -346,7 +346,7 @@ EvalLog FindEvalLog(const std::string& path) {
       const BrhpoConfig config = ReadRunConfig(path);
       log.world = fs::path(config.world).stem().string();
       log.algo = AlgoName(config.algo);
-      log.config = ConfigValues(config);
+      log.config = ConfigValuesRead(config);
       return log;
     }
   } else if (!fs::exists(path)) {

@@ -95,8 +95,8 @@ std::vector<Trajectory> ReadRecordedTrajectoriesBetween(const std::string& run_p
                                                         int64_t to);
 
 // What `brhpo plot` reads of a path it is given: a run directory's eval.csv with the run's
-// world, algorithm and config (ConfigValues) when it holds a config.txt, or an eval.csv file
-// (or a folder without config.txt) known only by its path.
+// world, algorithm and config (ConfigValuesRead: the keys its algorithm reads) when it holds a
+// config.txt, or an eval.csv file (or a folder without config.txt) known only by its path.
 struct EvalLog {
   std::string eval_csv;  // the file to read
   // With a config: the world's file stem and AlgoName; without: the path, lexically normal,

@@ -138,6 +138,23 @@ sed -i '/^noise_sigma = /d' out/PointMaze-brhpo-s1/config.txt
 grep -q "^noise_sigma = world$" out/PointMaze-brhpo-s2/config.txt || fail "no noise_sigma line"
 out=$("$brhpo" report out -o rep2 --no-picture 2>&1) || fail "report: $out"
 grep -q "| PointMaze | brhpo | 2 | 2 | 2000 |" <<< "$out" || fail "report across builds: $out"
+# Runs of an algorithm group by the keys it reads: two flat SAC runs that differ only in a
+# high-level key (high_alpha) form one group, in the report and in plot; a key flat SAC reads
+# (low_alpha) still tells them apart.
+sed -i 's/^algo = .*/algo = sac/' out/PointMaze-brhpo-s1/config.txt out/PointMaze-brhpo-s2/config.txt
+sed -i 's/^high_alpha = .*/high_alpha = 0.05/' out/PointMaze-brhpo-s1/config.txt
+out=$("$brhpo" report out -o rep3 --no-picture 2>&1) || fail "report: $out"
+grep -q "| PointMaze | sac | 2 | 2 | 2000 |" <<< "$out" || fail "sac runs apart by high_alpha: $out"
+if [ -s rep.png ]; then  # a build with rendering
+  out=$("$brhpo" plot out/PointMaze-brhpo-s1 out/PointMaze-brhpo-s2 -o plot.png 2>&1) ||
+    fail "plot: $out"
+  grep -q "(2 runs in 1 groups)" <<< "$out" || fail "plot: sac runs apart by high_alpha: $out"
+  echo "plot: one group"
+fi
+sed -i 's/^low_alpha = .*/low_alpha = 0.05/' out/PointMaze-brhpo-s1/config.txt
+out=$("$brhpo" report out -o rep4 --no-picture 2>&1) || fail "report: $out"
+grep -q "| PointMaze | sac low_alpha=0.05 | 1 | 1 | 2000 |" <<< "$out" ||
+  fail "sac runs with two low_alpha values in one group: $out"
 # ---- report errors name the path and exit 1
 out=$("$brhpo" report out/logs 2>&1)
 [ $? = 1 ] || fail "report of a folder without runs: exit code: $out"

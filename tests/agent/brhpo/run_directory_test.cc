@@ -181,13 +181,15 @@ TEST_F(BestCheckpointTest, FindEvalLogOfARunAFileAndNeither) {
   EXPECT_TRUE(bare.algo.empty());
   EXPECT_TRUE(bare.config.empty());
   EXPECT_EQ(FindEvalLog(run + "/./eval.csv").world, run + "/eval.csv");  // lexically normal
-  // A run: its world's stem, algo name and every config key.
+  // A run: its world's stem, algo name and every config key the algorithm reads (noreg: all
+  // but lambda1).
   std::ofstream(dir_ / "config.txt") << "world = worlds/PointMaze.yaml\nalgo = noreg\n";
   const EvalLog log = FindEvalLog(run);
   EXPECT_EQ(log.eval_csv, run + "/eval.csv");
   EXPECT_EQ(log.world, "PointMaze");
   EXPECT_EQ(log.algo, "noreg");
-  ASSERT_EQ(log.config.size(), ConfigKeys().size());
+  ASSERT_EQ(log.config.size(), ConfigKeys().size() - 1);
+  for (const auto& kv : log.config) EXPECT_NE(kv.first, "lambda1");
   EXPECT_EQ(log.config.front(),
             std::make_pair(ConfigKeys().front(),
                            GetConfigValue(ReadRunConfig(run), ConfigKeys().front())));

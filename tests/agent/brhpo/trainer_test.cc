@@ -277,6 +277,113 @@ TEST(Trainer, FallsAreCountedWhereTheEnvCountsThem) {
   }
 }
 
+// KeysIgnoredBy: the keys `brhpo report` and `plot` leave out of a run's group. Changing any
+// one of them changes nothing the run does (every episode's metrics and losses, every
+// evaluation and its recorded subtasks, bit for bit on one machine); changing a key the
+// algorithm does read does change the run, so the comparison can fail.
+TEST(Trainer, KeysAnAlgorithmIgnoresChangeNothing) {
+  // A value other than TinyConfig's for each key some algorithm ignores (booleans: flipped).
+  const std::vector<std::pair<std::string, std::string>> other = {
+      {"k", "7"},
+      {"lambda1", "5"},
+      {"lambda2", "3"},
+      {"distance", "l1"},
+      {"reachability_eps", "0.001"},
+      {"subgoal_range", "2"},
+      {"high_update_every", "3"},
+      {"high_reward_scale", "0.5"},
+      {"bonus_r_max", "0.5"},
+      {"reach_floor", "0.3"},
+      {"high_relabel", "2"},
+      {"low_relabel", "3"},
+      {"high_replay", "500"},
+      {"high_gamma", "0.8"},
+      {"high_alpha", "0.05"},
+      {"high_target_entropy", "-2"},
+      {"low_alpha", "0.05"},
+  };
+  auto changed = [&](BrhpoConfig c, const std::string& key) {
+    const std::string was = GetConfigValue(c, key);
+    std::string value;
+    if (was == "true" || was == "false") {
+      value = was == "true" ? "false" : "true";
+    } else {
+      for (const auto& kv : other) {
+        if (kv.first == key) value = kv.second;
+      }
+    }
+    EXPECT_FALSE(value.empty()) << key << ": give the test another value for it";
+    if (!value.empty()) SetConfigValue(&c, key, value);
+    EXPECT_NE(GetConfigValue(c, key), was) << key;
+    return c;
+  };
+  auto run = [](const BrhpoConfig& c) {
+    PointEnv env, eval_env;
+    Trainer t(c, &env, &eval_env);
+    Recorded r;
+    RunToEnd(&t, &r);
+    return r;
+  };
+  auto same = [](const Recorded& a, const Recorded& b) {
+    if (a.episodes.size() != b.episodes.size() || a.evals.size() != b.evals.size()) return false;
+    for (size_t i = 0; i < a.episodes.size(); ++i) {
+      const EpisodeMetrics &x = a.episodes[i], &y = b.episodes[i];
+      if (x.episode_return != y.episode_return || x.final_distance != y.final_distance ||
+          x.updates.low_updates != y.updates.low_updates ||
+          x.updates.high_updates != y.updates.high_updates ||
+          x.updates.low_critic_loss != y.updates.low_critic_loss ||
+          x.updates.low_actor_loss != y.updates.low_actor_loss ||
+          x.updates.high_critic_loss != y.updates.high_critic_loss ||
+          x.updates.high_actor_loss != y.updates.high_actor_loss) {
+        return false;
+      }
+    }
+    for (size_t i = 0; i < a.evals.size(); ++i) {
+      const EvalResult &x = a.evals[i], &y = b.evals[i];
+      if (x.metrics.episode_return != y.metrics.episode_return ||
+          x.metrics.final_distance != y.metrics.final_distance ||
+          x.trajectories.size() != y.trajectories.size()) {
+        return false;
+      }
+      for (size_t j = 0; j < x.trajectories.size(); ++j) {
+        const Trajectory &p = x.trajectories[j], &q = y.trajectories[j];
+        if (p.subtasks.size() != q.subtasks.size() || p.achieved != q.achieved) return false;
+        for (size_t m = 0; m < p.subtasks.size(); ++m) {
+          if (p.subtasks[m].subgoal != q.subtasks[m].subgoal) return false;
+        }
+      }
+    }
+    return true;
+  };
+  for (const Algo algo :
+       {Algo::kSac, Algo::kNoReg, Algo::kNoBonus, Algo::kVanilla, Algo::kReleased}) {
+    SCOPED_TRACE(AlgoName(algo));
+    const BrhpoConfig base = TinyConfig(algo, "default");
+    const Recorded reference = run(base);
+    for (const std::string& key : KeysIgnoredBy(algo)) {
+      EXPECT_TRUE(same(reference, run(changed(base, key)))) << key << " changed the run";
+    }
+    // The control: a key every algorithm reads, and BrHPO's lambda1 and lambda2.
+    EXPECT_FALSE(same(reference, run(changed(base, "low_alpha")))) << "low_alpha";
+  }
+  const BrhpoConfig brhpo = TinyConfig(Algo::kBrhpo, "default");
+  EXPECT_TRUE(KeysIgnoredBy(Algo::kBrhpo).empty());
+  for (const std::string key : {"lambda1", "lambda2", "k", "high_alpha"}) {
+    EXPECT_FALSE(same(run(brhpo), run(changed(brhpo, key)))) << key << " left BrHPO unchanged";
+  }
+
+  // What the groups are made of: everything but the ignored keys, in file order.
+  BrhpoConfig flat = TinyConfig(Algo::kSac, "default");
+  const auto read = ConfigValuesRead(flat);
+  EXPECT_EQ(read.size(), ConfigKeys().size() - KeysIgnoredBy(Algo::kSac).size());
+  for (const auto& kv : read) {
+    EXPECT_NE(kv.first, "lambda1");
+    EXPECT_NE(kv.first, "high_alpha");
+  }
+  EXPECT_EQ(ConfigValuesRead(changed(flat, "high_alpha")), read);
+  EXPECT_NE(ConfigValuesRead(changed(flat, "low_alpha")), read);
+}
+
 TEST(Trainer, LoadRefusesAnotherAlgorithm) {
   PointEnv env, eval_env;
   Trainer t(TinyConfig(Algo::kBrhpo), &env, &eval_env);

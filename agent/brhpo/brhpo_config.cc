@@ -274,10 +274,20 @@ std::string WorldName(const std::string& world) {
   return s;
 }
 
+std::vector<std::string> ShippedWorldNames() {
+  return {"AntMaze",      "AntMazeSmall", "AntBigMaze", "AntPush", "AntFall",
+          "HumanoidMaze", "PointMaze",    "Reacher3D",  "Pusher"};
+}
+
+bool HasOwnDefaults(const std::string& world) {
+  const std::vector<std::string> names = ShippedWorldNames();
+  return std::find(names.begin(), names.end(), WorldName(world)) != names.end();
+}
+
 BrhpoConfig DefaultConfigFor(const std::string& world) {
   BrhpoConfig c;
   c.world = world;
-  const std::string name = WorldName(world);
+  const std::string name = HasOwnDefaults(world) ? WorldName(world) : "AntMaze";
   // Paper hyper-parameter table (brhpo.md, "Defaults per task"); the worlds' own `agent:`
   // blocks restate k, lambda1, lambda2 and start_steps and are applied on top by `brhpo train`.
   if (name == "AntPush" || name == "AntFall") {

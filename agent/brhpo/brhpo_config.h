@@ -165,8 +165,16 @@ std::vector<std::string> PresetNames();
 // a name as it is. Used for the per-world defaults, run directory names and checkpoint checks.
 std::string WorldName(const std::string& world);
 
+// The shipped worlds' names (worlds/*.yaml), the ones DefaultConfigFor knows; config_test
+// checks that the list and the files agree.
+std::vector<std::string> ShippedWorldNames();
+// Whether DefaultConfigFor has defaults of its own for this world (its name, or a path's stem,
+// is a shipped world's).
+bool HasOwnDefaults(const std::string& world);
+
 // Defaults for a world by name (the paper's table of brhpo.md, plus the project's own tasks).
-// A path is reduced to its file stem; an unknown name gets the AntMaze defaults.
+// A path is reduced to its file stem; any other name (a world file of one's own) gets the
+// AntMaze defaults, the ant worlds' normalized observations included, with c.world as given.
 BrhpoConfig DefaultConfigFor(const std::string& world);
 
 // Sets one key from text. Throws brhpo::Error with the location (file, line) given and the key

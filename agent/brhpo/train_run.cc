@@ -59,6 +59,12 @@ TrainLoopResult TrainRun(const TrainRequest& request, const TrainWorld& world) {
                 AlgoName(config.algo).c_str(), config.world.c_str(),
                 static_cast<long long>(config.steps), static_cast<unsigned long long>(config.seed),
                 dir->path().c_str());
+    if (!HasOwnDefaults(config.world)) {
+      std::printf(
+          "note: %s is not a shipped world: its settings start from AntMaze's defaults, then "
+          "its agent: block, --config and --set (all in %s/config.txt)\n",
+          WorldName(config.world).c_str(), dir->path().c_str());
+    }
   }
   std::fflush(stdout);
 

@@ -29,8 +29,11 @@ run="$tmp/run"
 for f in config.txt train.csv eval.csv checkpoints/latest.ckpt; do
   [ -s "$run/$f" ] || fail "missing $f: $(ls -R "$run")"
 done
-# The world's agent block reached the trainer.
-for kv in "k = 10" "start_steps = 200" "eval_every = 400" "world = $world"; do
+# The world's agent block reached the trainer, over AntMaze's defaults (a world of one's own),
+# and the run said so.
+grep -q "^note: hand_written_maze is not a shipped world: its settings start from AntMaze's defaults" \
+  "$tmp/log" || fail "no note on the defaults: $(cat "$tmp/log")"
+for kv in "k = 10" "start_steps = 200" "eval_every = 400" "world = $world" "normalize_obs = true"; do
   grep -qx "$kv" "$run/config.txt" || fail "config.txt lacks '$kv': $(cat "$run/config.txt")"
 done
 # eval.csv: the header and one row per evaluation (steps 400 and 800), finite numbers.

@@ -2,7 +2,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "agent/brhpo/brhpo_config.h"
 #include "common/error.h"
@@ -38,6 +42,35 @@ TEST(BrhpoConfig, PaperTableDefaults) {
   EXPECT_EQ(reacher.k, 10);
   EXPECT_EQ(reacher.lambda2, 5.0f);
   EXPECT_EQ(reacher.eval_every, 4000);
+}
+
+// A world file of one's own (any name that is not a shipped world's) starts from AntMaze's
+// defaults, the ant worlds' normalized observations included; a shipped world's file keeps its
+// own whatever its folder. The shipped names are the files in worlds/.
+TEST(BrhpoConfig, AWorldOfOnesOwnTakesAntMazesDefaults) {
+  const BrhpoConfig mine = DefaultConfigFor("my_worlds/AntPushFree.yaml");
+  EXPECT_FALSE(HasOwnDefaults("my_worlds/AntPushFree.yaml"));
+  EXPECT_EQ(mine.world, "my_worlds/AntPushFree.yaml");
+  BrhpoConfig as_antmaze = DefaultConfigFor("AntMaze");
+  as_antmaze.world = mine.world;
+  EXPECT_EQ(ConfigToText(mine), ConfigToText(as_antmaze));
+  EXPECT_TRUE(mine.normalize_obs);
+  EXPECT_TRUE(HasOwnDefaults("elsewhere/AntPush.yaml"));
+  EXPECT_EQ(DefaultConfigFor("elsewhere/AntPush.yaml").lambda1, 0.5f);
+  EXPECT_FALSE(DefaultConfigFor("HumanoidMaze").normalize_obs);  // its own, not AntMaze's
+  // The paper preset on a world of one's own: AntMaze's column (no automatic high entropy).
+  BrhpoConfig paper = mine;
+  ApplyPreset(&paper, "paper");
+  EXPECT_FALSE(paper.high_auto_entropy);
+
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(BRHPO_SOURCE_DIR "/worlds")) {
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path().stem().string());
+  }
+  std::vector<std::string> names = ShippedWorldNames();
+  std::sort(files.begin(), files.end());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, files);
 }
 
 // The project's defaults for the scales the paper leaves open, and the paper preset that puts

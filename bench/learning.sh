@@ -7,6 +7,8 @@
 #   bench/learning.sh paper [TASK...]       # the paper's other tasks and the ablations (below)
 #   bench/learning.sh run TASK ALGO SEED    # one run of either
 #   bench/learning.sh table                 # only the tables, from the runs already there
+#   bench/learning.sh status [suite|paper]  # each planned run: done, stopped at N of M (and
+#                                           #   whether it can resume here), or not started
 #   bench/learning.sh collect               # copy every run's small files (config.txt,
 #                                           #   eval.csv, train.csv) to bench/results/learning/
 #   bench/learning.sh readme [--check]      # rewrite (or only compare) the results block of
@@ -29,7 +31,9 @@
 # below) and a run directory with a checkpoint short of its budget is continued with
 # `brhpo train --resume`; a finished one is skipped.
 #
-# Environment: BRHPO (binary, default build/app/brhpo), OUT (default runs/learning), JOBS
+# Environment: BRHPO (binary, default build/app/brhpo), OUT (default runs/learning), RESULTS
+# (where `collect` copies to and `status` looks for committed runs, default
+# bench/results/learning), JOBS
 # (runs at once, default 2), THREADS (update threads per run, default 1), SEED (for the
 # compatibility form, default 1), EXTRA (more `--set k=v` words for every new run, e.g. a
 # trial setting), and STEPS_<task> to change a budget.
@@ -46,6 +50,7 @@ cd "$(dirname "$0")/.."
 
 BRHPO=${BRHPO:-build/app/brhpo}
 OUT=${OUT:-runs/learning}
+RESULTS=${RESULTS:-bench/results/learning}
 JOBS=${JOBS:-2}
 THREADS=${THREADS:-1}
 SEED=${SEED:-1}
@@ -137,6 +142,57 @@ run_one() {
   echo "== $task $algo s$seed: $(grep '^eval' "$dir.log" | tail -n 1)"
 }
 
+# Where every planned run stands, from its eval.csv here ($OUT) and the committed one
+# ($RESULTS): done; training now (its .lock held); stopped part-way, resumable here when $OUT
+# holds its latest checkpoint (else a new machine reruns it from 0); or not started. Ends with
+# the counts.
+status() {
+  local which=${1:-all} m task seed algo name steps here kept done=0 partial=0 todo=0
+  local modes=(suite paper) tasks
+  case "$which" in suite | paper) modes=("$which") ;; all) ;; *)
+    echo "usage: bench/learning.sh status [suite|paper]" >&2
+    return 2
+    ;;
+  esac
+  for m in "${modes[@]}"; do
+    echo "$m:"
+    if [ "$m" = paper ]; then tasks=("${PAPER_TASKS[@]}"); else tasks=("${SUITE_TASKS[@]}"); fi
+    for task in "${tasks[@]}"; do
+      steps=$(var STEPS "$task")
+      for seed in $(seeds_of "$task" "$m"); do
+        for algo in $(algos_of "$task" "$m"); do
+          name="$task-$algo-s$seed"
+          here=$(last_step "$OUT/$name" || true)
+          kept=$(last_step "$RESULTS/$name" || true)
+          if [ -e "$OUT/$name/.lock" ] && ! flock -n "$OUT/$name/.lock" true; then
+            echo "  $name: training now (pid $(head -c 16 "$OUT/$name/.lock" | tr -d '\n')," \
+              "last evaluated at ${here:-0} of $steps)"
+            partial=$((partial + 1))
+          elif [ -n "$kept" ] && [ "$kept" -ge "$steps" ]; then
+            echo "  $name: done ($steps steps, $RESULTS/$name)"
+            done=$((done + 1))
+          elif [ -n "$here" ] && [ "$here" -ge "$steps" ]; then
+            echo "  $name: done here, not collected ($OUT/$name; bench/learning.sh collect)"
+            done=$((done + 1))
+          elif [ -f "$OUT/$name/checkpoints/latest.ckpt" ]; then
+            echo "  $name: stopped (last evaluated at ${here:-0} of $steps); resumes here with" \
+              "\`bench/learning.sh run $task $algo $seed\`"
+            partial=$((partial + 1))
+          elif [ -n "$kept" ] || [ -n "$here" ]; then
+            echo "  $name: stopped (last evaluated at ${kept:-$here} of $steps), no checkpoint in $OUT (reruns" \
+              "from 0 here)"
+            partial=$((partial + 1))
+          else
+            echo "  $name: not started ($steps steps)"
+            todo=$((todo + 1))
+          fi
+        done
+      done
+    done
+  done
+  echo "$done done, $partial part-way, $todo not started"
+}
+
 # The tables: `brhpo report` over the run directories (experiments/README.md).
 tables() {
   "$BRHPO" report "$OUT" -o "$OUT/table"
@@ -189,6 +245,10 @@ case "$mode" in
     run_one "$2" "$3" "$4"
     ;;
   table) tables ;;
+  status)
+    [ $# -le 2 ] || { echo "usage: bench/learning.sh status [suite|paper]" >&2; exit 2; }
+    status "${2:-all}"
+    ;;
   readme)
     [ $# -le 2 ] && { [ $# -lt 2 ] || [ "$2" = --check ]; } ||
       { echo "usage: bench/learning.sh readme [--check]" >&2; exit 2; }
@@ -197,7 +257,7 @@ case "$mode" in
   collect)
     for dir in "$OUT"/*-s*/; do
       [ -f "$dir/eval.csv" ] || continue
-      dest="bench/results/learning/$(basename "$dir")"
+      dest="$RESULTS/$(basename "$dir")"
       mkdir -p "$dest"
       cp "$dir/config.txt" "$dir/eval.csv" "$dir/train.csv" "$dest/"
       echo "collected $dest ($(($(wc -l < "$dir/eval.csv") - 1)) evaluations)"
@@ -224,7 +284,7 @@ case "$mode" in
   *)
     # Compatibility: bench/learning.sh TASK... trains seed $SEED of brhpo and sac.
     for task in "$@"; do
-      known_task "$task" || { echo "learning.sh: unknown argument '$task' (suite, paper, run, table, collect, readme, or tasks: ${SUITE_TASKS[*]})" >&2; exit 2; }
+      known_task "$task" || { echo "learning.sh: unknown argument '$task' (suite, paper, run, table, status, collect, readme, or tasks: ${SUITE_TASKS[*]})" >&2; exit 2; }
       for algo in brhpo sac; do run_one "$task" "$algo" "$SEED"; done
     done
     tables

@@ -3,3 +3,8 @@
 add_test(NAME lint.bench_readme_report
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_report_check.sh $<TARGET_FILE:brhpo> ${PROJECT_SOURCE_DIR})
 set_tests_properties(lint.bench_readme_report PROPERTIES LABELS lint TIMEOUT 120)
+
+# `bench/learning.sh status` on made-up run directories.
+add_test(NAME bench.learning_status
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/learning_status_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench.learning_status PROPERTIES LABELS smoke TIMEOUT 60)

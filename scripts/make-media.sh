@@ -20,7 +20,10 @@
 # pictures of it come from the undamped world's run, bench/results/trials/antpush-undamped-s1);
 # antpush-damped (the same run in today's world, whose block is damped: its best checkpoint's
 # ten evaluation episodes, the first that succeeds as media/antpush-damped.png, the first that
-# fails as media/antpush-damped-fail.png). Runs
+# fails as media/antpush-damped-fail.png); paper-curves (issue 12's rows from the committed
+# small files of bench/results/learning, no training: media/pusher-curves.png, BrHPO against
+# flat SAC; media/antpush-curves.png, the same on AntPush; media/ablations-curves.png, BrHPO,
+# NoReg, NoBonus and Vanilla on AntMazeSmall, each over the seeds committed). Runs
 # go to runs/media/ (not committed); media/ stays about a megabyte.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -113,6 +116,19 @@ for part in $parts; do
       [[ -n "$won" && -n "$lost" ]] || { echo "make-media: no successful and failed episode among the ten" >&2; exit 1; }
       cp "$won" media/antpush-damped.png
       cp "$lost" media/antpush-damped-fail.png
+      ;;
+    paper-curves)
+      results=bench/results/learning
+      "$brhpo" plot "$results"/Pusher-{brhpo,sac}-s* -o media/pusher-curves.png --size 900x360 \
+        --right final_distance --title "Pusher: BrHPO and flat SAC (mean +- s.e. over the seeds)"
+      "$brhpo" plot "$results"/AntPush-{brhpo,sac}-s* -o media/antpush-curves.png --size 900x360 \
+        --right final_distance --title "AntPush: BrHPO and flat SAC"
+      ablations=()
+      for algo in brhpo noreg nobonus vanilla; do
+        for d in "$results"/AntMazeSmall-$algo-s*; do [[ -d "$d" ]] && ablations+=("$d"); done
+      done
+      "$brhpo" plot "${ablations[@]}" -o media/ablations-curves.png --size 900x360 \
+        --title "AntMazeSmall: BrHPO and its ablations (mean +- s.e. over the seeds)"
       ;;
     *)
       echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze, antpush, antpush-damped)" >&2

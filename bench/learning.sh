@@ -7,8 +7,8 @@
 #   bench/learning.sh paper [TASK...]       # the paper's other tasks and the ablations (below)
 #   bench/learning.sh run TASK ALGO SEED    # one run of either
 #   bench/learning.sh table                 # only the tables, from the runs already there
-#   bench/learning.sh status [suite|paper]  # each planned run: done, stopped at N of M (and
-#                                           #   whether it can resume here), or not started
+#   bench/learning.sh status [suite|paper]  # each planned run: done, training now, stopped
+#                                           #   part-way (resumable here or not), not started
 #   bench/learning.sh collect               # copy every run's small files (config.txt,
 #                                           #   eval.csv, train.csv) to bench/results/learning/
 #   bench/learning.sh readme [--check]      # rewrite (or only compare) the results block of

@@ -149,7 +149,6 @@ if [ -s rep.png ]; then  # a build with rendering
   out=$("$brhpo" plot out/PointMaze-brhpo-s1 out/PointMaze-brhpo-s2 -o plot.png 2>&1) ||
     fail "plot: $out"
   grep -q "(2 runs in 1 groups)" <<< "$out" || fail "plot: sac runs apart by high_alpha: $out"
-  echo "plot: one group"
 fi
 sed -i 's/^low_alpha = .*/low_alpha = 0.05/' out/PointMaze-brhpo-s1/config.txt
 out=$("$brhpo" report out -o rep4 --no-picture 2>&1) || fail "report: $out"

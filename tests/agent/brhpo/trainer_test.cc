@@ -363,7 +363,7 @@ TEST(Trainer, KeysAnAlgorithmIgnoresChangeNothing) {
     for (const std::string& key : KeysIgnoredBy(algo)) {
       EXPECT_TRUE(same(reference, run(changed(base, key)))) << key << " changed the run";
     }
-    // The control: a key every algorithm reads, and BrHPO's lambda1 and lambda2.
+    // The control: a key every algorithm reads does change the run (BrHPO's own keys below).
     EXPECT_FALSE(same(reference, run(changed(base, "low_alpha")))) << "low_alpha";
   }
   const BrhpoConfig brhpo = TinyConfig(Algo::kBrhpo, "default");

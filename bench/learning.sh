@@ -5,7 +5,10 @@
 #
 #   bench/learning.sh suite [TASK...]       # the suite below (all tasks, or the ones named)
 #   bench/learning.sh paper [TASK...]       # the paper's other tasks and the ablations (below)
-#   bench/learning.sh run TASK ALGO SEED    # one run of either
+#   bench/learning.sh run TASK ALGO SEED    # one run of either; ALGO may carry settings,
+#                                           #   brhpo-k=10 = --algo brhpo --set k=10 (the
+#                                           #   run directory TASK-brhpo-k=10-sSEED, as a
+#                                           #   sweep's grid names it)
 #   bench/learning.sh table                 # only the tables, from the runs already there
 #   bench/learning.sh status [suite|paper]  # each planned run: done, training now, stopped
 #                                           #   part-way (resumable here or not), not started
@@ -27,6 +30,10 @@
 #   HumanoidMaze  2M     brhpo, seed 1
 #   Pusher        500k   brhpo and sac, seeds 1-2
 #   AntMazeSmall  1M     noreg, nobonus and vanilla, seeds 1-2 (brhpo's seeds are the suite's)
+#   AntMazeSmall  1M     brhpo with k = 10 and 50 (k = 20 is the suite's), seed 1
+#   AntMazeSmall  1M     brhpo with noise_sigma = 0.01, 0.05 and 0.1 (the stochastic variants), seed 1
+#   AntMazeSmall  1M     released (the released code's formulas), seeds 1-2
+#   Reacher3D     200k   released, seeds 1-2
 # A 2-core machine does this over several sittings: every run checkpoints (checkpoint_every
 # below) and a run directory with a checkpoint short of its budget is continued with
 # `brhpo train --resume`; a finished one is skipped.
@@ -83,7 +90,7 @@ CKPT_AntBigMaze=50000
 CKPT_HumanoidMaze=50000
 CKPT_Pusher=25000
 SUITE_TASKS=(PointMaze AntMazeSmall AntMaze Reacher3D)
-PAPER_TASKS=(AntPush AntFall AntBigMaze HumanoidMaze Pusher AntMazeSmall)
+PAPER_TASKS=(AntPush AntFall AntBigMaze HumanoidMaze Pusher AntMazeSmall Reacher3D)
 ALL_TASKS=(PointMaze AntMazeSmall AntMaze Reacher3D AntPush AntFall AntBigMaze HumanoidMaze Pusher)
 
 var() { local v="$1_$2"; echo "${!v}"; }
@@ -97,21 +104,56 @@ seeds_of() {
 }
 algos_of() {
   if [ "${2:-}" = paper ]; then
-    case "$1" in AntPush | Pusher) echo brhpo sac ;; AntMazeSmall) echo noreg nobonus vanilla ;; *) echo brhpo ;; esac
+    case "$1" in
+      AntPush | Pusher) echo brhpo sac ;;
+      AntMazeSmall) echo noreg nobonus vanilla released ;;
+      Reacher3D) echo released ;;
+      *) echo brhpo ;;
+    esac
   else
     case "$1" in PointMaze | AntMaze) echo brhpo ;; *) echo brhpo sac ;; esac
   fi
+}
+# The paper rows run once (seed 1): AntMazeSmall's k and noise variants.
+variants_of() {
+  [ "${2:-}" = paper ] && [ "$1" = AntMazeSmall ] &&
+    echo brhpo-k=10 brhpo-k=50 brhpo-noise_sigma=0.01 brhpo-noise_sigma=0.05 brhpo-noise_sigma=0.1
+  return 0
+}
+# Every planned run of a task as "TASK ALGO SEED" lines: seed by seed the algorithms, then the
+# one-seed variants.
+plan_of() {
+  local task=$1 mode=$2 seed algo
+  for seed in $(seeds_of "$task" "$mode"); do
+    for algo in $(algos_of "$task" "$mode"); do echo "$task $algo $seed"; done
+  done
+  for algo in $(variants_of "$task" "$mode"); do echo "$task $algo 1"; done
 }
 in_list() { local t=$1 x; shift; for x in "$@"; do [ "$x" = "$t" ] && return 0; done; return 1; }
 known_task() { in_list "$1" "${ALL_TASKS[@]}"; }
 
 last_step() { tail -n 1 "$1/eval.csv" 2> /dev/null | cut -d, -f1; }
 
+# ALGO[-key=value...] of a run's name: the algorithm, then its settings one a line (a value may
+# hold '-': high_target_entropy=-0.5).
+algo_part() { echo "${1%%-*}"; }
+settings_part() {
+  [[ $1 == *-* ]] || return 0
+  sed -E 's/-([A-Za-z_][A-Za-z0-9_]*=)/\n\1/g' <<< "${1#*-}"
+}
+
 # One run: fresh, resumed, or skipped when done.
 run_one() {
   local task=$1 algo=$2 seed=$3
-  local dir="$OUT/$task-$algo-s$seed" steps
+  local dir="$OUT/$task-$algo-s$seed" steps kv
   steps=$(var STEPS "$task")
+  while IFS= read -r kv; do
+    [ -z "$kv" ] && continue
+    [[ $kv == [A-Za-z_]*=?* ]] || {
+      echo "learning.sh: '$algo': '$kv' is not key=value (ALGO[-key=value...], e.g. brhpo-k=10)" >&2
+      return 2
+    }
+  done <<< "$(settings_part "$algo")"
   mkdir -p "$OUT"
   if [ -f "$dir/eval.csv" ] && [ "$(last_step "$dir")" -ge "$steps" ] 2> /dev/null; then
     echo "== $task $algo s$seed: done ($dir)"
@@ -132,8 +174,9 @@ run_one() {
     local sets=(--set threads="$THREADS" --set eval_every="$(var EVAL "$task")"
       --set checkpoint_every="$(var CKPT "$task")")
     local w
+    while IFS= read -r w; do [ -n "$w" ] && sets+=(--set "$w"); done <<< "$(settings_part "$algo")"
     for w in $EXTRA; do sets+=(--set "$w"); done
-    "$BRHPO" train --world "$task" --algo "$algo" --seed "$seed" --steps "$steps" \
+    "$BRHPO" train --world "$task" --algo "$(algo_part "$algo")" --seed "$seed" --steps "$steps" \
       "${sets[@]}" --out "$dir" > "$dir.log" 2>&1 || {
       echo "== $task $algo s$seed: FAILED (see $dir.log)"
       return 1
@@ -159,35 +202,33 @@ status() {
     if [ "$m" = paper ]; then tasks=("${PAPER_TASKS[@]}"); else tasks=("${SUITE_TASKS[@]}"); fi
     for task in "${tasks[@]}"; do
       steps=$(var STEPS "$task")
-      for seed in $(seeds_of "$task" "$m"); do
-        for algo in $(algos_of "$task" "$m"); do
-          name="$task-$algo-s$seed"
-          here=$(last_step "$OUT/$name" || true)
-          kept=$(last_step "$RESULTS/$name" || true)
-          if [ -e "$OUT/$name/.lock" ] && ! flock -n "$OUT/$name/.lock" true; then
-            echo "  $name: training now (pid $(head -c 16 "$OUT/$name/.lock" | tr -d '\n')," \
-              "last evaluated at ${here:-0} of $steps)"
-            partial=$((partial + 1))
-          elif [ -n "$kept" ] && [ "$kept" -ge "$steps" ]; then
-            echo "  $name: done ($steps steps, $RESULTS/$name)"
-            done=$((done + 1))
-          elif [ -n "$here" ] && [ "$here" -ge "$steps" ]; then
-            echo "  $name: done here, not collected ($OUT/$name; bench/learning.sh collect)"
-            done=$((done + 1))
-          elif [ -f "$OUT/$name/checkpoints/latest.ckpt" ]; then
-            echo "  $name: stopped (last evaluated at ${here:-0} of $steps); resumes here with" \
-              "\`bench/learning.sh run $task $algo $seed\`"
-            partial=$((partial + 1))
-          elif [ -n "$kept" ] || [ -n "$here" ]; then
-            echo "  $name: stopped (last evaluated at ${kept:-$here} of $steps), no checkpoint in $OUT (reruns" \
-              "from 0 here)"
-            partial=$((partial + 1))
-          else
-            echo "  $name: not started ($steps steps)"
-            todo=$((todo + 1))
-          fi
-        done
-      done
+      while read -r task algo seed <&3; do
+        name="$task-$algo-s$seed"
+        here=$(last_step "$OUT/$name" || true)
+        kept=$(last_step "$RESULTS/$name" || true)
+        if [ -e "$OUT/$name/.lock" ] && ! flock -n "$OUT/$name/.lock" true; then
+          echo "  $name: training now (pid $(head -c 16 "$OUT/$name/.lock" | tr -d '\n')," \
+            "last evaluated at ${here:-0} of $steps)"
+          partial=$((partial + 1))
+        elif [ -n "$kept" ] && [ "$kept" -ge "$steps" ]; then
+          echo "  $name: done ($steps steps, $RESULTS/$name)"
+          done=$((done + 1))
+        elif [ -n "$here" ] && [ "$here" -ge "$steps" ]; then
+          echo "  $name: done here, not collected ($OUT/$name; bench/learning.sh collect)"
+          done=$((done + 1))
+        elif [ -f "$OUT/$name/checkpoints/latest.ckpt" ]; then
+          echo "  $name: stopped (last evaluated at ${here:-0} of $steps); resumes here with" \
+            "\`bench/learning.sh run $task $algo $seed\`"
+          partial=$((partial + 1))
+        elif [ -n "$kept" ] || [ -n "$here" ]; then
+          echo "  $name: stopped (last evaluated at ${kept:-$here} of $steps), no checkpoint in $OUT (reruns" \
+            "from 0 here)"
+          partial=$((partial + 1))
+        else
+          echo "  $name: not started ($steps steps)"
+          todo=$((todo + 1))
+        fi
+      done 3< <(plan_of "$task" "$m")
     done
   done
   echo "$done done, $partial part-way, $todo not started"
@@ -271,9 +312,7 @@ case "$mode" in
     jobs_file=$(mktemp)
     for task in "${tasks[@]}"; do
       in_list "$task" "${known[@]}" || { echo "learning.sh: '$task' is not one of $mode's tasks (${known[*]})" >&2; exit 2; }
-      for seed in $(seeds_of "$task" "$mode"); do
-        for algo in $(algos_of "$task" "$mode"); do echo "$task $algo $seed" >> "$jobs_file"; done
-      done
+      plan_of "$task" "$mode" >> "$jobs_file"
     done
     status=0
     xargs -P "$JOBS" -L 1 bash "$0" run < "$jobs_file" || status=$?

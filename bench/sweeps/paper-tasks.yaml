@@ -2,12 +2,13 @@
 # sweep. Same conventions as paper.yaml: run directories <world>-<algo>-s<seed>, one update
 # thread per run, so `--out runs/learning` continues bench/learning.sh's runs.
 #
-#   brhpo sweep plan bench/sweeps/paper-tasks.yaml            # the 18 runs
+#   brhpo sweep plan bench/sweeps/paper-tasks.yaml            # the 27 runs
 #   brhpo sweep run bench/sweeps/paper-tasks.yaml --jobs 2    # here, two at a time
 #   brhpo sweep slurm bench/sweeps/paper-tasks.yaml --submit  # on a cluster
 #   brhpo report runs/paper-tasks -o runs/paper-tasks/report
 #
-# The ablations' BrHPO seeds are paper.yaml's AntMazeSmall runs (the defaults, seeds 1-2).
+# The ablations' BrHPO seeds are paper.yaml's AntMazeSmall runs (the defaults, seeds 1-2); the
+# k and noise variants' directories are named as bench/learning.sh's (AntMazeSmall-brhpo-k=10-s1).
 name: paper-tasks
 out: runs/paper-tasks
 algos: [brhpo]
@@ -37,9 +38,24 @@ worlds:
     set: {eval_every: 25000, checkpoint_every: 25000}
   - world: AntMazeSmall
     steps: 1M
-    algos: [noreg, nobonus, vanilla]
+    algos: [noreg, nobonus, vanilla, released]
     seeds: 1-2
     set: {eval_every: 25000, checkpoint_every: 25000}
+  - world: AntMazeSmall  # the k ablation (k = 20 is paper.yaml's) and the stochastic variants
+    steps: 1M
+    seeds: 1
+    grid: {k: [10, 50]}
+    set: {eval_every: 25000, checkpoint_every: 25000}
+  - world: AntMazeSmall
+    steps: 1M
+    seeds: 1
+    grid: {noise_sigma: [0.01, 0.05, 0.1]}
+    set: {eval_every: 25000, checkpoint_every: 25000}
+  - world: Reacher3D  # the released code's formulas beside paper.yaml's brhpo
+    steps: 200k
+    algos: [released]
+    seeds: 1-2
+    set: {eval_every: 10000, checkpoint_every: 10000}
 # The longest run (AntBigMaze, 3M steps) at a few hundred steps/s needs about 3-4 hours; the
 # limit leaves room, and a task stopped by it resumes when submitted again.
 slurm:

@@ -46,11 +46,16 @@ grep -q "^19 runs, 12200000 env steps in all, into runs/paper/" <<< "$paper" ||
 [ "$(grep -c " brhpo train --world " <<< "$paper")" = 19 ] ||
   fail "bench/sweeps/paper.yaml: not 19 run lines: $paper"
 grep -q "AntMaze-brhpo-s2 .*--steps 2000000 " <<< "$paper" || fail "bench/sweeps/paper.yaml: $paper"
-# And the paper's other tasks with the ablations (issue 12): 18 runs, 25M steps.
+# And the paper's other tasks with the ablations, the k and noise variants and the released
+# formulas (issue 12): 27 runs, 32.4M steps, named as bench/learning.sh's paper rows.
 rest=$("$brhpo" sweep plan "$root/bench/sweeps/paper-tasks.yaml" 2>&1) ||
   fail "plan of bench/sweeps/paper-tasks.yaml exited $?: $rest"
-grep -q "^18 runs, 25000000 env steps in all, into runs/paper-tasks/" <<< "$rest" ||
+grep -q "^27 runs, 32400000 env steps in all, into runs/paper-tasks/" <<< "$rest" ||
   fail "bench/sweeps/paper-tasks.yaml plan total: $rest"
+grep -q "AntMazeSmall-brhpo-k=10-s1 .*--algo brhpo --seed 1 --steps 1000000 .*--set k=10 " <<< "$rest" ||
+  fail "bench/sweeps/paper-tasks.yaml, k = 10: $rest"
+grep -q "Reacher3D-released-s2 .*--algo released --seed 2 --steps 200000 " <<< "$rest" ||
+  fail "bench/sweeps/paper-tasks.yaml, released: $rest"
 grep -q "AntMazeSmall-nobonus-s2 .*--algo nobonus --seed 2 --steps 1000000 " <<< "$rest" ||
   fail "bench/sweeps/paper-tasks.yaml: $rest"
 

@@ -12,6 +12,7 @@
 #include "agent/brhpo/train_run.h"
 #include "app/commands.h"
 #include "sim/tasks/make_env.h"
+#include "worlds/loader/world_geometry.h"
 #include "worlds/loader/world_loader.h"
 
 namespace brhpo::app {
@@ -66,12 +67,20 @@ struct SubtasksArgs {
 
 void RunSubtasks(const SubtasksArgs& a) {
   const BrhpoConfig config = ReadRunConfig(a.run);
-  const double radius = LoadWorldByNameOrPath(config.world).success_radius;
+  const WorldSpec world = LoadWorldByNameOrPath(config.world);
+  const double radius = world.success_radius;
   const std::vector<Trajectory> t = ReadRecordedTrajectoriesBetween(a.run, a.from, a.to);
   std::printf("%s: %zu recorded evaluation episodes, steps %lld to %lld, success radius %g\n",
               a.run.c_str(), t.size(), static_cast<long long>(t.front().train_step),
               static_cast<long long>(t.back().train_step), radius);
   std::printf("%s", FormatGoalApproach(GoalApproach(t, radius)).c_str());
+  if (world.kind == WorldKind::kMaze) {
+    // Where the episodes ended, by maze cell (a trap shows as the cell most of them end in).
+    const auto place = [&world](const Eigen::VectorXf& end) {
+      return end.size() >= 2 ? DescribePlace(world, end[0], end[1]) : std::string("?");
+    };
+    std::printf("\n%s", FormatEpisodeEnds(EpisodeEnds(t, place)).c_str());
+  }
 }
 
 }  // namespace
@@ -118,7 +127,8 @@ void RegisterTrainCommands(CLI::App& app) {
       "subtasks",
       "Subtasks of a run's recorded evaluation episodes grouped by their start's distance to "
       "the goal: how far the subgoals asked to go, where they lay against the goal, where the "
-      "subtasks ended (does the agent stay in the goal's ball once there?)");
+      "subtasks ended (does the agent stay in the goal's ball once there?); in mazes also the "
+      "cells the episodes ended in (where a trap holds the agent)");
   subtasks->add_option("run", st->run, "run directory")->required();
   subtasks->add_option("--from", st->from, "first training step (default 0)")
       ->check(CLI::NonNegativeNumber);

@@ -1,9 +1,11 @@
 #include "agent/brhpo/goal_approach.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <map>
 
 namespace brhpo {
 
@@ -78,6 +80,64 @@ std::string FormatGoalApproach(const std::vector<GoalApproachRow>& rows) {
     std::snprintf(line, sizeof line, "%-24s %6d %10.3f %10.3f %10.3f %10.3f %10.3f %6.2f %8.2f\n",
                   r.group.c_str(), r.count, r.start_to_goal, r.subgoal_step, r.subgoal_to_goal,
                   r.end_to_goal, r.end_to_subgoal, r.reachability, r.ended_in_ball);
+    out += line;
+  }
+  return out;
+}
+
+std::vector<EpisodeEndRow> EpisodeEnds(
+    const std::vector<Trajectory>& trajectories,
+    const std::function<std::string(const Eigen::VectorXf& end)>& place) {
+  struct Sums {
+    EpisodeEndRow row;
+    double distance = 0, height = 0;
+    int heights = 0;
+  };
+  std::map<std::string, Sums> by_place;
+  for (const Trajectory& t : trajectories) {
+    if (t.achieved.empty()) continue;
+    const Eigen::VectorXf& end = t.achieved.back();
+    const std::string name = place(end);
+    auto [it, fresh] = by_place.try_emplace(name);
+    Sums& s = it->second;
+    if (fresh) {
+      s.row.place = name;
+      s.row.first_step = s.row.last_step = t.train_step;
+    }
+    ++s.row.count;
+    if (t.success_final) ++s.row.succeeded;
+    s.distance += t.final_distance;
+    if (end.size() >= 3) {
+      s.height += end[2];
+      ++s.heights;
+    }
+    s.row.first_step = std::min(s.row.first_step, t.train_step);
+    s.row.last_step = std::max(s.row.last_step, t.train_step);
+  }
+  std::vector<EpisodeEndRow> rows;
+  for (auto& [name, s] : by_place) {
+    s.row.final_distance = s.distance / s.row.count;
+    s.row.height = s.heights > 0 ? s.height / s.heights : std::numeric_limits<double>::quiet_NaN();
+    rows.push_back(s.row);
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const EpisodeEndRow& a, const EpisodeEndRow& b) {
+    return a.count > b.count;
+  });
+  return rows;
+}
+
+std::string FormatEpisodeEnds(const std::vector<EpisodeEndRow>& rows) {
+  std::string out;
+  char line[320];
+  std::snprintf(line, sizeof line, "%-36s %6s %13s %10s %6s  %s\n", "episodes ended in", "n",
+                "success_final", "end-goal", "z", "recorded at steps");
+  out += line;
+  for (const EpisodeEndRow& r : rows) {
+    char z[32] = "-";
+    if (!std::isnan(r.height)) std::snprintf(z, sizeof z, "%.2f", r.height);
+    std::snprintf(line, sizeof line, "%-36s %6d %13d %10.3f %6s  %lld-%lld\n", r.place.c_str(),
+                  r.count, r.succeeded, r.final_distance, z, static_cast<long long>(r.first_step),
+                  static_cast<long long>(r.last_step));
     out += line;
   }
   return out;

@@ -6,6 +6,8 @@
 // be 1 while success_final is 0 (agent/brhpo/README.md, "Reacher3D", eighth sitting).
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,5 +36,30 @@ std::vector<GoalApproachRow> GoalApproach(const std::vector<Trajectory>& traject
 
 // The rows as a fixed-width text table (one header line, one line per group).
 std::string FormatGoalApproach(const std::vector<GoalApproachRow>& rows);
+
+// Where the recorded episodes ended, the second table of `brhpo subtasks`: episodes grouped by
+// a name for the place of their last achieved point (the app names maze cells, "cell (4, 2) at
+// (8, 24): free"). A task's trap shows as the place where most failing episodes end: AntPush's
+// block pushed into the goal corridor leaves the ant in the block's old cell, AntFall's
+// straight way ends on the chasm's floor (bench/README.md, "AntFall").
+struct EpisodeEndRow {
+  std::string place;
+  int count = 0;              // episodes that ended there
+  int succeeded = 0;          // of them, success as the paper counts it (success_final)
+  double final_distance = 0;  // mean distance to the goal at the last step
+  double height = 0;          // mean third goal coordinate (z) of the end points; NaN when
+                              // the goals have fewer than three
+  int64_t first_step = 0;     // the training steps of the first and the last recording that
+  int64_t last_step = 0;      //   ended there
+};
+
+// The groups, most episodes first (ties in the order of `place`). Trajectories without
+// achieved points are skipped.
+std::vector<EpisodeEndRow> EpisodeEnds(
+    const std::vector<Trajectory>& trajectories,
+    const std::function<std::string(const Eigen::VectorXf& end)>& place);
+
+// The rows as a fixed-width text table (one header line, one line per place).
+std::string FormatEpisodeEnds(const std::vector<EpisodeEndRow>& rows);
 
 }  // namespace brhpo

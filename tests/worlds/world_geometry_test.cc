@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "worlds/loader/world_loader.h"
 
 namespace brhpo {
@@ -113,6 +115,21 @@ TEST(WorldGeometry, ElevatedWorldPlatformsWallsAndBlock) {
   EXPECT_EQ(BlockInitialBox(b).center, b.initial_center);
   EXPECT_FALSE(IsFree(w, 0, 16));  // the chasm
   EXPECT_TRUE(IsFree(w, 0, 27));
+}
+
+// `brhpo subtasks` names where episodes ended by cell: AntFall's far corner, its goal cell, the
+// chasm's floor, the block's cell, the start, and a point off the grid.
+TEST(WorldGeometry, DescribePlaceNamesTheCellItsCentreAndItsKind) {
+  const WorldSpec w = LoadWorldByName("AntFall");
+  EXPECT_EQ(DescribePlace(w, 10.7, 27.4), "cell (4, 2) at (8, 24): free");
+  EXPECT_EQ(DescribePlace(w, 0.5, 26.0), "cell (4, 1) at (0, 24): goal");
+  EXPECT_EQ(DescribePlace(w, -2.0, 14.0), "cell (3, 1) at (0, 16): chasm");
+  EXPECT_EQ(DescribePlace(w, 8.0, 8.0), "cell (2, 2) at (8, 8): block");
+  EXPECT_EQ(DescribePlace(w, 0.0, 0.0), "cell (1, 1) at (0, 0): start");
+  EXPECT_EQ(DescribePlace(w, -8.0, 0.0), "cell (1, 0) at (-8, 0): wall");
+  EXPECT_EQ(DescribePlace(w, 100.0, 0.0), "outside the grid");
+  EXPECT_EQ(DescribePlace(w, std::nan(""), 0.0), "outside the grid");
+  EXPECT_STREQ(CellKindName(CellKind::kChasm), "chasm");
 }
 
 TEST(WorldGeometry, PushBlockSlidesUnlimitedInXAndY) {

@@ -1,6 +1,7 @@
 #include "worlds/loader/world_geometry.h"
 
 #include <cmath>
+#include <cstdio>
 #include <deque>
 
 #include "common/error.h"
@@ -60,6 +61,34 @@ std::optional<CellIndex> CellAt(const WorldSpec& spec, double x, double y) {
   const double fr = std::floor(y / s + 0.5) + spec.grid.start.row;
   if (fc < 0 || fr < 0 || fc >= spec.grid.cols || fr >= spec.grid.rows) return std::nullopt;
   return CellIndex{static_cast<int>(fr), static_cast<int>(fc)};
+}
+
+const char* CellKindName(CellKind kind) {
+  switch (kind) {
+    case CellKind::kFree:
+      return "free";
+    case CellKind::kWall:
+      return "wall";
+    case CellKind::kStart:
+      return "start";
+    case CellKind::kGoal:
+      return "goal";
+    case CellKind::kBlock:
+      return "block";
+    case CellKind::kChasm:
+      return "chasm";
+  }
+  return "?";
+}
+
+std::string DescribePlace(const WorldSpec& spec, double x, double y) {
+  const std::optional<CellIndex> cell = CellAt(spec, x, y);
+  if (!cell) return "outside the grid";
+  const Eigen::Vector2d c = CellCenter(spec, *cell);
+  char text[128];
+  std::snprintf(text, sizeof text, "cell (%d, %d) at (%g, %g): %s", cell->row, cell->col, c.x(),
+                c.y(), CellKindName(spec.grid.At(cell->row, cell->col)));
+  return text;
 }
 
 std::vector<StaticBox> StaticBoxes(const WorldSpec& spec) {

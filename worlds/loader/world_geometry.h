@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "common/rng.h"
@@ -20,6 +21,12 @@ namespace brhpo {
 Eigen::Vector2d CellCenter(const WorldSpec& spec, CellIndex cell);
 // The cell containing (x, y); std::nullopt when the point lies outside the grid.
 std::optional<CellIndex> CellAt(const WorldSpec& spec, double x, double y);
+
+// A cell kind as a word: free, wall, start, goal, block (the cell a block starts in) or chasm.
+const char* CellKindName(CellKind kind);
+// Where a point lies, for reports: "cell (row, col) at (x, y): kind", the cell's centre in
+// metres, e.g. "cell (4, 2) at (8, 24): free"; "outside the grid" for a point in no cell.
+std::string DescribePlace(const WorldSpec& spec, double x, double y);
 
 // An axis-aligned box in the world frame.
 struct StaticBox {

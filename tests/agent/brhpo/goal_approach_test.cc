@@ -65,5 +65,63 @@ TEST(GoalApproach, SkipsMalformedEpisodesAndSubtasks) {
   EXPECT_EQ(rows[0].count, 3);
 }
 
+// EpisodeEnds (`brhpo subtasks`' second table): episodes grouped by the place of their last
+// point, most first, with their successes, mean final distance, height and recording steps.
+Trajectory EndingAt(const Eigen::VectorXf& end, int64_t step, bool success_final, float distance) {
+  Trajectory t;
+  t.goal_dim = static_cast<int>(end.size());
+  t.desired_goal = Eigen::VectorXf::Zero(end.size());
+  t.achieved = {Eigen::VectorXf::Zero(end.size()), end};
+  t.train_step = step;
+  t.success_final = success_final;
+  t.final_distance = distance;
+  return t;
+}
+
+TEST(EpisodeEnds, GroupsEpisodesByWhereTheyEnded) {
+  // Places by the sign of x: two episodes end at x < 0 ("left"), three at x >= 0 ("right").
+  const auto side = [](const Eigen::VectorXf& p) {
+    return std::string(p[0] < 0 ? "left" : "right");
+  };
+  const std::vector<Trajectory> t = {EndingAt(Eigen::Vector3f(-1, 0, 4), 300, false, 10),
+                                     EndingAt(Eigen::Vector3f(2, 0, 0), 100, true, 1),
+                                     EndingAt(Eigen::Vector3f(3, 0, 1), 500, false, 3),
+                                     EndingAt(Eigen::Vector3f(-2, 0, 5), 200, false, 12),
+                                     EndingAt(Eigen::Vector3f(4, 0, 2), 400, true, 2)};
+  const std::vector<EpisodeEndRow> rows = EpisodeEnds(t, side);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].place, "right");  // the most episodes first
+  EXPECT_EQ(rows[0].count, 3);
+  EXPECT_EQ(rows[0].succeeded, 2);
+  EXPECT_NEAR(rows[0].final_distance, 2.0, 1e-9);
+  EXPECT_NEAR(rows[0].height, 1.0, 1e-6);
+  EXPECT_EQ(rows[0].first_step, 100);
+  EXPECT_EQ(rows[0].last_step, 500);
+  EXPECT_EQ(rows[1].place, "left");
+  EXPECT_EQ(rows[1].count, 2);
+  EXPECT_EQ(rows[1].succeeded, 0);
+  EXPECT_NEAR(rows[1].final_distance, 11.0, 1e-9);
+  EXPECT_NEAR(rows[1].height, 4.5, 1e-6);
+  EXPECT_EQ(rows[1].first_step, 200);
+  EXPECT_EQ(rows[1].last_step, 300);
+  const std::string text = FormatEpisodeEnds(rows);
+  EXPECT_NE(text.find("episodes ended in"), std::string::npos) << text;
+  EXPECT_NE(text.find("100-500"), std::string::npos) << text;
+}
+
+TEST(EpisodeEnds, TwoDimensionalGoalsHaveNoHeightAndEmptyEpisodesAreSkipped) {
+  const auto one = [](const Eigen::VectorXf&) { return std::string("maze"); };
+  Trajectory empty = EndingAt(Eigen::Vector2f(1, 1), 0, false, 0);
+  empty.achieved.clear();
+  const std::vector<EpisodeEndRow> rows =
+      EpisodeEnds({EndingAt(Eigen::Vector2f(1, 1), 50, false, 4), empty}, one);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].count, 1);
+  EXPECT_TRUE(std::isnan(rows[0].height));
+  EXPECT_NE(FormatEpisodeEnds(rows).find("      -  50-50"), std::string::npos)
+      << FormatEpisodeEnds(rows);
+  EXPECT_TRUE(EpisodeEnds({}, one).empty());
+}
+
 }  // namespace
 }  // namespace brhpo

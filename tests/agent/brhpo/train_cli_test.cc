@@ -99,6 +99,9 @@ TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
             std::string::npos)
       << subtasks.output;
   EXPECT_NE(subtasks.output.find("start in the goal ball"), std::string::npos) << subtasks.output;
+  // PointMaze is a maze: the second table names the cells the episodes ended in.
+  EXPECT_NE(subtasks.output.find("episodes ended in"), std::string::npos) << subtasks.output;
+  EXPECT_NE(subtasks.output.find("cell ("), std::string::npos) << subtasks.output;
   const CliRun none = Brhpo("subtasks " + out + " --from 5000");
   EXPECT_EQ(none.code, 1) << none.output;
   EXPECT_NE(none.output.find("--from: no trajectory recorded at steps 5000 to the end"),

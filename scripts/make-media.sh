@@ -20,7 +20,9 @@
 # pictures of it come from the undamped world's run, bench/results/trials/antpush-undamped-s1);
 # antpush-damped (the same run in today's world, whose block is damped: its best checkpoint's
 # ten evaluation episodes, the first that succeeds as media/antpush-damped.png, the first that
-# fails as media/antpush-damped-fail.png); paper-curves (issue 12's rows from the committed
+# fails as media/antpush-damped-fail.png); antfall (an AntFall BrHPO run, AF_RUN, default
+# runs/learning/AntFall-brhpo-s1: the checkpoint AF_CHECKPOINT, default best, its first
+# evaluation episode from above as media/antfall-trained.mp4 and .png); paper-curves (issue 12's rows from the committed
 # small files of bench/results/learning, no training: media/pusher-curves.png, BrHPO against
 # flat SAC; media/antpush-curves.png, the same on AntPush; media/ablations-curves.png, BrHPO,
 # NoReg, NoBonus and Vanilla on AntMazeSmall, each over the seeds committed). Runs
@@ -117,6 +119,12 @@ for part in $parts; do
       cp "$won" media/antpush-damped.png
       cp "$lost" media/antpush-damped-fail.png
       ;;
+    antfall)
+      run=${AF_RUN:-runs/learning/AntFall-brhpo-s1}
+      [[ -d "$run" ]] || { echo "make-media: no AntFall run at $run (bench/learning.sh paper AntFall)" >&2; exit 1; }
+      "$brhpo" render "$run" --checkpoint "${AF_CHECKPOINT:-best}" --episodes 1 --camera top \
+        --size 480x480 -o media/antfall-trained.mp4
+      ;;
     paper-curves)
       results=bench/results/learning
       "$brhpo" plot "$results"/Pusher-{brhpo,sac}-s* -o media/pusher-curves.png --size 900x360 \
@@ -131,7 +139,7 @@ for part in $parts; do
         --title "AntMazeSmall: BrHPO and its ablations (mean +- s.e. over the seeds)"
       ;;
     *)
-      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze, antpush, antpush-damped)" >&2
+      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze, antpush, antpush-damped, antfall, paper-curves)" >&2
       exit 1
       ;;
   esac

@@ -347,6 +347,15 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
       name == "AntFall") {
     c.normalize_obs = true;
   }
+  // AntFall: a high-level discount of one episode's horizon (25 subtasks of 20 steps; 1 - 1/25).
+  // At 0.99 the high critic chased the fixed point of a policy that stands 11 m from the goal
+  // (20 steps of -11 m a subtask / (1 - 0.99) = -22,000; loss 1e4 -> 1e6, mean Q -2,100 ->
+  // -6,500 over 100k-1.2M) and could not tell one subgoal from another there: seed 1 pushed the
+  // block into the chasm and crossed from 150k, then stood in the far corner, success_final 0
+  // at all 25 evaluations to 1.25M (bench/results/trials/antfall-olddefaults-s1). At 0.96 the
+  // same seed turned to the goal from 450k: 0.6 at 450k, 1.0 at 500k, 0.5-1.0 at most
+  // evaluations after (agent/brhpo/README.md, "AntFall").
+  if (name == "AntFall") c.high_gamma = 0.96f;
   // Reacher3D observes q, the target and qd, not the tip psi(s) (Pusher observes it).
   if (name == "Reacher3D") c.observe_achieved = true;
   if (name == "Pusher") c.high_relabel = 0;  // psi(s) is the tip, the task judges the puck

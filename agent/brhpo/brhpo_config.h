@@ -123,7 +123,7 @@ struct BrhpoConfig {
   // The high level's discount per subtask, when > 0 (0: gamma, the paper's). Both levels
   // bootstrap through the time limit, so with gamma 0.99 per subtask the high level's horizon
   // is about 100 subtasks, many episodes (agent/brhpo/README.md, "Reacher3D", eighth sitting).
-  float high_gamma = 0.0f;         // paper 0; Reacher3D default 0.9
+  float high_gamma = 0.0f;         // paper 0; Reacher3D, Pusher 0.9; AntFall 0.96
   float tau = 0.005f;              // Polyak factor (paper)
   int target_update_interval = 2;  // updates between target updates (paper)
   float critic_lr = 1e-3f;         // Q learning rate (paper)

@@ -120,6 +120,15 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
     EXPECT_EQ(paper.high_gamma, 0.0f);
   }
   EXPECT_EQ(DefaultConfigFor("Pusher").high_relabel, 0);  // psi is the tip, the task the puck
+  // AntFall's high level looks one episode ahead; the other mazes keep gamma; the paper's
+  // preset puts it back.
+  BrhpoConfig fall = DefaultConfigFor("AntFall");
+  EXPECT_EQ(fall.high_gamma, 0.96f);
+  for (const char* maze : {"AntMaze", "AntMazeSmall", "AntPush", "AntBigMaze", "PointMaze"}) {
+    EXPECT_EQ(DefaultConfigFor(maze).high_gamma, 0.0f) << maze;
+  }
+  ApplyPreset(&fall, "paper");
+  EXPECT_EQ(fall.high_gamma, 0.0f);
   EXPECT_EQ(c.reach_floor, 0.0f);
   EXPECT_EQ(c.high_alpha, 0.2f);
   EXPECT_EQ(c.high_gamma, 0.0f);

@@ -157,12 +157,41 @@ void AggregateGroups(const std::vector<CurveGroup>& groups, const Metric metrics
   if (*x_max <= 0) *x_max = 1;
 }
 
+// Where each legend entry (a swatch and its label) goes, as PlotLayout::legend says; y is the
+// entry's row (0, 1, ...), turned into pixels by the caller.
+std::vector<PlotLegendEntry> LegendPlaces(const std::vector<CurveGroup>& groups,
+                                          const PlotOptions& options) {
+  const int left = kMarginL, right = options.width - kMarginR;
+  const int column = std::max(1, (right - left) / 3);
+  std::vector<PlotLegendEntry> places;
+  int x = left, row = 0;
+  for (const CurveGroup& g : groups) {
+    int base = 0;
+    const int need = 30 + cv::getTextSize(g.label, kFont, 0.45, 1, &base).width;
+    const int span = (need + 12 + column - 1) / column * column;
+    if (x > left && x + span > right + 1) {
+      x = left;
+      ++row;
+    }
+    places.push_back(PlotLegendEntry{x, row, need});
+    x += span;
+  }
+  return places;
+}
+int LegendTop(const PlotOptions& options, int row) {
+  return 16 + TitleHeight(options) + row * 22 + 8;
+}
+
 // Two boxes side by side under the title and legend; the x axis to a nice step above x_max,
 // the success panel 0..1, the right one to a nice step above r_max.
-PlotLayout LayOutCurvePanels(size_t n_groups, const PlotOptions& options, const Metric metrics[2],
-                             double x_max, double r_max) {
+PlotLayout LayOutCurvePanels(const std::vector<CurveGroup>& groups, const PlotOptions& options,
+                             const Metric metrics[2], double x_max, double r_max) {
   PlotLayout layout;
-  const int legend_h = 22 * static_cast<int>((n_groups + 2) / 3);
+  const size_t n_groups = groups.size();
+  layout.legend = LegendPlaces(groups, options);
+  const int legend_rows = layout.legend.empty() ? 0 : layout.legend.back().y + 1;
+  const int legend_h = 22 * legend_rows;
+  for (PlotLegendEntry& e : layout.legend) e.y = LegendTop(options, e.y);
   const int top = 16 + TitleHeight(options) + legend_h + 26;  // room for the panel titles
   const int panel_w = (options.width - kMarginL - kMarginR - kGap) / 2;
   for (int p = 0; p < 2; ++p) {
@@ -188,13 +217,13 @@ PlotLayout LayOutCurvePanels(size_t n_groups, const PlotOptions& options, const 
   return layout;
 }
 
-// A swatch and label per group, three per row, under the title.
-void DrawCurvesLegend(cv::Mat& mat, const std::vector<CurveGroup>& groups, const PlotLayout& layout,
-                      const PlotOptions& options) {
+// A swatch and label per group under the title, three to a row while the labels fit
+// (LegendPlaces).
+void DrawCurvesLegend(cv::Mat& mat, const std::vector<CurveGroup>& groups,
+                      const PlotLayout& layout) {
   for (size_t g = 0; g < groups.size(); ++g) {
-    const int row = static_cast<int>(g / 3), col = static_cast<int>(g % 3);
-    const int x = kMarginL + col * ((options.width - kMarginL - kMarginR) / 3);
-    const int y = 16 + TitleHeight(options) + row * 22 + 8;
+    const int x = layout.legend[g].x;
+    const int y = layout.legend[g].y;
     cv::line(mat, {x, y}, {x + 24, y}, Rgb(layout.colors[g]), 3, cv::LINE_AA);
     // The caller's label as given (brhpo plot already says how many seeds a group has).
     const std::string& label = groups[g].label;
@@ -276,7 +305,7 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
   std::vector<CurveStats> stats[2];
   double x_max = 0.0, r_max = 1.0;
   AggregateGroups(groups, metrics, stats, &x_max, &r_max);
-  const PlotLayout layout = LayOutCurvePanels(groups.size(), options, metrics, x_max, r_max);
+  const PlotLayout layout = LayOutCurvePanels(groups, options, metrics, x_max, r_max);
 
   // ---- Canvas, axes, grid and ticks.
   Image image(options.width, options.height);
@@ -318,7 +347,7 @@ Image PlotCurves(const std::vector<CurveGroup>& groups, const PlotOptions& optio
   }
 
   // ---- Legend: a swatch and label per group, three per row.
-  DrawCurvesLegend(mat, groups, layout, options);
+  DrawCurvesLegend(mat, groups, layout);
   if (layout_out != nullptr) *layout_out = layout;
   return image;
 }

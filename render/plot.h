@@ -64,9 +64,17 @@ struct PlotPanel {
   double x_min = 0, x_max = 1, y_min = 0, y_max = 1;
   Eigen::Vector2f ToPixel(double x, double y) const;
 };
+struct PlotLegendEntry {
+  int x = 0, y = 0;  // where its swatch starts (the left end of its line), px
+  int width = 0;     // swatch and label, px
+};
 struct PlotLayout {
   std::vector<PlotPanel> panels;        // success, then options.right
   std::vector<Eigen::Vector3i> colors;  // RGB 0..255 of each group's line, in order
+  // One per group, in order, under the title: three to a row while the labels fit in a third
+  // of the picture; a longer label takes as many thirds as it needs, and an entry that would
+  // pass the right margin starts a new row (the panels move down).
+  std::vector<PlotLegendEntry> legend;
 };
 
 // Two panels side by side: the final-step success rate (0..1, the paper's measure) and

@@ -24,7 +24,9 @@
 # runs/learning/AntFall-brhpo-s1: the checkpoint AF_CHECKPOINT, default best, its first
 # evaluation episode from above as media/antfall-trained.mp4 and .png); paper-curves (issue 12's rows from the committed
 # small files of bench/results/learning, no training: media/pusher-curves.png, BrHPO against
-# flat SAC; media/antpush-curves.png, the same on AntPush; media/ablations-curves.png, BrHPO,
+# flat SAC; media/antpush-curves.png, the same on AntPush; media/antfall-curves.png, AntFall's
+# row against its old defaults' run (bench/results/trials/antfall-olddefaults-s1);
+# media/ablations-curves.png, BrHPO,
 # NoReg, NoBonus and Vanilla on AntMazeSmall, each over the seeds committed). Runs
 # go to runs/media/ (not committed); media/ stays about a megabyte.
 set -euo pipefail
@@ -131,6 +133,9 @@ for part in $parts; do
         --right final_distance --title "Pusher: BrHPO and flat SAC (mean +- s.e. over the seeds)"
       "$brhpo" plot "$results"/AntPush-{brhpo,sac}-s* -o media/antpush-curves.png --size 900x360 \
         --right final_distance --title "AntPush: BrHPO and flat SAC"
+      "$brhpo" plot "$results"/AntFall-brhpo-s* bench/results/trials/antfall-olddefaults-s1 \
+        -o media/antfall-curves.png --size 900x360 --right final_distance \
+        --title "AntFall: BrHPO, high_gamma 0.96 (today's default) and 0.99 (the mazes')"
       ablations=()
       for algo in brhpo noreg nobonus vanilla; do
         for d in "$results"/AntMazeSmall-$algo-s*; do [[ -d "$d" ]] && ablations+=("$d"); done

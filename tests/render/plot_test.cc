@@ -136,6 +136,44 @@ TEST(PlotCurves, DrawsEachCurveWhereTheDataSays) {
   }
 }
 
+// The legend: short labels three to a row at a third of the width each (as always); a label
+// longer than a third takes what it needs, so no entry runs into the next, and one that would
+// pass the right margin starts a row of its own, pushing the panels down.
+TEST(PlotCurves, LegendEntriesNeverOverlap) {
+  const EvalCurve run = ReadEvalCsv(WriteCsv("l.csv", LinearCsv(1.0)));
+  PlotLayout short_layout;
+  PlotCurves({{"a", {run}}, {"b", {run}}, {"c", {run}}, {"d", {run}}}, PlotOptions{},
+             &short_layout);
+  ASSERT_EQ(short_layout.legend.size(), 4u);
+  const int third = short_layout.legend[1].x - short_layout.legend[0].x;
+  EXPECT_GT(third, 300);  // a third of the 1,100 px picture less its margins
+  EXPECT_EQ(short_layout.legend[2].x - short_layout.legend[1].x, third);
+  EXPECT_EQ(short_layout.legend[0].y, short_layout.legend[1].y);
+  EXPECT_EQ(short_layout.legend[3].x, short_layout.legend[0].x);  // the fourth starts row two
+  EXPECT_GT(short_layout.legend[3].y, short_layout.legend[0].y);
+
+  PlotOptions narrow;
+  narrow.width = 900;  // make-media's plots
+  const std::string long_label = "AntFall brhpo high_gamma=0.96 (2 seeds)";
+  PlotLayout layout;
+  PlotCurves(
+      {{long_label, {run}}, {"AntFall brhpo high_gamma=0", {run}}, {long_label + " again", {run}}},
+      narrow, &layout);
+  ASSERT_EQ(layout.legend.size(), 3u);
+  for (size_t i = 0; i < layout.legend.size(); ++i) {
+    EXPECT_LE(layout.legend[i].x + layout.legend[i].width, narrow.width) << i;
+    for (size_t j = i + 1; j < layout.legend.size(); ++j) {
+      if (layout.legend[i].y != layout.legend[j].y) continue;
+      const auto& [a, b] = layout.legend[i].x < layout.legend[j].x
+                               ? std::pair(layout.legend[i], layout.legend[j])
+                               : std::pair(layout.legend[j], layout.legend[i]);
+      EXPECT_LE(a.x + a.width, b.x) << i << " runs into " << j;
+    }
+  }
+  EXPECT_GT(layout.legend[2].y, layout.legend[0].y);  // no room left on the first row
+  EXPECT_GT(layout.panels[0].top, short_layout.panels[0].top - 1);
+}
+
 TEST(PlotCurves, ShadesTheStandardErrorBandOfSeeds) {
   CurveGroup seeds{"brhpo",
                    {ReadEvalCsv(WriteCsv("s1.csv", LinearCsv(1.0))),

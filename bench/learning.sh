@@ -145,7 +145,7 @@ settings_part() {
 # One run: fresh, resumed, or skipped when done.
 run_one() {
   local task=$1 algo=$2 seed=$3
-  local dir="$OUT/$task-$algo-s$seed" steps kv
+  local dir="$OUT/$task-$algo-s$seed" steps kv settings=()
   steps=$(var STEPS "$task")
   while IFS= read -r kv; do
     [ -z "$kv" ] && continue
@@ -153,6 +153,7 @@ run_one() {
       echo "learning.sh: '$algo': '$kv' is not key=value (ALGO[-key=value...], e.g. brhpo-k=10)" >&2
       return 2
     }
+    settings+=("$kv")
   done <<< "$(settings_part "$algo")"
   mkdir -p "$OUT"
   if [ -f "$dir/eval.csv" ] && [ "$(last_step "$dir")" -ge "$steps" ] 2> /dev/null; then
@@ -174,7 +175,7 @@ run_one() {
     local sets=(--set threads="$THREADS" --set eval_every="$(var EVAL "$task")"
       --set checkpoint_every="$(var CKPT "$task")")
     local w
-    while IFS= read -r w; do [ -n "$w" ] && sets+=(--set "$w"); done <<< "$(settings_part "$algo")"
+    for w in "${settings[@]}"; do sets+=(--set "$w"); done
     for w in $EXTRA; do sets+=(--set "$w"); done
     "$BRHPO" train --world "$task" --algo "$(algo_part "$algo")" --seed "$seed" --steps "$steps" \
       "${sets[@]}" --out "$dir" > "$dir.log" 2>&1 || {

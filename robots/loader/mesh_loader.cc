@@ -1,17 +1,14 @@
 #include "robots/loader/mesh_loader.h"
 
-#include <assimp/config.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -22,6 +19,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <vector>
+
+#include "robots/loader/mesh_wire.h"
+
+extern char** environ;
 
 #if defined(__clang__)
 #define BRHPO_NO_COVERAGE __attribute__((no_sanitize("coverage")))
@@ -31,50 +33,6 @@
 
 namespace brhpo {
 namespace {
-
-// Appends the triangles of `node` and its children, with their accumulated transforms.
-void CollectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
-                 const Eigen::Vector3d& scale, TriangleMesh& out) {
-  const aiMatrix4x4 transform = parent * node.mTransformation;
-  aiMatrix3x3 normal_transform(transform);
-  normal_transform.Inverse().Transpose();
-  for (unsigned m = 0; m < node.mNumMeshes; ++m) {
-    if (node.mMeshes[m] >= scene.mNumMeshes || scene.mMeshes[node.mMeshes[m]] == nullptr) {
-      throw Error("node '" + std::string(node.mName.C_Str()) + "' names mesh " +
-                  std::to_string(node.mMeshes[m]) + " of " + std::to_string(scene.mNumMeshes));
-    }
-    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
-    if (!(mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
-    const uint32_t base = static_cast<uint32_t>(out.vertices.size());
-    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
-      const aiVector3D p = transform * mesh.mVertices[v];
-      out.vertices.emplace_back(p.x * scale.x(), p.y * scale.y(), p.z * scale.z());
-      if (mesh.HasNormals()) {
-        aiVector3D n = normal_transform * mesh.mNormals[v];
-        // A scaled normal transforms with the inverse scale.
-        Eigen::Vector3d nn(n.x / scale.x(), n.y / scale.y(), n.z / scale.z());
-        const double len = nn.norm();
-        out.normals.push_back(len > 0 ? Eigen::Vector3d(nn / len) : Eigen::Vector3d::UnitZ());
-      }
-    }
-    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-      const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines are not surfaces
-      for (int k = 0; k < 3; ++k) {
-        if (face.mIndices[k] >= mesh.mNumVertices) {
-          throw Error("a face of mesh '" + std::string(mesh.mName.C_Str()) + "' names vertex " +
-                      std::to_string(face.mIndices[k]) + " of " +
-                      std::to_string(mesh.mNumVertices));
-        }
-        out.indices.push_back(base + face.mIndices[k]);
-      }
-    }
-  }
-  for (unsigned c = 0; c < node.mNumChildren; ++c) {
-    if (node.mChildren[c] == nullptr) continue;
-    CollectNode(scene, *node.mChildren[c], transform, scale, out);
-  }
-}
 
 // COLLADA (XML) files: the number lists must hold numbers only. assimp 5.2 (Debian 12) never
 // stops reading a <p> or <float_array> list that holds another character: it loops, growing
@@ -120,81 +78,16 @@ bool IsCollada(const std::string& path, const std::string& text) {
   return text.substr(0, 511).find("<COLLADA") != std::string::npos;
 }
 
-// ---- assimp in a child process -------------------------------------------------------------
+// ---- assimp in a process of its own --------------------------------------------------------
 // assimp 5.2 (Debian 12) is not robust against malformed files: fuzzing found COLLADA inputs on
 // which it dereferences null, or asks for 6 GB (tests/fuzz/urdf_loader/). A user's broken mesh
 // must end in an Error naming the file, not in a crash of the whole run, so the import runs in
-// a forked child that writes the flattened triangles into an in-memory file; the parent watches
-// its time and memory and turns a crash, a hang or runaway memory into an Error.
-
-// Reads the scene with assimp and flattens it (the part that runs in the child).
-TriangleMesh ImportWithAssimp(const std::string& path, const Eigen::Vector3d& scale) {
-  Assimp::Importer importer;
-  // URDF reads mesh coordinates in the link frame as they are (RViz and Gazebo do the same):
-  // assimp must not turn a Z_UP COLLADA file into its own Y-up convention. The file's <unit>
-  // is still applied.
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_JoinIdenticalVertices | aiProcess_Triangulate | aiProcess_SortByPType);
-  if (scene == nullptr || scene->mRootNode == nullptr ||
-      (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
-    std::string reason = importer.GetErrorString();
-    if (reason.empty()) reason = "incomplete scene";
-    throw Error(reason);
-  }
-  TriangleMesh mesh;
-  CollectNode(*scene, *scene->mRootNode, aiMatrix4x4(), scale, mesh);
-  return mesh;
-}
-
-// The child's message: one byte (0 triangles follow, 1 an error message follows), then
-// uint64 counts and the raw arrays, or the message's bytes.
-void Append(std::string& out, const void* data, size_t bytes) {
-  out.append(static_cast<const char*>(data), bytes);
-}
-
-std::string Encode(const TriangleMesh& mesh) {
-  std::string out(1, '\0');
-  const uint64_t counts[3] = {mesh.vertices.size(), mesh.normals.size(), mesh.indices.size()};
-  Append(out, counts, sizeof(counts));
-  for (const Eigen::Vector3d& v : mesh.vertices) Append(out, v.data(), 3 * sizeof(double));
-  for (const Eigen::Vector3d& n : mesh.normals) Append(out, n.data(), 3 * sizeof(double));
-  if (!mesh.indices.empty()) {
-    Append(out, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
-  }
-  return out;
-}
-
-// Decodes the child's message; throws Error(reason) when it is an error or malformed.
-TriangleMesh Decode(const std::string& in) {
-  if (in.empty()) throw Error("the import process sent nothing");
-  if (in[0] == 1) throw Error(in.substr(1));
-  uint64_t counts[3];
-  if (in[0] != 0 || in.size() < 1 + sizeof(counts)) {
-    throw Error("the import process sent a malformed reply");
-  }
-  std::memcpy(counts, in.data() + 1, sizeof(counts));
-  const uint64_t need = 1 + sizeof(counts) + (counts[0] + counts[1]) * 3 * sizeof(double) +
-                        counts[2] * sizeof(uint32_t);
-  if (counts[0] > in.size() || counts[1] > in.size() || counts[2] > in.size() ||
-      need != in.size()) {
-    throw Error("the import process sent a malformed reply");
-  }
-  TriangleMesh mesh;
-  const char* at = in.data() + 1 + sizeof(counts);
-  auto read_points = [&](std::vector<Eigen::Vector3d>& points, uint64_t n) {
-    points.resize(n);
-    for (Eigen::Vector3d& p : points) {
-      std::memcpy(p.data(), at, 3 * sizeof(double));
-      at += 3 * sizeof(double);
-    }
-  };
-  read_points(mesh.vertices, counts[0]);
-  read_points(mesh.normals, counts[1]);
-  mesh.indices.resize(counts[2]);
-  if (counts[2] > 0) std::memcpy(mesh.indices.data(), at, counts[2] * sizeof(uint32_t));
-  return mesh;
-}
+// the program brhpo-mesh-import (mesh_import_main.cc), which writes the flattened triangles into
+// an in-memory file; the caller watches its time and memory and turns a crash, a hang or
+// runaway memory into an Error. It is a program started afresh (posix_spawn), not a fork of the
+// caller: a forked copy of a multithreaded caller inherits the locks its other threads held at
+// that moment (the allocator's, with clang 14's AddressSanitizer) and could wait on one for ever
+// (CI saw four threads loading the ant at once hang that way).
 
 // Limits of the import process: BRHPO_MESH_MEMORY_MB (default 4096) of resident memory and
 // BRHPO_MESH_SECONDS (default 120) of wall time.
@@ -210,6 +103,11 @@ long EnvLimit(const char* name, long fallback) {
   return value;
 }
 
+bool IsExecutable(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+
 // Resident memory of process `pid` in bytes (0 when it cannot be read).
 BRHPO_NO_COVERAGE long long ResidentBytes(pid_t pid) {
   std::ifstream statm("/proc/" + std::to_string(pid) + "/statm");
@@ -218,53 +116,53 @@ BRHPO_NO_COVERAGE long long ResidentBytes(pid_t pid) {
   return resident * ::sysconf(_SC_PAGESIZE);
 }
 
-[[noreturn]] void RunChild(int fd, const std::string& path, const Eigen::Vector3d& scale) {
-  // What assimp or a sanitizer would print about the file is replaced by the parent's message.
-  const int null_fd = ::open("/dev/null", O_WRONLY);
-  if (null_fd >= 0) {
-    ::dup2(null_fd, STDOUT_FILENO);
-    ::dup2(null_fd, STDERR_FILENO);
-  }
-  std::string reply;
-  try {
-    reply = Encode(ImportWithAssimp(path, scale));
-  } catch (const std::exception& e) {
-    reply = std::string(1, '\1') + (dynamic_cast<const Error*>(&e) != nullptr
-                                        ? static_cast<const Error&>(e).message()
-                                        : std::string(e.what()));
-  }
-  for (size_t done = 0; done < reply.size();) {
-    const ssize_t n = ::write(fd, reply.data() + done, reply.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) ::_exit(3);
-    done += static_cast<size_t>(n);
-  }
-  ::_exit(0);  // no atexit handlers or static destructors: they belong to the parent
+// A number as the shortest text that reads back as the same double.
+std::string ExactText(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.17g", value);
+  return text;
 }
 
-// Imports `path` in a child process; throws Error(reason) on any failure. The child writes its
-// reply into an anonymous in-memory file that the parent reads in one piece once the child has
-// ended, and the watchdog loop is hidden from coverage: how often it turns, or how a pipe would
-// split the reply, depends on timing, and a fuzzer's runs must repeat with the same seed.
+// Imports `path` in the import program; throws Error(reason) on any failure. The program writes
+// its reply into an anonymous in-memory file (its stdout) that the caller reads in one piece
+// once it has ended, and the watchdog loop is hidden from coverage: how often it turns depends
+// on timing, and a fuzzer's runs must repeat with the same seed.
 BRHPO_NO_COVERAGE TriangleMesh ImportIsolated(const std::string& path,
                                               const Eigen::Vector3d& scale) {
   const long memory_mb = EnvLimit("BRHPO_MESH_MEMORY_MB", 4096);
   const long seconds = EnvLimit("BRHPO_MESH_SECONDS", 120);
-  const int fd = ::memfd_create("brhpo-mesh-import", MFD_CLOEXEC);
+  const std::string program = MeshImporterPath();
+  int fd = ::memfd_create("brhpo-mesh-import", MFD_CLOEXEC);
+  if (fd >= 0 && fd <= STDERR_FILENO) {  // a caller without stdin/stdout/stderr
+    const int moved = ::fcntl(fd, F_DUPFD_CLOEXEC, STDERR_FILENO + 1);
+    ::close(fd);
+    fd = moved;
+  }
   if (fd < 0) {
     throw Error(std::string("cannot make a buffer for the import process: ") +
                 std::strerror(errno));
   }
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    const int err = errno;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, fd, STDOUT_FILENO);
+  // What assimp or a sanitizer would print about the file is replaced by the caller's message.
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  std::vector<std::string> args = {program, path, ExactText(scale.x()), ExactText(scale.y()),
+                                   ExactText(scale.z())};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) {
     ::close(fd);
-    throw Error(std::string("cannot start the import process: ") + std::strerror(err));
+    throw Error("cannot start the import program " + program + ": " + std::strerror(spawned));
   }
-  if (pid == 0) RunChild(fd, path, scale);
 
   const auto start = std::chrono::steady_clock::now();
-  std::string killed;  // why the parent stopped the child, if it did
+  std::string killed;  // why the caller stopped the import process, if it did
   int status = 0;
   for (int wait_ms = 1;; wait_ms = std::min(2 * wait_ms, 20)) {
     const pid_t done = ::waitpid(pid, &status, WNOHANG);
@@ -315,7 +213,7 @@ BRHPO_NO_COVERAGE TriangleMesh ImportIsolated(const std::string& path,
                 std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
                 "); the file is malformed or uses a part of the format assimp cannot read");
   }
-  return Decode(reply);
+  return DecodeMeshReply(reply);
 }
 
 }  // namespace
@@ -360,6 +258,30 @@ std::shared_ptr<const TriangleMesh> LoadTriangleMesh(const std::string& path,
   }
   if (mesh->normals.size() != mesh->vertices.size()) mesh->normals.clear();
   return mesh;
+}
+
+std::string MeshImporterPath() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("BRHPO_MESH_IMPORTER"); env != nullptr && *env != '\0') {
+    if (!IsExecutable(env)) {
+      throw Error(std::string("environment variable BRHPO_MESH_IMPORTER='") + env +
+                  "' does not name an executable file (the mesh import program, "
+                  "brhpo-mesh-import)");
+    }
+    return env;
+  }
+  std::vector<fs::path> looked;
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) looked.push_back(self.parent_path() / "brhpo-mesh-import");
+  looked.emplace_back(BRHPO_MESH_IMPORTER_DEFAULT);
+  for (const fs::path& p : looked) {
+    if (IsExecutable(p)) return p.string();
+  }
+  std::string where;
+  for (const fs::path& p : looked) where += (where.empty() ? "" : ", ") + p.string();
+  throw Error("cannot find the mesh import program brhpo-mesh-import (looked at " + where +
+              "); build it with the project, or name it in BRHPO_MESH_IMPORTER");
 }
 
 }  // namespace brhpo

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -11,8 +12,10 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "common/error.h"
+#include "robots/loader/mesh_loader.h"
 #include "robots/loader/simulation_check.h"
 
 namespace brhpo {
@@ -943,6 +946,84 @@ TEST(UrdfLoaderTest, ConcurrentLoadsGiveTheSameModel) {
   for (std::thread& t : threads) t.join();
   for (double m : masses) EXPECT_EQ(m, masses[0]);
   EXPECT_NEAR(masses[0], 0.91088, 1e-5);
+}
+
+// Mesh imports from many threads at once while others allocate and throw: each import is a
+// program started afresh, so no lock another thread holds can stop it (a forked copy of this
+// process could wait for ever on one, as CI saw under clang 14's AddressSanitizer).
+TEST(UrdfLoaderMeshTest, ImportsFromManyThreadsWhileOthersAllocateAndThrow) {
+  TempDir dir;
+  dir.Write("quad.obj", kTriangleObj);
+  const std::string urdf = dir.Write("r.urdf", MeshRobot("quad.obj", "1 2 3"));
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> busy;
+  for (int i = 0; i < 2; ++i) {
+    busy.emplace_back([&] {
+      while (!stop) {
+        std::vector<std::string> junk(64, std::string(100, 'x'));
+        try {
+          throw Error("busy");
+        } catch (const Error&) {
+        }
+      }
+    });
+  }
+  std::vector<double> top(6, 0.0);  // the largest y of each thread's last mesh
+  std::vector<std::thread> loaders;
+  for (int i = 0; i < 6; ++i) {
+    loaders.emplace_back([&, i] {
+      for (int k = 0; k < 4; ++k) {
+        const RobotModel model = LoadRobot(urdf);
+        const TriangleMesh& mesh = *model.links[0].visuals[0].geometry.mesh;
+        double y = 0;
+        for (const Eigen::Vector3d& v : mesh.vertices) y = std::max(y, v.y());
+        top[i] = y;
+      }
+    });
+  }
+  for (std::thread& t : loaders) t.join();
+  stop = true;
+  for (std::thread& t : busy) t.join();
+  for (double z : top) EXPECT_DOUBLE_EQ(z, top[0]);
+  EXPECT_DOUBLE_EQ(top[0], 2.0);  // the quad's far edge, y scaled by 2
+}
+
+// The import program is found beside the running program, in the build, or where
+// BRHPO_MESH_IMPORTER says; a wrong name there, or a program that crashes, is a clear error.
+TEST(UrdfLoaderMeshTest, ImportProgramIsFoundOrNamedInTheError) {
+  TempDir dir;
+  dir.Write("quad.obj", kTriangleObj);
+  const std::string urdf = dir.Write("r.urdf", MeshRobot("quad.obj", ""));
+  EXPECT_NE(MeshImporterPath().find("brhpo-mesh-import"), std::string::npos);
+  const std::string prefix = urdf + ":3: error: link 'a' <visual> <mesh>: cannot read mesh '" +
+                             (dir.path() / "quad.obj").string() + "': ";
+  {
+    ScopedEnv importer("BRHPO_MESH_IMPORTER", (dir.path() / "nowhere").string());
+    try {
+      LoadRobot(urdf);
+      ADD_FAILURE() << "loaded";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                prefix + "environment variable BRHPO_MESH_IMPORTER='" +
+                    (dir.path() / "nowhere").string() +
+                    "' does not name an executable file (the mesh import program, "
+                    "brhpo-mesh-import)");
+    }
+  }
+  {
+    const std::string crash = dir.Write("crash.sh", "#!/bin/sh\nkill -SEGV $$\n");
+    fs::permissions(crash, fs::perms::owner_all);
+    ScopedEnv importer("BRHPO_MESH_IMPORTER", crash);
+    try {
+      LoadRobot(urdf);
+      ADD_FAILURE() << "loaded";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                prefix +
+                    "assimp crashed on it (Segmentation fault); the file is malformed or uses a "
+                    "part of the format assimp cannot read");
+    }
+  }
 }
 
 }  // namespace

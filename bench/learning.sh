@@ -132,7 +132,8 @@ plan_of() {
 in_list() { local t=$1 x; shift; for x in "$@"; do [ "$x" = "$t" ] && return 0; done; return 1; }
 known_task() { in_list "$1" "${ALL_TASKS[@]}"; }
 
-last_step() { tail -n 1 "$1/eval.csv" 2> /dev/null | cut -d, -f1; }
+# The step of a run's last evaluation; nothing before its first (eval.csv holds only its header).
+last_step() { awk -F, 'NR > 1 { s = $1 } END { if (s != "") print s }' "$1/eval.csv" 2> /dev/null; }
 
 # ALGO[-key=value...] of a run's name: the algorithm, then its settings one a line (a value may
 # hold '-': high_target_entropy=-0.5).
@@ -164,7 +165,7 @@ run_one() {
     # The checkpoint may be older than the last evaluation (a run killed between the two):
     # brhpo train says where it resumes, and drops the rows after that step.
     echo "== $task $algo s$seed: resuming from its latest checkpoint (last evaluated at step" \
-      "$(last_step "$dir")) -> $steps ($dir)"
+      "$(last_step "$dir" | grep . || echo "none yet")) -> $steps ($dir)"
     "$BRHPO" train --resume "$dir" --steps "$steps" >> "$dir.log" 2>&1 || {
       echo "== $task $algo s$seed: FAILED (see $dir.log)"
       return 1

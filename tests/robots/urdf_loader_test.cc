@@ -56,6 +56,16 @@ std::string LoadError(const std::string& xml, const LoadOptions& options = {}) {
   return "";
 }
 
+// Loads the file at `path` and returns the error text, or "" when it loads.
+std::string FileLoadError(const std::string& path) {
+  try {
+    LoadRobot(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // Two links with mass; the joint is spliced in.
 std::string TwoLinks(const std::string& joint) {
   return R"(<robot name="r">
@@ -367,8 +377,8 @@ TEST(UrdfLoaderErrorTest, ColladaNumberListWithAWordInItIsRefused) {
 }
 
 // A COLLADA file on which Debian's assimp 5.2 allocates without bound (found by fuzzing). assimp
-// runs in a child process, and the parent refuses the file once the child passes its memory or
-// time limit; the loading process itself stays small and alive.
+// runs in a process of its own (brhpo-mesh-import), and the loader refuses the file once that
+// process passes its memory or time limit; the loading process itself stays small and alive.
 TEST(UrdfLoaderErrorTest, MeshOnWhichAssimpRunsAwayIsStoppedAtItsLimits) {
   TempDir dir;
   const std::string urdf =
@@ -378,40 +388,25 @@ TEST(UrdfLoaderErrorTest, MeshOnWhichAssimpRunsAwayIsStoppedAtItsLimits) {
   {
     ScopedEnv memory("BRHPO_MESH_MEMORY_MB", "200");
     const auto start = std::chrono::steady_clock::now();
-    try {
-      LoadRobot(urdf);
-      ADD_FAILURE() << "loaded";
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()),
-                prefix +
-                    "assimp used over 200 MiB of memory on it (BRHPO_MESH_MEMORY_MB raises "
-                    "the limit)");
-    }
+    EXPECT_EQ(FileLoadError(urdf),
+              prefix +
+                  "assimp used over 200 MiB of memory on it (BRHPO_MESH_MEMORY_MB raises "
+                  "the limit)");
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
               60.0);
   }
   {
     ScopedEnv memory("BRHPO_MESH_MEMORY_MB", "20000");
     ScopedEnv seconds("BRHPO_MESH_SECONDS", "1");
-    try {
-      LoadRobot(urdf);
-      ADD_FAILURE() << "loaded";
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()),
-                prefix + "assimp took over 1 s on it (BRHPO_MESH_SECONDS raises the limit)");
-    }
+    EXPECT_EQ(FileLoadError(urdf),
+              prefix + "assimp took over 1 s on it (BRHPO_MESH_SECONDS raises the limit)");
   }
   {
     ScopedEnv seconds("BRHPO_MESH_SECONDS", "soon");
-    try {
-      LoadRobot(urdf);
-      ADD_FAILURE() << "loaded";
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()),
-                prefix +
-                    "environment variable BRHPO_MESH_SECONDS='soon' is not a positive whole "
-                    "number");
-    }
+    EXPECT_EQ(FileLoadError(urdf),
+              prefix +
+                  "environment variable BRHPO_MESH_SECONDS='soon' is not a positive whole "
+                  "number");
   }
 }
 
@@ -999,30 +994,20 @@ TEST(UrdfLoaderMeshTest, ImportProgramIsFoundOrNamedInTheError) {
                              (dir.path() / "quad.obj").string() + "': ";
   {
     ScopedEnv importer("BRHPO_MESH_IMPORTER", (dir.path() / "nowhere").string());
-    try {
-      LoadRobot(urdf);
-      ADD_FAILURE() << "loaded";
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()),
-                prefix + "environment variable BRHPO_MESH_IMPORTER='" +
-                    (dir.path() / "nowhere").string() +
-                    "' does not name an executable file (the mesh import program, "
-                    "brhpo-mesh-import)");
-    }
+    EXPECT_EQ(FileLoadError(urdf),
+              prefix + "environment variable BRHPO_MESH_IMPORTER='" +
+                  (dir.path() / "nowhere").string() +
+                  "' does not name an executable file (the mesh import program, "
+                  "brhpo-mesh-import)");
   }
   {
     const std::string crash = dir.Write("crash.sh", "#!/bin/sh\nkill -SEGV $$\n");
     fs::permissions(crash, fs::perms::owner_all);
     ScopedEnv importer("BRHPO_MESH_IMPORTER", crash);
-    try {
-      LoadRobot(urdf);
-      ADD_FAILURE() << "loaded";
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()),
-                prefix +
-                    "assimp crashed on it (Segmentation fault); the file is malformed or uses a "
-                    "part of the format assimp cannot read");
-    }
+    EXPECT_EQ(FileLoadError(urdf),
+              prefix +
+                  "assimp crashed on it (Segmentation fault); the file is malformed or uses a "
+                  "part of the format assimp cannot read");
   }
 }
 

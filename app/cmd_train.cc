@@ -126,8 +126,9 @@ void RegisterTrainCommands(CLI::App& app) {
   CLI::App* subtasks = app.add_subcommand(
       "subtasks",
       "Subtasks of a run's recorded evaluation episodes grouped by their start's distance to "
-      "the goal: how far the subgoals asked to go, where they lay against the goal, where the "
-      "subtasks ended (does the agent stay in the goal's ball once there?); in mazes also the "
+      "the goal: how far the subgoals asked to go, how far the agent went towards them, where "
+      "they lay against the goal, where the subtasks ended (does the agent stay in the goal's ball "
+      "once there?); in mazes also the "
       "cells the episodes ended in (where a trap holds the agent)");
   subtasks->add_option("run", st->run, "run directory")->required();
   subtasks->add_option("--from", st->from, "first training step (default 0)")

@@ -12,7 +12,7 @@ namespace brhpo {
 namespace {
 
 struct Sample {
-  double start, step, subgoal, end, miss, r;
+  double start, step, subgoal, end, miss, toward, r;
   bool last;
 };
 
@@ -30,16 +30,19 @@ std::vector<GoalApproachRow> GoalApproach(const std::vector<Trajectory>& traject
       const Eigen::VectorXf& p0 = t.achieved[s.start_step];
       const Eigen::VectorXf& p1 = t.achieved[s.end_step];
       if (p0.size() != d || p1.size() != d || s.subgoal.size() != d) continue;
-      samples.push_back(Sample{(p0 - t.desired_goal).norm(), (s.subgoal - p0).norm(),
+      const double step = (s.subgoal - p0).norm();
+      const double toward = step > 0 ? (p1 - p0).dot(s.subgoal - p0) / step : 0.0;
+      samples.push_back(Sample{(p0 - t.desired_goal).norm(), step,
                                (s.subgoal - t.desired_goal).norm(), (p1 - t.desired_goal).norm(),
-                               (p1 - s.subgoal).norm(), s.reachability, s.end_step == last_point});
+                               (p1 - s.subgoal).norm(), toward, s.reachability,
+                               s.end_step == last_point});
     }
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   auto row = [&](const std::string& name, const std::function<bool(const Sample&)>& in) {
     GoalApproachRow r;
     r.group = name;
-    double sums[7] = {0, 0, 0, 0, 0, 0, 0};
+    double sums[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     for (const Sample& s : samples) {
       if (!in(s)) continue;
       ++r.count;
@@ -50,6 +53,7 @@ std::vector<GoalApproachRow> GoalApproach(const std::vector<Trajectory>& traject
       sums[4] += s.miss;
       sums[5] += s.r;
       sums[6] += s.end <= success_radius ? 1.0 : 0.0;
+      sums[7] += s.toward;
     }
     const double n = r.count > 0 ? r.count : nan;
     r.start_to_goal = sums[0] / n;
@@ -59,6 +63,7 @@ std::vector<GoalApproachRow> GoalApproach(const std::vector<Trajectory>& traject
     r.end_to_subgoal = sums[4] / n;
     r.reachability = sums[5] / n;
     r.ended_in_ball = sums[6] / n;
+    r.toward_subgoal = sums[7] / n;
     return r;
   };
   const double rad = success_radius;
@@ -73,13 +78,15 @@ std::vector<GoalApproachRow> GoalApproach(const std::vector<Trajectory>& traject
 std::string FormatGoalApproach(const std::vector<GoalApproachRow>& rows) {
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-24s %6s %10s %10s %10s %10s %10s %6s %8s\n", "subtasks", "n",
-                "start-goal", "|subgoal|", "sub-goal", "end-goal", "end-sub", "R", "in ball");
+  std::snprintf(line, sizeof line, "%-24s %6s %10s %10s %10s %10s %10s %10s %6s %8s\n", "subtasks",
+                "n", "start-goal", "|subgoal|", "toward", "sub-goal", "end-goal", "end-sub", "R",
+                "in ball");
   out += line;
   for (const GoalApproachRow& r : rows) {
-    std::snprintf(line, sizeof line, "%-24s %6d %10.3f %10.3f %10.3f %10.3f %10.3f %6.2f %8.2f\n",
-                  r.group.c_str(), r.count, r.start_to_goal, r.subgoal_step, r.subgoal_to_goal,
-                  r.end_to_goal, r.end_to_subgoal, r.reachability, r.ended_in_ball);
+    std::snprintf(
+        line, sizeof line, "%-24s %6d %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f %6.2f %8.2f\n",
+        r.group.c_str(), r.count, r.start_to_goal, r.subgoal_step, r.toward_subgoal,
+        r.subgoal_to_goal, r.end_to_goal, r.end_to_subgoal, r.reachability, r.ended_in_ball);
     out += line;
   }
   return out;

@@ -24,6 +24,10 @@ struct GoalApproachRow {
   double subgoal_to_goal = 0;  // |g - goal|
   double end_to_goal = 0;      // |psi(s_end) - goal|
   double end_to_subgoal = 0;   // |psi(s_end) - g|
+  double toward_subgoal = 0;   // (psi(s_end) - psi(s_start)) . u, u the unit vector towards g
+                               // (0 when g is the start): how far the low level followed the
+                               // subgoal. Far below subgoal_step, the agent held still or went
+                               // elsewhere (AntMazeSmall's ant at the goal, agent/brhpo/README.md)
   double reachability = 0;     // mean R as recorded (Eq. 4)
   double ended_in_ball = 0;    // share of subtasks that ended within the success radius
 };

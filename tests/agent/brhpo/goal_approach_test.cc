@@ -37,14 +37,17 @@ TEST(GoalApproach, GroupsByTheStartsDistanceToTheGoal) {
   EXPECT_NEAR(in.subgoal_to_goal, 0.5, 1e-6);  // a subgoal outside the ball
   EXPECT_NEAR(in.end_to_goal, 0.6, 1e-6);
   EXPECT_NEAR(in.end_to_subgoal, 0.1, 1e-6);
+  EXPECT_NEAR(in.toward_subgoal, 0.5, 1e-6);  // 0.1 -> 0.6 along +x, the subgoal's way
   EXPECT_NEAR(in.reachability, 0.25, 1e-6);
   EXPECT_EQ(in.ended_in_ball, 0.0);
   const GoalApproachRow& near = rows[2];  // 0.4: between one and two radii
   EXPECT_EQ(near.count, 2);
   EXPECT_NEAR(near.end_to_goal, 0.1, 1e-6);
+  EXPECT_NEAR(near.toward_subgoal, 0.3, 1e-6);
   EXPECT_EQ(near.ended_in_ball, 1.0);
   EXPECT_EQ(rows[3].count, 2);  // 1.0: beyond two radii
   EXPECT_NEAR(rows[3].subgoal_step, 0.7, 1e-6);
+  EXPECT_NEAR(rows[3].toward_subgoal, 0.6, 1e-6);
   const GoalApproachRow& last = rows[4];
   EXPECT_EQ(last.count, 2);
   EXPECT_NEAR(last.start_to_goal, 0.1, 1e-6);
@@ -54,6 +57,20 @@ TEST(GoalApproach, GroupsByTheStartsDistanceToTheGoal) {
   EXPECT_EQ(wide[2].count, 0);
   EXPECT_TRUE(std::isnan(wide[2].end_to_goal));
   EXPECT_NE(FormatGoalApproach(wide).find("start in the goal ball"), std::string::npos);
+}
+
+// Progress towards the subgoal is signed: a subtask that goes the other way counts against it,
+// one that holds still counts 0, and a subgoal at the start (no direction) counts 0.
+TEST(GoalApproach, TowardTheSubgoalIsTheSignedProgressAlongIt) {
+  Trajectory t;
+  t.goal_dim = 2;
+  t.desired_goal = P(0);
+  t.achieved = {P(5.0f), P(4.0f), P(4.0f), Eigen::Vector2f(4.0f, 3.0f)};
+  t.subtasks = {SubtaskRecord{0, 1, P(7.0f), 1.5f}, SubtaskRecord{1, 2, P(2.0f), 1.0f},
+                SubtaskRecord{2, 3, P(4.0f), 0.0f}};
+  const std::vector<GoalApproachRow> rows = GoalApproach({t}, 0.25);
+  EXPECT_NEAR(rows[0].toward_subgoal, (-1.0 + 0.0 + 0.0) / 3.0, 1e-6);
+  EXPECT_NE(FormatGoalApproach(rows).find("toward"), std::string::npos);
 }
 
 TEST(GoalApproach, SkipsMalformedEpisodesAndSubtasks) {

@@ -116,7 +116,7 @@ BRHPO_NO_COVERAGE long long ResidentBytes(pid_t pid) {
   return resident * ::sysconf(_SC_PAGESIZE);
 }
 
-// A number as the shortest text that reads back as the same double.
+// A number as text that reads back as exactly the same double.
 std::string ExactText(double value) {
   char text[32];
   std::snprintf(text, sizeof(text), "%.17g", value);

@@ -159,6 +159,8 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
     ep_end_.setZero(m);
   }
   relabel_goal_.setZero(d);
+  low_goal_.setZero(d);
+  low_next_goal_.setZero(d);
 }
 
 void BrhpoAgent::NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
@@ -251,7 +253,10 @@ const Eigen::VectorXf& BrhpoAgent::Act(const Eigen::VectorXf& obs, const Eigen::
   if (mode == ActMode::kRandom) {
     UniformInBox(spec_.action_space, rng, &action_);
   } else {
-    low_->Act(NetInput(obs_), subgoal_, mode == ActMode::kDeterministic, rng, action_);
+    const bool relative = hierarchical() && config_.low_goal_relative;
+    if (relative) low_goal_ = subgoal_ - achieved;
+    low_->Act(NetInput(obs_), relative ? low_goal_ : subgoal_, mode == ActMode::kDeterministic, rng,
+              action_);
   }
   return action_;
 }
@@ -366,10 +371,7 @@ void BrhpoAgent::EndSubtask(bool learn, Rng* rng) {
           ? Reachability(subtask_start_, subtask_end_, subgoal_, kind, eps, config_.reach_floor)
           : reachability;
   for (int j = 0; j < n; ++j) {
-    const float reward = ShapedLowReward(config_, held_reward_, n, j, learnt_r);
-    low_replay_->Add(held_obs_.col(j), subgoal_, held_action_.col(j),
-                     config_.low_reward_scale * reward, held_next_obs_.col(j), subgoal_,
-                     held_mask_[j]);
+    AddLowTransition(j, subgoal_, ShapedLowReward(config_, held_reward_, n, j, learnt_r));
   }
   if (config_.low_relabel > 0) {
     if (rng == nullptr) throw Error("BrhpoAgent::Observe: low_relabel needs an Rng");
@@ -397,6 +399,19 @@ void BrhpoAgent::EndSubtask(bool learn, Rng* rng) {
   }
 }
 
+void BrhpoAgent::AddLowTransition(int j, const Eigen::VectorXf& g, float reward) {
+  if (config_.low_goal_relative) {
+    low_goal_ = g - held_achieved_.col(j);
+    low_next_goal_ = g - held_achieved_.col(j + 1);
+  } else {
+    low_goal_ = g;
+    low_next_goal_ = g;
+  }
+  low_replay_->Add(held_obs_.col(j), low_goal_, held_action_.col(j),
+                   config_.low_reward_scale * reward, held_next_obs_.col(j), low_next_goal_,
+                   held_mask_[j]);
+}
+
 // Hindsight relabelling at the low level (HER's "future" goals within the subtask): transition j
 // of the subtask is stored low_relabel more times with the subgoal g' = psi(s_t') of a step t'
 // drawn uniformly from j + 1 to the subtask's last, its reward Eq. 8's for g': the base rewards
@@ -414,10 +429,7 @@ void BrhpoAgent::RelabelSubtask(int n, Rng& rng) {
       }
       const float r = Reachability(start, end, relabel_goal_, kind, config_.reachability_eps,
                                    config_.reach_floor);
-      const float reward = ShapedLowReward(config_, relabel_reward_, n, j, r);
-      low_replay_->Add(held_obs_.col(j), relabel_goal_, held_action_.col(j),
-                       config_.low_reward_scale * reward, held_next_obs_.col(j), relabel_goal_,
-                       held_mask_[j]);
+      AddLowTransition(j, relabel_goal_, ShapedLowReward(config_, relabel_reward_, n, j, r));
     }
   }
 }

@@ -162,6 +162,9 @@ class BrhpoAgent {
   // The hindsight copies of the n transitions of the subtask just ended into D_l
   // (low_relabel > 0).
   void RelabelSubtask(int n, Rng& rng);
+  // Transition j of the open subtask into D_l under subgoal g with the given reward, its goal
+  // inputs g (or g - psi(s_j) and g - psi(s_j+1) with low_goal_relative).
+  void AddLowTransition(int j, const Eigen::VectorXf& g, float reward);
   bool ObserveFlat(const StepResult& result, float mask, bool learn);
   // [obs; psi(s)] with observe_achieved, obs otherwise, into *out (net_obs_dim_).
   // What the networks see of a net observation: obs itself, or its normalized copy (in
@@ -229,6 +232,8 @@ class BrhpoAgent {
   Eigen::VectorXf ep_mask_;
   Eigen::VectorXi ep_start_, ep_end_;  // step indices into ep_achieved_
   Eigen::VectorXf relabel_goal_;       // scratch (goal_dim)
+  Eigen::VectorXf low_goal_;           // scratch: the low level's goal input (goal_dim)
+  Eigen::VectorXf low_next_goal_;      // scratch: the same for a stored transition's s'
 
   UpdateTotals totals_;
 };

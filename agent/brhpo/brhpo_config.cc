@@ -171,6 +171,7 @@ const std::vector<Key>& Keys() {
     k.push_back(BoolKey("failure_terminal", &BrhpoConfig::failure_terminal));
     k.push_back(IntKey("high_relabel", &BrhpoConfig::high_relabel, 0));
     k.push_back(IntKey("low_relabel", &BrhpoConfig::low_relabel, 0));
+    k.push_back(BoolKey("low_goal_relative", &BrhpoConfig::low_goal_relative));
     k.push_back(BoolKey("value_cap", &BrhpoConfig::value_cap));
     k.push_back(IntKey("batch_size", &BrhpoConfig::batch_size, 1));
     k.push_back(Int64Key("high_replay", &BrhpoConfig::high_replay, 1));
@@ -421,6 +422,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->failure_terminal = true;
   c->high_relabel = 0;
   c->low_relabel = 0;
+  c->low_goal_relative = false;
   c->low_alpha = 0.2f;
   c->high_gamma = 0.0f;
   c->high_alpha = 0.2f;
@@ -468,6 +470,7 @@ std::vector<std::string> KeysIgnoredBy(Algo algo) {
               "reach_floor",
               "high_relabel",
               "low_relabel",
+              "low_goal_relative",
               "high_replay",
               "high_gamma",
               "high_alpha",

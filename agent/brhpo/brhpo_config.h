@@ -106,6 +106,12 @@ struct BrhpoConfig {
   // and Eq. 8's r_l - lambda2 R recomputed for that subgoal (R from the subtask's own start and
   // end). 0 = off.
   int low_relabel = 0;  //  0       0
+  // The low level's goal input: the subgoal relative to where the agent is, g - psi(s_t),
+  // recomputed at every step (HIRO's, HRAC's and HIGL's low levels; the subgoal g itself stays
+  // fixed for the subtask, and so do the rewards). false: the absolute g, the paper's and the
+  // released code's. With absolute subgoals and an observation that holds the position, the
+  // low level can learn to act on where it is rather than on where it is sent.
+  bool low_goal_relative = false;  //  false   false
   // Both levels' critic targets bootstrap from min(min_j Q'_j, Q_max), the most a policy could
   // earn when no reward is above 0 (every reward of this project's tasks and of Eq. 8's shaped
   // low reward; SacConfig::reward_max). Off by default until measured on every task (the

@@ -209,6 +209,44 @@ TEST_F(ScalesTest, HighGammaIsTheHighLevelsDiscountOnly) {
   }
 }
 
+// low_goal_relative: the low level is given g - psi(s_t) at every step, and D_l stores
+// g - psi(s) and g - psi(s') as the goals of s and s'; off, g for both (the paper's). The
+// rewards are the same either way.
+TEST_F(ScalesTest, LowGoalRelativeFeedsAndStoresTheSubgoalFromWhereTheAgentIs) {
+  for (bool relative : {false, true}) {
+    BrhpoConfig c = Paper();
+    c.low_goal_relative = relative;
+    Rng init(3), rng(4);
+    BrhpoAgent agent(c, spec_, init);
+    const Eigen::VectorXf ag0 = Eigen::Vector2f(0.5f, -0.25f);
+    agent.BeginEpisode(StartAt(ag0));
+    const auto path = Drive(&agent, ag0, 4, Eigen::Vector2f(0.1f, 0.05f), false, rng);
+    const Eigen::VectorXf g = agent.last_subtask().subgoal;
+    Batch b = agent.low_replay().MakeBatch(16);
+    agent.low_replay().Sample(rng, &b);
+    for (int i = 0; i < b.size(); ++i) {
+      const int j = static_cast<int>(b.obs(2, i));  // step tag
+      const Eigen::VectorXf goal = relative ? Eigen::VectorXf(g - path[j]) : g;
+      const Eigen::VectorXf next = relative ? Eigen::VectorXf(g - path[j + 1]) : g;
+      EXPECT_TRUE(b.goal.col(i).isApprox(goal, 1e-5)) << relative << " step " << j;
+      EXPECT_TRUE(b.next_goal.col(i).isApprox(next, 1e-5)) << relative << " step " << j;
+      EXPECT_NEAR(b.reward[i],
+                  -(path[j + 1] - g).norm() - c.lambda2 * agent.last_subtask().reachability, 1e-3);
+    }
+    // Acting: the policy's mean for the goal input above, from a point away from the subtask's
+    // start (normalize_obs is off in the paper preset, so the network sees obs as it is).
+    agent.BeginEpisode(StartAt(ag0));
+    agent.Act(Obs(ag0, 0), ag0, ActMode::kDeterministic, rng);  // opens the subtask
+    const Eigen::VectorXf sub = agent.subgoal();
+    const Eigen::VectorXf here = Eigen::Vector2f(0.9f, 0.3f);
+    const Eigen::VectorXf a = agent.Act(Obs(here, 1), here, ActMode::kDeterministic, rng);
+    Eigen::VectorXf expected(a.size());
+    const Eigen::VectorXf input = relative ? Eigen::VectorXf(sub - here) : sub;
+    agent.low().Act(Obs(here, 1), input, true, rng, expected);
+    EXPECT_TRUE(a.isApprox(expected, 1e-6)) << relative;
+  }
+}
+
 // One subtask whose achieved goal runs away from a subgoal next to its start (subgoal box
 // [0.05, 0.1]^2, R = D(end, g) / D(start, g) > 5), then every low-level reward stored for it
 // checked against r_l - lambda2 * r_used(s). Returns the subtask.

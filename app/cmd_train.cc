@@ -8,8 +8,11 @@
 
 #include "agent/brhpo/checkpoint_eval.h"
 #include "agent/brhpo/goal_approach.h"
+#include "agent/brhpo/low_probe.h"
 #include "agent/brhpo/run_directory.h"
 #include "agent/brhpo/train_run.h"
+#include "agent/brhpo/trainer.h"
+#include "agent/sac/checkpoint.h"
 #include "app/commands.h"
 #include "sim/tasks/make_env.h"
 #include "worlds/loader/world_geometry.h"
@@ -83,6 +86,35 @@ void RunSubtasks(const SubtasksArgs& a) {
   }
 }
 
+struct ProbeArgs {
+  std::string run;
+  std::string checkpoint;
+  int episodes = 0;
+  std::vector<double> distances;
+  int directions = 8;
+};
+
+void RunProbe(const ProbeArgs& a) {
+  RunDirectory dir = RunDirectory::Open(a.run);
+  const std::string path = ResolveCheckpoint(a.run, a.checkpoint);
+  auto env = MakeEnv(dir.config().world, NoiseOptions(dir.config().noise_sigma));
+  env->set_eval_episode(0);
+  const TrainedPolicy policy =
+      LoadTrainedPolicy(Checkpoint::Load(path), dir.config(), EnvSpec::Of(*env));
+  LowProbeOptions options;
+  options.episodes = a.episodes > 0 ? a.episodes : dir.config().eval_episodes;
+  options.directions = a.directions;
+  options.distances =
+      a.distances.empty() ? DefaultProbeDistances(policy.agent->spec().subgoal_space) : a.distances;
+  Rng rng = EvalRng(dir.config().seed);  // the run's evaluation episodes
+  const LowProbeResult result = ProbeLowLevel(*env, *policy.agent, options, rng);
+  std::printf(
+      "%s (step %lld): the low level driven towards fixed subgoals from its evaluation's "
+      "subtask starts, %d directions each\n%s",
+      path.c_str(), static_cast<long long>(policy.env_steps), options.directions,
+      FormatLowProbe(result).c_str());
+}
+
 }  // namespace
 
 void RegisterTrainCommands(CLI::App& app) {
@@ -135,6 +167,27 @@ void RegisterTrainCommands(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   subtasks->add_option("--to", st->to, "last training step (default: the last recorded)");
   subtasks->callback([st] { RunSubtasks(*st); });
+
+  auto p = std::make_shared<ProbeArgs>();
+  CLI::App* probe = app.add_subcommand(
+      "probe",
+      "Drive a checkpoint's low level alone towards fixed subgoals (each distance, in evenly "
+      "spread directions) from every subtask start of its evaluation, and compare how far it "
+      "goes with how far it goes under its own high level's subgoals, at the goal and on the way");
+  probe->add_option("run", p->run, "run directory")->required();
+  probe->add_option("--checkpoint", p->checkpoint,
+                    "checkpoint file, or best (the best evaluation's; default: the latest)");
+  probe->add_option("--episodes", p->episodes, "episodes (default: the run's eval_episodes)")
+      ->check(CLI::PositiveNumber);
+  probe
+      ->add_option("--distances", p->distances,
+                   "how far the fixed subgoals lie, goal units, comma-separated (default: 0.1, "
+                   "0.25, 0.5 and 1 times the half-width of the run's subgoal box)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  probe->add_option("--directions", p->directions, "directions per distance (default 8)")
+      ->check(CLI::PositiveNumber);
+  probe->callback([p] { RunProbe(*p); });
 }
 
 }  // namespace brhpo::app

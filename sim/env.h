@@ -9,7 +9,9 @@
 #include <Eigen/Core>
 #include <limits>
 #include <string>
+#include <vector>
 
+#include "common/error.h"
 #include "common/rng.h"
 #include "sim/scene.h"
 
@@ -41,6 +43,15 @@ struct StepResult {
   bool truncated = false;         // time limit reached (bootstraps)
   bool physics_failed = false;    // state went non-finite or left the world; episode over
   bool fallen = false;  // the robot is down this step (GoalEnv::counts_falls); no termination
+};
+
+// A copy of a running episode (GoalEnv::SaveEpisode): everything that sets its future, for
+// diagnostics that branch off a state and come back to it (`brhpo probe` drives the low level
+// towards fixed subgoals from the states of an evaluation, then resumes the evaluation). The
+// numbers' layout is the environment's own; the noise stream is the per-step one.
+struct EpisodeState {
+  Eigen::VectorXd numbers;
+  Rng noise;
 };
 
 class GoalEnv {
@@ -101,6 +112,12 @@ class GoalEnv {
     return true;
   }
 
+  // For each entry of psi(s), the observation entry that holds the same number, or -1 where
+  // the observation does not hold it. Mazes: the robot's x and y (and z for 3-D goals) are
+  // observation entries 0, 1 (and 2); arms: -1 (psi(s) is the tip, a function of the joint
+  // angles). Empty: not declared. What `low_egocentric` hides from the low level.
+  virtual std::vector<int> achieved_in_observation() const { return {}; }
+
   // The task reward the environment would give for an achieved goal against the desired goal.
   virtual float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& achieved,
                            const Eigen::Ref<const Eigen::VectorXf>& desired) const = 0;
@@ -110,6 +127,20 @@ class GoalEnv {
   // HumanoidMaze); false: it is always false.
   virtual bool counts_falls() const { return false; }
   virtual Scene Snapshot() const = 0;
+
+  // Saving the running episode and coming back to it: after RestoreEpisode(s) the same actions
+  // give the same steps, bit for bit, as after the SaveEpisode that wrote s. A state is valid
+  // for the environment that saved it; RestoreEpisode throws brhpo::Error for one of another
+  // size. By default an environment cannot (can_save_episode() false; both throw).
+  virtual bool can_save_episode() const { return false; }
+  virtual void SaveEpisode(EpisodeState* out) const {
+    (void)out;
+    throw Error(name() + ": this environment cannot save its episode state");
+  }
+  virtual void RestoreEpisode(const EpisodeState& state) {
+    (void)state;
+    throw Error(name() + ": this environment cannot restore an episode state");
+  }
 };
 
 }  // namespace brhpo

@@ -51,6 +51,7 @@ EnvSpec EnvSpec::Of(const GoalEnv& env) {
   s.goal_dim = env.goal_dim();
   s.action_space = env.action_space();
   s.subgoal_space = env.subgoal_space();
+  s.achieved_in_observation = env.achieved_in_observation();
   s.goal_bounds = env.goal_bounds();
   s.goal_reach = env.goal_reach();
   s.max_episode_steps = env.max_episode_steps();
@@ -161,6 +162,25 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
   relabel_goal_.setZero(d);
   low_goal_.setZero(d);
   low_next_goal_.setZero(d);
+  probe_obs_.setZero(net_obs_dim_);
+  if (hierarchical() && config_.low_egocentric) {
+    const std::vector<int>& at = spec_.achieved_in_observation;
+    const bool declared =
+        static_cast<int>(at.size()) == d &&
+        std::all_of(at.begin(), at.end(), [&](int i) { return i >= 0 && i < spec_.obs_dim; });
+    if (!declared) {
+      throw Error(Location{"", 0, 0, "low_egocentric"},
+                  "the environment's observation does not hold psi(s) (an arm's tip is not an "
+                  "observation entry), so there is no position to hide from the low level");
+    }
+    low_hidden_ = at;
+    if (config_.observe_achieved) {
+      for (int i = 0; i < d; ++i) low_hidden_.push_back(spec_.obs_dim + i);
+    }
+    low_input_.setZero(net_obs_dim_);
+  }
+  probe_goal_.setZero(d);
+  probe_action_.setZero(spec.action_dim);
 }
 
 void BrhpoAgent::NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
@@ -177,6 +197,14 @@ const Eigen::VectorXf& BrhpoAgent::NetInput(const Eigen::VectorXf& obs) {
   if (!obs_norm_) return obs;
   obs_norm_->Apply(obs, net_input_);
   return net_input_;
+}
+
+const Eigen::VectorXf& BrhpoAgent::LowInput(const Eigen::VectorXf& obs) {
+  const Eigen::VectorXf& in = NetInput(obs);
+  if (low_hidden_.empty()) return in;
+  low_input_ = in;
+  for (int i : low_hidden_) low_input_[i] = 0.0f;
+  return low_input_;
 }
 
 BrhpoAgent::~BrhpoAgent() = default;
@@ -255,10 +283,24 @@ const Eigen::VectorXf& BrhpoAgent::Act(const Eigen::VectorXf& obs, const Eigen::
   } else {
     const bool relative = hierarchical() && config_.low_goal_relative;
     if (relative) low_goal_ = subgoal_ - achieved;
-    low_->Act(NetInput(obs_), relative ? low_goal_ : subgoal_, mode == ActMode::kDeterministic, rng,
+    low_->Act(LowInput(obs_), relative ? low_goal_ : subgoal_, mode == ActMode::kDeterministic, rng,
               action_);
   }
   return action_;
+}
+
+const Eigen::VectorXf& BrhpoAgent::ActLow(const Eigen::VectorXf& obs,
+                                          const Eigen::VectorXf& achieved,
+                                          const Eigen::VectorXf& subgoal) {
+  if (!hierarchical()) throw Error("ActLow: the flat agent (sac) has no low level");
+  NetObservation(obs, achieved, &probe_obs_);
+  if (config_.low_goal_relative) {
+    probe_goal_ = subgoal - achieved;
+  } else {
+    probe_goal_ = subgoal;
+  }
+  low_->Act(LowInput(probe_obs_), probe_goal_, /*deterministic=*/true, probe_rng_, probe_action_);
+  return probe_action_;
 }
 
 // ---- Rewards of one step ----
@@ -473,9 +515,16 @@ void RequireFiniteUpdate(const SacUpdateStats& s, const char* level, int64_t env
 
 void BrhpoAgent::SampleBatch(const ReplayBuffer& replay, Rng& rng, Batch* batch) const {
   replay.Sample(rng, batch);
-  if (!obs_norm_) return;
-  obs_norm_->ApplyInPlace(batch->obs);
-  obs_norm_->ApplyInPlace(batch->next_obs);
+  if (obs_norm_) {
+    obs_norm_->ApplyInPlace(batch->obs);
+    obs_norm_->ApplyInPlace(batch->next_obs);
+  }
+  if (&replay == low_replay_.get()) {
+    for (int i : low_hidden_) {
+      batch->obs.row(i).setZero();
+      batch->next_obs.row(i).setZero();
+    }
+  }
 }
 
 // ---- Update schedule ----

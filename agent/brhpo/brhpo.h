@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "agent/brhpo/brhpo_config.h"
 #include "agent/brhpo/reachability.h"
@@ -38,8 +39,10 @@ struct EnvSpec {
   int obs_dim = 0;
   int action_dim = 0;
   int goal_dim = 0;
-  BoxSpace action_space;         // (action_dim)
-  BoxSpace subgoal_space;        // relative subgoal box (goal_dim)
+  BoxSpace action_space;   // (action_dim)
+  BoxSpace subgoal_space;  // relative subgoal box (goal_dim)
+  // GoalEnv::achieved_in_observation (for low_egocentric).
+  std::vector<int> achieved_in_observation;
   BoxSpace goal_bounds;          // where psi(s) can lie (goal_dim; +-inf when unbounded)
   GoalEnv::GoalBall goal_reach;  // the ball psi(s) cannot leave (radius +inf when none)
   int max_episode_steps = 0;
@@ -117,6 +120,13 @@ class BrhpoAgent {
   // with high_relabel > 0 (low_relabel > 0) the relabelled copies are drawn from *rng at the
   // episode's (subtask's) end; rng must then be given.
   bool Observe(const StepResult& result, bool learn, Rng* rng = nullptr);
+  // The low level's deterministic action (its policy's mean) for the state (obs, psi(s))
+  // towards an absolute subgoal of the caller's, as Act would give it under that subgoal.
+  // Touches nothing of the episode (no subtask is opened or held): the low-level probe
+  // (low_probe.h) drives the low level with it. Throws brhpo::Error for the flat agent.
+  // The returned reference stays valid until the next ActLow.
+  const Eigen::VectorXf& ActLow(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
+                                const Eigen::VectorXf& subgoal);
 
   // ---- Learning ----
   // Runs the updates due after env step number env_step (1-based count of training steps):
@@ -170,6 +180,9 @@ class BrhpoAgent {
   // What the networks see of a net observation: obs itself, or its normalized copy (in
   // net_input_) with normalize_obs.
   const Eigen::VectorXf& NetInput(const Eigen::VectorXf& obs);
+  // NetInput with the entries low_egocentric hides set to 0 (in low_input_): what the low level
+  // sees of a net observation.
+  const Eigen::VectorXf& LowInput(const Eigen::VectorXf& obs);
   // Draws a batch from `replay` into `batch`, its observations normalized when the agent
   // normalizes them (the same map NetInput applies before Act).
   void SampleBatch(const ReplayBuffer& replay, Rng& rng, Batch* batch) const;
@@ -234,6 +247,12 @@ class BrhpoAgent {
   Eigen::VectorXf relabel_goal_;       // scratch (goal_dim)
   Eigen::VectorXf low_goal_;           // scratch: the low level's goal input (goal_dim)
   Eigen::VectorXf low_next_goal_;      // scratch: the same for a stored transition's s'
+  Eigen::VectorXf probe_obs_, probe_goal_, probe_action_;  // ActLow's scratch
+  Rng probe_rng_{0};                                       // ActLow draws nothing from it
+  // low_egocentric: the net-observation entries the low level is not shown (empty when off),
+  // and LowInput's scratch.
+  std::vector<int> low_hidden_;
+  Eigen::VectorXf low_input_;
 
   UpdateTotals totals_;
 };

@@ -172,6 +172,7 @@ const std::vector<Key>& Keys() {
     k.push_back(IntKey("high_relabel", &BrhpoConfig::high_relabel, 0));
     k.push_back(IntKey("low_relabel", &BrhpoConfig::low_relabel, 0));
     k.push_back(BoolKey("low_goal_relative", &BrhpoConfig::low_goal_relative));
+    k.push_back(BoolKey("low_egocentric", &BrhpoConfig::low_egocentric));
     k.push_back(BoolKey("value_cap", &BrhpoConfig::value_cap));
     k.push_back(IntKey("batch_size", &BrhpoConfig::batch_size, 1));
     k.push_back(Int64Key("high_replay", &BrhpoConfig::high_replay, 1));
@@ -256,6 +257,11 @@ void BrhpoConfig::Validate() const {
     fail("value_cap", "cannot be used with algo=released (its coded low reward is positive)");
   }
   if (value_cap && !(gamma < 1)) fail("value_cap", "needs gamma < 1");
+  if (hierarchical() && low_egocentric && !low_goal_relative) {
+    fail("low_egocentric",
+         "needs low_goal_relative = true (a low level that does not see where it is cannot "
+         "find an absolute subgoal)");
+  }
 }
 
 float BrhpoConfig::EffectiveLambda1() const {
@@ -423,6 +429,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->high_relabel = 0;
   c->low_relabel = 0;
   c->low_goal_relative = false;
+  c->low_egocentric = false;
   c->low_alpha = 0.2f;
   c->high_gamma = 0.0f;
   c->high_alpha = 0.2f;
@@ -471,6 +478,7 @@ std::vector<std::string> KeysIgnoredBy(Algo algo) {
               "high_relabel",
               "low_relabel",
               "low_goal_relative",
+              "low_egocentric",
               "high_replay",
               "high_gamma",
               "high_alpha",

@@ -112,6 +112,14 @@ struct BrhpoConfig {
   // released code's. With absolute subgoals and an observation that holds the position, the
   // low level can learn to act on where it is rather than on where it is sent.
   bool low_goal_relative = false;  //  false   false
+  // An egocentric low level: its observation inputs hold zeros where the observation holds
+  // psi(s) (the mazes' x and y, GoalEnv::achieved_in_observation) and, with observe_achieved,
+  // in the appended psi(s); its goal input is g - psi(s_t) (needs low_goal_relative). It cannot
+  // then act on where in the maze it is, only on where it is sent: a low level that sees its
+  // position learns to hold still at the task's goal whatever its subgoal says (`brhpo probe`,
+  // agent/brhpo/README.md). The high level sees everything. Not for the arms (their psi(s) is
+  // not an observation entry).
+  bool low_egocentric = false;  //  false   false
   // Both levels' critic targets bootstrap from min(min_j Q'_j, Q_max), the most a policy could
   // earn when no reward is above 0 (every reward of this project's tasks and of Eq. 8's shaped
   // low reward; SacConfig::reward_max). Off by default until measured on every task (the

@@ -175,6 +175,20 @@ bool ArmEnv::AdvancePhysics(const Eigen::VectorXf& action) {
   return physics_->StepControl() == StepStatus::kOk;
 }
 
+void ArmEnv::WriteTaskState(Eigen::Ref<Eigen::VectorXd> out) const {
+  const int n = physics_->StateSize();
+  physics_->GetState(out.head(n));
+  out.segment<3>(n) = noise_;
+  out.segment<3>(n + 3) = puck_position_.cast<double>();
+}
+
+void ArmEnv::ReadTaskState(const Eigen::Ref<const Eigen::VectorXd>& in) {
+  const int n = physics_->StateSize();
+  physics_->SetState(in.head(n));
+  noise_ = in.segment<3>(n);
+  puck_position_ = in.segment<3>(n + 3).cast<float>();
+}
+
 void ArmEnv::ApplyNoise(const Eigen::Vector3d& noise) { noise_ = noise; }
 
 void ArmEnv::Observe(Eigen::VectorXf* observation, Eigen::VectorXf* achieved) {

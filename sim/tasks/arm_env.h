@@ -49,6 +49,12 @@ class ArmEnv final : public TaskEnvBase {
   void Observe(Eigen::VectorXf* observation, Eigen::VectorXf* achieved) override;
   float TaskDistance(const Eigen::VectorXf& achieved, const Eigen::VectorXf& goal) const override;
   void WriteVisualPoses(Eigen::VectorXf* poses) const override;
+  // psi(s), the tip, is not an observation entry.
+  std::vector<int> achieved_in_observation() const override { return {-1, -1, -1}; }
+  // The physics, this step's tip noise and the last observed puck position.
+  int TaskStateSize() const override { return physics_->StateSize() + 6; }
+  void WriteTaskState(Eigen::Ref<Eigen::VectorXd> out) const override;
+  void ReadTaskState(const Eigen::Ref<const Eigen::VectorXd>& in) override;
 
  private:
   std::unique_ptr<PhysicsWorld> physics_;

@@ -221,6 +221,12 @@ void MazeEnv::ApplyNoise(const Eigen::Vector3d& noise) {
   }
 }
 
+std::vector<int> MazeEnv::achieved_in_observation() const {
+  std::vector<int> at = {0, 1};
+  if (spec_.goal_dim == 3) at.push_back(floating_ ? 2 : -1);
+  return at;
+}
+
 void MazeEnv::Observe(Eigen::VectorXf* observation, Eigen::VectorXf* achieved) {
   Eigen::VectorXf& o = *observation;
   const int n = num_joints_;

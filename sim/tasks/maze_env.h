@@ -34,6 +34,8 @@ class MazeEnv final : public TaskEnvBase {
   Scene Snapshot() const override;
   // With the world's fall_height: the base below it above the start's floor.
   bool counts_falls() const override { return spec_.fall_height > 0.0; }
+  // psi(s) = (x, y[, z]) are observation entries 0, 1[, 2] (the point's z is not observed).
+  std::vector<int> achieved_in_observation() const override;
 
   // For tests and scripted controllers: the physics and the handles in it.
   PhysicsWorld& physics() { return *physics_; }
@@ -50,6 +52,11 @@ class MazeEnv final : public TaskEnvBase {
   void Observe(Eigen::VectorXf* observation, Eigen::VectorXf* achieved) override;
   void WriteVisualPoses(Eigen::VectorXf* poses) const override;
   bool Fallen() const override;
+  int TaskStateSize() const override { return physics_->StateSize(); }
+  void WriteTaskState(Eigen::Ref<Eigen::VectorXd> out) const override { physics_->GetState(out); }
+  void ReadTaskState(const Eigen::Ref<const Eigen::VectorXd>& in) override {
+    physics_->SetState(in);
+  }
 
  private:
   std::unique_ptr<PhysicsWorld> physics_;

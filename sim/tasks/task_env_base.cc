@@ -1,6 +1,7 @@
 #include "sim/tasks/task_env_base.h"
 
 #include <cmath>
+#include <string>
 #include <utility>
 
 #include "common/error.h"
@@ -157,6 +158,55 @@ void TaskEnvBase::Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResu
   }
   FillResult(out, !ok);
   if (record_poses_ && ok) WriteVisualPoses(&visual_poses_);
+}
+
+// SaveEpisode's layout: running, steps, the evaluation-goal index, goal, action,
+// observation, psi(s), then the task's numbers.
+void TaskEnvBase::SaveEpisode(EpisodeState* out) const {
+  const int g = goal_dim(), a = action_dim(), o = observation_dim_;
+  Eigen::VectorXd& n = out->numbers;
+  n.resize(3 + 2 * g + a + o + TaskStateSize());
+  n[0] = running_ ? 1.0 : 0.0;
+  n[1] = steps_;
+  n[2] = eval_episode_;
+  int at = 3;
+  n.segment(at, g) = goal_.cast<double>();
+  at += g;
+  n.segment(at, a) = action_.cast<double>();
+  at += a;
+  n.segment(at, o) = observation_.cast<double>();
+  at += o;
+  n.segment(at, g) = achieved_.cast<double>();
+  at += g;
+  WriteTaskState(n.tail(n.size() - at));
+  out->noise = noise_rng_;
+}
+
+void TaskEnvBase::RestoreEpisode(const EpisodeState& state) {
+  const int g = goal_dim(), a = action_dim(), o = observation_dim_;
+  const Eigen::VectorXd& n = state.numbers;
+  const int expected = 3 + 2 * g + a + o + TaskStateSize();
+  if (n.size() != expected) {
+    throw Error(name() + ": an episode state of " + std::to_string(n.size()) +
+                " numbers, expected " + std::to_string(expected) +
+                " (it was saved by another environment)");
+  }
+  if (!n.allFinite()) throw Error(name() + ": an episode state with non-finite numbers");
+  int at = 3;
+  const Eigen::VectorXd task = n.tail(n.size() - (3 + 2 * g + a + o));
+  ReadTaskState(task);  // first: it validates the physics' part
+  running_ = n[0] != 0.0;
+  steps_ = static_cast<int>(n[1]);
+  eval_episode_ = static_cast<int>(n[2]);
+  goal_ = n.segment(at, g).cast<float>();
+  at += g;
+  action_ = n.segment(at, a).cast<float>();
+  at += a;
+  observation_ = n.segment(at, o).cast<float>();
+  at += o;
+  achieved_ = n.segment(at, g).cast<float>();
+  noise_rng_ = state.noise;
+  if (record_poses_) WriteVisualPoses(&visual_poses_);
 }
 
 void TaskEnvBase::FillResult(StepResult* out, bool physics_failed) {

@@ -36,6 +36,11 @@ class TaskEnvBase : public TaskEnv {
   // Dense: -||achieved - desired||; sparse: 0 if that distance <= success_radius, else -1.
   float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& achieved,
                    const Eigen::Ref<const Eigen::VectorXf>& desired) const override;
+  // The episode's bookkeeping (steps, goal, last good observation, the evaluation-goal index)
+  // and the task's state (TaskStateSize), with the per-step noise stream.
+  bool can_save_episode() const override { return true; }
+  void SaveEpisode(EpisodeState* out) const override;
+  void RestoreEpisode(const EpisodeState& state) override;
 
   // --- TaskEnv ---
   const WorldSpec& spec() const override { return spec_; }
@@ -75,6 +80,11 @@ class TaskEnvBase : public TaskEnv {
   virtual void WriteVisualPoses(Eigen::VectorXf* poses) const = 0;
   // Whether the robot is down in the current state (only asked when counts_falls()).
   virtual bool Fallen() const { return false; }
+  // Everything of the task's that changes within an episode, as numbers (the physics'
+  // PhysicsWorld::GetState and what the task keeps between steps): TaskStateSize() of them.
+  virtual int TaskStateSize() const = 0;
+  virtual void WriteTaskState(Eigen::Ref<Eigen::VectorXd> out) const = 0;
+  virtual void ReadTaskState(const Eigen::Ref<const Eigen::VectorXd>& in) = 0;
 
   const WorldSpec spec_;
 

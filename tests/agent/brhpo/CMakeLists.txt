@@ -22,3 +22,5 @@ brhpo_add_test(agent_brhpo_evaluate_test SOURCES evaluate_test.cc LIBS brhpo_brh
 # EvaluateCheckpoint, EvalJson and TrainRun on the analytic PointEnv (a few hundred steps).
 brhpo_add_test(agent_brhpo_checkpoint_eval_test SOURCES checkpoint_eval_test.cc
                LIBS brhpo_brhpo nlohmann_json::nlohmann_json)
+# The low-level probe (`brhpo probe`) on analytic environments.
+brhpo_add_test(agent_brhpo_low_probe_test SOURCES low_probe_test.cc LIBS brhpo_brhpo)

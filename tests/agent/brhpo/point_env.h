@@ -81,6 +81,20 @@ class PointEnv final : public GoalEnv {
 
   Scene Snapshot() const override { return Scene{}; }
 
+  // The position, velocity, goal and step count (for the low-level probe's branches).
+  bool can_save_episode() const override { return true; }
+  void SaveEpisode(EpisodeState* out) const override {
+    out->numbers.resize(7);
+    out->numbers << pos_.cast<double>(), vel_.cast<double>(), goal_.cast<double>(), t_;
+  }
+  void RestoreEpisode(const EpisodeState& state) override {
+    if (state.numbers.size() != 7) throw Error("PointEnv: an episode state of another size");
+    pos_ = state.numbers.segment<2>(0).cast<float>();
+    vel_ = state.numbers.segment<2>(2).cast<float>();
+    goal_ = state.numbers.segment<2>(4).cast<float>();
+    t_ = static_cast<int>(state.numbers[6]);
+  }
+
  private:
   int max_steps_, terminate_at_;
   BoxSpace action_, subgoal_;

@@ -13,6 +13,7 @@
 
 #include "agent/brhpo/brhpo.h"
 #include "agent/brhpo/brhpo_config.h"
+#include "agent/sac/detail_sac.h"
 #include "common/error.h"
 #include "tests/agent/brhpo/point_env.h"
 
@@ -244,6 +245,58 @@ TEST_F(ScalesTest, LowGoalRelativeFeedsAndStoresTheSubgoalFromWhereTheAgentIs) {
     const Eigen::VectorXf input = relative ? Eigen::VectorXf(sub - here) : sub;
     agent.low().Act(Obs(here, 1), input, true, rng, expected);
     EXPECT_TRUE(a.isApprox(expected, 1e-6)) << relative;
+  }
+}
+
+// low_egocentric: the low level sees zeros where the observation holds psi(s), in acting and in
+// its updates (its first layers' weights on those inputs never move), and acts the same from
+// anywhere for the same offset to its subgoal; the high level still sees the position.
+TEST_F(ScalesTest, LowEgocentricHidesThePositionFromTheLowLevelOnly) {
+  EnvSpec spec = spec_;
+  spec.achieved_in_observation = {0, 1};  // PointEnv's (x, y)
+  for (bool egocentric : {false, true}) {
+    SCOPED_TRACE(egocentric ? "egocentric" : "relative goals only");
+    BrhpoConfig c = Paper();
+    c.low_goal_relative = true;
+    c.low_egocentric = egocentric;
+    Rng init(3), rng(4);
+    BrhpoAgent agent(c, spec, init);
+    const Eigen::VectorXf offset = Eigen::Vector2f(0.4f, -0.2f);
+    const Eigen::VectorXf here = Eigen::Vector2f(0.9f, 0.3f), there = Eigen::Vector2f(-1.2f, 2.0f);
+    const Eigen::VectorXf a_here = agent.ActLow(Obs(here, 1), here, here + offset);
+    const Eigen::VectorXf a_there = agent.ActLow(Obs(there, 1), there, there + offset);
+    EXPECT_EQ(a_here.isApprox(a_there, 1e-4f), egocentric);  // g - psi(s) rounds differently
+    // Updates: the weights on inputs 0 and 1 of the low policy and critic stay as drawn.
+    const auto& low = agent.low().impl();
+    const Eigen::MatrixXf policy0 = low.policy.W(0), critic0 = low.critic[0].W(0);
+    const Eigen::MatrixXf high0 = agent.high()->impl().policy.W(0);
+    for (int episode = 0; episode < 6; ++episode) {
+      const Eigen::VectorXf ag0 = Eigen::Vector2f(0.3f * episode - 1.0f, 0.5f - 0.2f * episode);
+      agent.BeginEpisode(StartAt(ag0));
+      Drive(&agent, ag0, 8, Eigen::Vector2f(0.1f, 0.05f * episode - 0.1f), true, rng);
+    }
+    for (int64_t step = 1; step <= 60; ++step) agent.UpdateAfterStep(step, rng);
+    ASSERT_GT(agent.low().update_count(), 0);
+    for (int col : {0, 1}) {
+      EXPECT_EQ(low.policy.W(0).col(col) == policy0.col(col), egocentric) << "policy input " << col;
+      EXPECT_EQ(low.critic[0].W(0).col(col) == critic0.col(col), egocentric)
+          << "critic input " << col;
+    }
+    EXPECT_NE(low.policy.W(0).col(2), policy0.col(2));  // the other inputs learn
+    ASSERT_GT(agent.high()->update_count(), 0);
+    EXPECT_NE(agent.high()->impl().policy.W(0).col(0), high0.col(0));  // the high level sees x
+  }
+  // Without relative goals, or where the observation does not hold psi(s), it is refused.
+  BrhpoConfig c = Paper();
+  c.low_egocentric = true;
+  Rng init(3);
+  EXPECT_THROW(BrhpoAgent(c, spec, init), Error);
+  c.low_goal_relative = true;
+  try {
+    BrhpoAgent agent(c, spec_, init);  // PointEnv declares no position entries
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("low_egocentric"), std::string::npos) << e.what();
   }
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "common/error.h"
@@ -405,6 +406,95 @@ TEST(TaskEnvTest, RecordsVisualPosesWhenAsked) {
   EXPECT_EQ(now.goal.head<2>(), r.desired_goal);
   // Without the option nothing is recorded.
   EXPECT_EQ(MakeEnv("PointMaze")->visual_poses().size(), 0);
+}
+
+// SaveEpisode / RestoreEpisode: a branch that wanders off and comes back replays the rest of the
+// episode bit for bit, with the per-step noise on (the noise stream is part of the state), on a
+// maze with the ant and on both arm worlds (their tip noise and puck are kept too).
+TEST(TaskEnvTest, RestoredEpisodeReplaysBitForBit) {
+  for (const char* world : {"AntMaze", "PointMaze", "Reacher3D", "Pusher"}) {
+    SCOPED_TRACE(world);
+    EnvOptions options;
+    options.noise_sigma = 0.05;
+    auto env = MakeEnv(world, options);
+    ASSERT_TRUE(env->can_save_episode());
+    Rng rng(5), actions(6);
+    ResetResult r;
+    env->Reset(rng, GoalMode::kEval, &r);
+    StepResult s;
+    for (int t = 0; t < 30; ++t) env->Step(RandomAction(*env, actions), &s);
+    EpisodeState saved;
+    env->SaveEpisode(&saved);
+    const Rng actions_saved = actions;
+    std::vector<float> first, second;
+    const auto run = [&](std::vector<float>* out) {
+      for (int t = 0; t < 40; ++t) {
+        env->Step(RandomAction(*env, actions), &s);
+        out->insert(out->end(), s.observation.data(), s.observation.data() + s.observation.size());
+        out->push_back(s.reward);
+        out->push_back(s.distance);
+      }
+    };
+    run(&first);
+    // Somewhere else in between: other actions, then a new episode.
+    for (int t = 0; t < 20; ++t) env->Step(RandomAction(*env, actions), &s);
+    env->Reset(rng, GoalMode::kTrain, &r);
+    env->RestoreEpisode(saved);
+    actions = actions_saved;
+    run(&second);
+    ASSERT_EQ(first.size(), second.size());
+    for (size_t i = 0; i < first.size(); ++i) ASSERT_EQ(first[i], second[i]) << "number " << i;
+    // The episode ends where it would have: 30 + 40 steps taken, the rest until truncation.
+    int left = 0;
+    do {
+      env->Step(RandomAction(*env, actions), &s);
+      ++left;
+    } while (!s.truncated && !s.terminated && !s.physics_failed);
+    EXPECT_EQ(30 + 40 + left, env->max_episode_steps());
+  }
+}
+
+// achieved_in_observation names the observation entries that hold psi(s) (low_egocentric hides
+// them): the mazes' x, y (and z), none of the arm's tip.
+TEST(TaskEnvTest, AchievedGoalEntriesOfTheObservation) {
+  for (const char* world : {"PointMaze", "AntMaze", "AntFall", "Reacher3D"}) {
+    SCOPED_TRACE(world);
+    auto env = MakeEnv(world);
+    const std::vector<int> at = env->achieved_in_observation();
+    ASSERT_EQ(static_cast<int>(at.size()), env->goal_dim());
+    Rng rng(2), actions(3);
+    ResetResult r;
+    env->Reset(rng, GoalMode::kTrain, &r);
+    StepResult s;
+    for (int t = 0; t < 5; ++t) env->Step(RandomAction(*env, actions), &s);
+    for (int i = 0; i < env->goal_dim(); ++i) {
+      if (std::string(world) == "Reacher3D") {
+        EXPECT_EQ(at[i], -1);
+      } else {
+        ASSERT_GE(at[i], 0);
+        EXPECT_EQ(s.observation[at[i]], s.achieved_goal[i]) << "entry " << i;
+      }
+    }
+  }
+}
+
+TEST(TaskEnvTest, AnotherWorldsEpisodeStateIsRefused) {
+  auto point = MakeEnv("PointMaze");
+  auto ant = MakeEnv("AntMaze");
+  Rng rng(1);
+  ResetResult r;
+  point->Reset(rng, GoalMode::kEval, &r);
+  EpisodeState state;
+  point->SaveEpisode(&state);
+  try {
+    ant->RestoreEpisode(state);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("AntMaze: an episode state of"));
+    EXPECT_THAT(e.what(), HasSubstr("saved by another environment"));
+  }
+  state.numbers[4] = std::nanf("");
+  EXPECT_THROW(point->RestoreEpisode(state), Error);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -12,61 +13,19 @@
 #include "agent/brhpo/brhpo.h"
 #include "agent/brhpo/brhpo_config.h"
 #include "common/error.h"
+#include "tests/agent/brhpo/scripted_env.h"
 
 namespace brhpo {
 namespace {
 
-// psi(s_t) = (speed * t, 0) for t = 0..steps, whatever the action; goal (1, 0), success
-// within 0.3. With speed 0.2 over 10 steps the robot passes through the goal (t = 4..6) and
-// ends 1 m beyond it; with `stop_at_goal` it stays at (1, 0) from t = 5 on.
-class ScriptedEnv final : public GoalEnv {
- public:
-  explicit ScriptedEnv(bool stop_at_goal) : stop_(stop_at_goal) {
-    box_.low = Eigen::VectorXf::Constant(2, -1.0f);
-    box_.high = Eigen::VectorXf::Constant(2, 1.0f);
-  }
-  std::string name() const override { return "Scripted"; }
-  int observation_dim() const override { return 2; }
-  int action_dim() const override { return 2; }
-  int goal_dim() const override { return 2; }
-  const BoxSpace& action_space() const override { return box_; }
-  const BoxSpace& subgoal_space() const override { return box_; }
-  int max_episode_steps() const override { return 10; }
-  float success_radius() const override { return 0.3f; }
-  double control_period() const override { return 0.1; }
-  void Reset(Rng&, GoalMode, ResetResult* out) override {
-    t_ = 0;
-    out->observation = Pos();
-    out->achieved_goal = Pos();
-    out->desired_goal = Eigen::Vector2f(1.0f, 0.0f);
-  }
-  void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) override {
-    if (!action.allFinite()) throw Error("bad action");
-    ++t_;
-    out->observation = Pos();
-    out->achieved_goal = Pos();
-    out->distance = (Pos() - Eigen::Vector2f(1.0f, 0.0f)).norm();
-    out->reward = -out->distance;
-    out->success = out->distance <= 0.3f;
-    out->terminated = false;
-    out->truncated = t_ >= 10;
-    out->physics_failed = false;
-  }
-  float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& a,
-                   const Eigen::Ref<const Eigen::VectorXf>& d) const override {
-    return -(a - d).norm();
-  }
-  Scene Snapshot() const override { return Scene{}; }
-
- private:
-  Eigen::VectorXf Pos() const {
-    const int t = stop_ ? std::min(t_, 5) : t_;
-    return Eigen::Vector2f(0.2f * static_cast<float>(t), 0.0f);
-  }
-  bool stop_;
-  int t_ = 0;
-  BoxSpace box_;
-};
+// psi(s_t) = (0.2 t, 0) for t = 0..10, whatever the action; goal (1, 0), success within 0.3
+// (scripted_env.h). The robot passes through the goal (t = 4..6) and ends 1 m beyond it; with
+// `stop_at_goal` it stays at (1, 0) from t = 5 on.
+testing::ScriptedPathEnv ScriptedEnv(bool stop_at_goal) {
+  return testing::ScriptedPathEnv(10, [stop_at_goal](int t) {
+    return Eigen::Vector2f(0.2f * static_cast<float>(stop_at_goal ? std::min(t, 5) : t), 0.0f);
+  });
+}
 
 BrhpoConfig Config(Algo algo) {
   BrhpoConfig c;
@@ -83,7 +42,7 @@ BrhpoConfig Config(Algo algo) {
 TEST(Evaluate, PassingThroughTheGoalIsSuccessButNotFinalSuccess) {
   for (bool stop : {false, true}) {
     SCOPED_TRACE(stop ? "stops at the goal" : "passes through");
-    ScriptedEnv env(stop);
+    testing::ScriptedPathEnv env = ScriptedEnv(stop);
     Rng init(1), rng(2);
     BrhpoAgent agent(Config(Algo::kBrhpo), EnvSpec::Of(env), init);
     const EvalResult r = Evaluate(env, agent, 3, 3, rng, 1234);
@@ -120,7 +79,7 @@ TEST(Evaluate, PassingThroughTheGoalIsSuccessButNotFinalSuccess) {
     EXPECT_GE(r.metrics.r_p90, r.metrics.r_p50);
   }
   // The flat agent has no subtasks: R is NaN, the success measures are the same.
-  ScriptedEnv env(false);
+  testing::ScriptedPathEnv env = ScriptedEnv(false);
   Rng init(1), rng(2);
   BrhpoAgent flat(Config(Algo::kSac), EnvSpec::Of(env), init);
   const EvalResult r = Evaluate(env, flat, 2, 0, rng, 0);
@@ -134,7 +93,7 @@ TEST(Evaluate, PassingThroughTheGoalIsSuccessButNotFinalSuccess) {
 // With an explore Rng (`brhpo eval --stochastic`) they are sampled: they differ between
 // episodes, and the same seed gives the same ones again.
 TEST(Evaluate, StochasticActingSamplesFromTheGivenRngOnly) {
-  ScriptedEnv env(false);
+  testing::ScriptedPathEnv env = ScriptedEnv(false);
   Rng init(1);
   BrhpoAgent agent(Config(Algo::kBrhpo), EnvSpec::Of(env), init);
   const auto first_subgoals = [&](Rng* explore) {
@@ -157,7 +116,7 @@ TEST(Evaluate, StochasticActingSamplesFromTheGivenRngOnly) {
 // The callback sees each episode's Reset (step 0, no result) and then each step, with the
 // environment and the subgoal in force; it is what `brhpo render` records poses from.
 TEST(Evaluate, TheCallbackSeesEachResetAndEachStep) {
-  ScriptedEnv env(false);
+  testing::ScriptedPathEnv env = ScriptedEnv(false);
   Rng init(1), rng(2);
   BrhpoAgent agent(Config(Algo::kBrhpo), EnvSpec::Of(env), init);
   std::vector<std::pair<int, int>> calls;  // (episode, step)

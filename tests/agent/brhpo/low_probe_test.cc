@@ -14,68 +14,21 @@
 #include "agent/brhpo/evaluate.h"
 #include "common/error.h"
 #include "tests/agent/brhpo/point_env.h"
+#include "tests/agent/brhpo/scripted_env.h"
 
 namespace brhpo {
 namespace {
 
 using ::testing::HasSubstr;
 
-// psi(s_t) = (0.05 t, 0) whatever the action, for 40 steps; goal (1, 0), success within 0.3.
-// Its episode can be saved unless `savable` is false.
-class DriftEnv final : public GoalEnv {
- public:
-  explicit DriftEnv(bool savable = true) : savable_(savable) {
-    box_.low = Eigen::VectorXf::Constant(2, -1.0f);
-    box_.high = Eigen::VectorXf::Constant(2, 1.0f);
-  }
-  std::string name() const override { return "Drift"; }
-  int observation_dim() const override { return 2; }
-  int action_dim() const override { return 2; }
-  int goal_dim() const override { return 2; }
-  const BoxSpace& action_space() const override { return box_; }
-  const BoxSpace& subgoal_space() const override { return box_; }
-  int max_episode_steps() const override { return 40; }
-  float success_radius() const override { return 0.3f; }
-  double control_period() const override { return 0.1; }
-  void Reset(Rng&, GoalMode, ResetResult* out) override {
-    t_ = 0;
-    out->observation = Pos();
-    out->achieved_goal = Pos();
-    out->desired_goal = Eigen::Vector2f(1.0f, 0.0f);
-  }
-  void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) override {
-    if (action.size() != 2 || !action.allFinite()) throw Error("Drift: bad action");
-    ++t_;
-    out->observation = Pos();
-    out->achieved_goal = Pos();
-    out->distance = (Pos() - Eigen::Vector2f(1.0f, 0.0f)).norm();
-    out->reward = -out->distance;
-    out->success = out->distance <= 0.3f;
-    out->terminated = false;
-    out->truncated = t_ >= 40;
-    out->physics_failed = false;
-  }
-  float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& a,
-                   const Eigen::Ref<const Eigen::VectorXf>& d) const override {
-    return -(a - d).norm();
-  }
-  Scene Snapshot() const override { return Scene{}; }
-  // Subgoals with y < -0.5 are "in a wall".
-  bool IsFreeGoal(const Eigen::Ref<const Eigen::VectorXf>& g) const override {
-    return g[1] >= -0.5f;
-  }
-  bool can_save_episode() const override { return savable_; }
-  void SaveEpisode(EpisodeState* out) const override {
-    out->numbers = Eigen::VectorXd::Constant(1, t_);
-  }
-  void RestoreEpisode(const EpisodeState& s) override { t_ = static_cast<int>(s.numbers[0]); }
-
- private:
-  Eigen::VectorXf Pos() const { return Eigen::Vector2f(0.05f * static_cast<float>(t_), 0.0f); }
-  bool savable_;
-  int t_ = 0;
-  BoxSpace box_;
-};
+// psi(s_t) = (0.05 t, 0) whatever the action, for 40 steps; goal (1, 0), success within 0.3
+// (scripted_env.h). Subgoals with y < -0.5 are "in a wall". Its episode can be saved unless
+// `savable` is false.
+testing::ScriptedPathEnv DriftEnv(bool savable = true) {
+  return testing::ScriptedPathEnv(
+      40, [](int t) { return Eigen::Vector2f(0.05f * static_cast<float>(t), 0.0f); }, savable,
+      [](const Eigen::Ref<const Eigen::VectorXf>& g) { return g[1] >= -0.5f; });
+}
 
 BrhpoConfig Config(Algo algo = Algo::kBrhpo) {
   BrhpoConfig c;
@@ -102,7 +55,7 @@ const LowProbeRow& Find(const LowProbeResult& r, const std::string& region, bool
 // angles it walks 0. Subtasks start at x = 0 (the episode's start), 0.2, ..., 1.8: those at 0.8,
 // 1.0 and 1.2 are within the goal's radius of (1, 0), the other six are on the way.
 TEST(LowProbe, MeasuresHowFarTheLowLevelWalksTowardsEachSubgoal) {
-  DriftEnv env;
+  testing::ScriptedPathEnv env = DriftEnv();
   Rng init(1), rng(2);
   BrhpoAgent agent(Config(), EnvSpec::Of(env), init);
   LowProbeOptions options;
@@ -150,7 +103,7 @@ TEST(LowProbe, MeasuresHowFarTheLowLevelWalksTowardsEachSubgoal) {
 }
 
 TEST(LowProbe, SubgoalsOutsideFreeSpaceAreSkipped) {
-  DriftEnv env;
+  testing::ScriptedPathEnv env = DriftEnv();
   Rng init(1), rng(2);
   BrhpoAgent agent(Config(), EnvSpec::Of(env), init);
   LowProbeOptions options;
@@ -229,7 +182,7 @@ TEST(LowProbe, RefusesWhatItCannotProbe) {
     }
     return "no error";
   };
-  DriftEnv env;
+  testing::ScriptedPathEnv env = DriftEnv();
   Rng init(1), rng(2);
   BrhpoAgent agent(Config(), EnvSpec::Of(env), init);
   LowProbeOptions options;
@@ -237,9 +190,9 @@ TEST(LowProbe, RefusesWhatItCannotProbe) {
   options.episodes = 1;
   BrhpoAgent flat(Config(Algo::kSac), EnvSpec::Of(env), init);
   EXPECT_THAT(message([&] { ProbeLowLevel(env, flat, options, rng); }), HasSubstr("flat agent"));
-  DriftEnv fixed(false);
+  testing::ScriptedPathEnv fixed = DriftEnv(false);
   EXPECT_THAT(message([&] { ProbeLowLevel(fixed, agent, options, rng); }),
-              HasSubstr("Drift cannot save its episode state"));
+              HasSubstr("Scripted cannot save its episode state"));
   LowProbeOptions bad = options;
   bad.distances = {0.5, -1.0};
   EXPECT_THAT(message([&] { ProbeLowLevel(env, agent, bad, rng); }),

@@ -1,0 +1,81 @@
+// A goal environment for the agent's tests whose psi(s) follows a scripted path whatever the
+// action, so that every number an evaluation or a probe measures is known in advance.
+// psi(s_t) = path(t), t = 0..steps (the observation is psi(s) too); the task goal is (1, 0),
+// success within 0.3, dense reward -||psi(s) - goal||, action and subgoal box [-1, 1]^2.
+// Optionally a rule for which goals lie in free space, and whether the episode can be saved
+// (its whole state is t).
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <utility>
+
+#include "common/error.h"
+#include "sim/env.h"
+
+namespace brhpo::testing {
+
+class ScriptedPathEnv final : public GoalEnv {
+ public:
+  using Path = std::function<Eigen::Vector2f(int t)>;
+  using FreeRule = std::function<bool(const Eigen::Ref<const Eigen::VectorXf>&)>;
+
+  ScriptedPathEnv(int steps, Path path, bool savable = true, FreeRule free = nullptr)
+      : steps_(steps), path_(std::move(path)), savable_(savable), free_(std::move(free)) {
+    box_.low = Eigen::VectorXf::Constant(2, -1.0f);
+    box_.high = Eigen::VectorXf::Constant(2, 1.0f);
+  }
+  std::string name() const override { return "Scripted"; }
+  int observation_dim() const override { return 2; }
+  int action_dim() const override { return 2; }
+  int goal_dim() const override { return 2; }
+  const BoxSpace& action_space() const override { return box_; }
+  const BoxSpace& subgoal_space() const override { return box_; }
+  int max_episode_steps() const override { return steps_; }
+  float success_radius() const override { return 0.3f; }
+  double control_period() const override { return 0.1; }
+  void Reset(Rng&, GoalMode, ResetResult* out) override {
+    t_ = 0;
+    out->observation = path_(t_);
+    out->achieved_goal = path_(t_);
+    out->desired_goal = Goal();
+  }
+  void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) override {
+    if (action.size() != 2 || !action.allFinite()) throw Error("Scripted: bad action");
+    ++t_;
+    const Eigen::Vector2f p = path_(t_);
+    out->observation = p;
+    out->achieved_goal = p;
+    out->distance = (p - Goal()).norm();
+    out->reward = -out->distance;
+    out->success = out->distance <= 0.3f;
+    out->terminated = false;
+    out->truncated = t_ >= steps_;
+    out->physics_failed = false;
+  }
+  float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& a,
+                   const Eigen::Ref<const Eigen::VectorXf>& d) const override {
+    return -(a - d).norm();
+  }
+  Scene Snapshot() const override { return Scene{}; }
+  bool IsFreeGoal(const Eigen::Ref<const Eigen::VectorXf>& g) const override {
+    return !free_ || free_(g);
+  }
+  bool can_save_episode() const override { return savable_; }
+  void SaveEpisode(EpisodeState* out) const override {
+    out->numbers = Eigen::VectorXd::Constant(1, t_);
+  }
+  void RestoreEpisode(const EpisodeState& s) override { t_ = static_cast<int>(s.numbers[0]); }
+
+ private:
+  static Eigen::Vector2f Goal() { return Eigen::Vector2f(1.0f, 0.0f); }
+  int steps_;
+  Path path_;
+  bool savable_;
+  FreeRule free_;
+  int t_ = 0;
+  BoxSpace box_;
+};
+
+}  // namespace brhpo::testing

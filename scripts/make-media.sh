@@ -137,7 +137,10 @@ for part in $parts; do
         -o media/antfall-curves.png --size 900x360 --right final_distance \
         --title "AntFall: BrHPO, high_gamma 0.96 (today's default) and 0.99 (the mazes')"
       ablations=()
-      for algo in brhpo noreg nobonus vanilla; do
+      # BrHPO under the defaults the ablations ran with (before AntMazeSmall's egocentric low
+      # level), then the three variants.
+      for d in bench/results/trials/ams-pre-ego-s*; do [[ -d "$d" ]] && ablations+=("$d"); done
+      for algo in noreg nobonus vanilla; do
         for d in "$results"/AntMazeSmall-$algo-s*; do [[ -d "$d" ]] && ablations+=("$d"); done
       done
       "$brhpo" plot "${ablations[@]}" -o media/ablations-curves.png --size 900x360 \

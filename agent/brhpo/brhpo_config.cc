@@ -325,6 +325,17 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
     c.subgoal_range = 3.0f;
   } else if (name == "AntMazeSmall") {
     c.subgoal_range = 5.0f;  // the S = 4 maze's cells, not the S = 8 box (not yet measured)
+    // An egocentric low level. Seeing its own position, the ant's low level learnt to hold
+    // still at the goal whatever its subgoal said (`brhpo probe` on seeds 1 and 3 at 1M: a
+    // third of the way towards a fixed subgoal 1.25 m off from the goal's states, two thirds
+    // from the start's), and evaluation R stayed at 0.71 over seeds 1-3. With the subgoal
+    // relative to it and its position hidden, seeds 1-3 solved the maze sooner (first >= 0.5
+    // at 275k / 200k / 200k against 325k / 325k / 275k), held 1.00 to 1M and ended at R
+    // 0.56 / 0.58 / 0.68 (0.61); at the goal it walks half to three quarters of the way to a fixed
+    // subgoal (agent/brhpo/README.md, "Sixteenth sitting"). PointMaze's seeds gained nothing from
+    // it.
+    c.low_goal_relative = true;
+    c.low_egocentric = true;
   }
   // Reacher3D and Pusher keep the world's +-1 m box: with +-0.3 m (the tip covers 0.35-0.5 m in
   // 10 steps) the high level saturated at the faces (70-80 % of subgoals) and the low critic
@@ -348,7 +359,7 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
   // position). Raw, AntMazeSmall seed 2's low critic diverged (loss 65,000, Q +2,960 for
   // rewards <= 0) and success_final stayed 0 from 550k; normalized, the critic stayed bounded
   // (loss 47-56, Q about -500) and the seed scored 1.00 over its last three evaluations at 1M
-  // (bench/results/learning/AntMazeSmall-brhpo-s2 against trials/ams-raw-s2). Every ant world
+  // (bench/results/trials/ams-pre-ego-s2 against trials/ams-raw-s2). Every ant world
   // shares the robot and its observation.
   if (name == "AntMazeSmall" || name == "AntMaze" || name == "AntBigMaze" || name == "AntPush" ||
       name == "AntFall") {

@@ -129,6 +129,18 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   }
   ApplyPreset(&fall, "paper");
   EXPECT_EQ(fall.high_gamma, 0.0f);
+  // AntMazeSmall's low level is egocentric (relative subgoals, no position); the other worlds'
+  // is not; the paper's preset puts it back.
+  BrhpoConfig small = DefaultConfigFor("AntMazeSmall");
+  EXPECT_TRUE(small.low_goal_relative);
+  EXPECT_TRUE(small.low_egocentric);
+  for (const char* world : {"AntMaze", "AntPush", "AntFall", "PointMaze", "Reacher3D"}) {
+    EXPECT_FALSE(DefaultConfigFor(world).low_egocentric) << world;
+    EXPECT_FALSE(DefaultConfigFor(world).low_goal_relative) << world;
+  }
+  ApplyPreset(&small, "paper");
+  EXPECT_FALSE(small.low_goal_relative);
+  EXPECT_FALSE(small.low_egocentric);
   EXPECT_EQ(c.reach_floor, 0.0f);
   EXPECT_EQ(c.high_alpha, 0.2f);
   EXPECT_EQ(c.high_gamma, 0.0f);

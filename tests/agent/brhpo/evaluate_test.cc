@@ -27,17 +27,7 @@ testing::ScriptedPathEnv ScriptedEnv(bool stop_at_goal) {
   });
 }
 
-BrhpoConfig Config(Algo algo) {
-  BrhpoConfig c;
-  c.algo = algo;
-  c.k = 4;
-  c.batch_size = 4;
-  c.low_replay = 100;
-  c.high_replay = 100;
-  c.hidden_width = 8;
-  c.threads = 1;
-  return c;
-}
+BrhpoConfig Config(Algo algo) { return testing::ScriptedAgentConfig(algo); }
 
 TEST(Evaluate, PassingThroughTheGoalIsSuccessButNotFinalSuccess) {
   for (bool stop : {false, true}) {

@@ -30,17 +30,7 @@ testing::ScriptedPathEnv DriftEnv(bool savable = true) {
       [](const Eigen::Ref<const Eigen::VectorXf>& g) { return g[1] >= -0.5f; });
 }
 
-BrhpoConfig Config(Algo algo = Algo::kBrhpo) {
-  BrhpoConfig c;
-  c.algo = algo;
-  c.k = 4;
-  c.batch_size = 4;
-  c.low_replay = 100;
-  c.high_replay = 100;
-  c.hidden_width = 8;
-  c.threads = 1;
-  return c;
-}
+BrhpoConfig Config(Algo algo = Algo::kBrhpo) { return testing::ScriptedAgentConfig(algo); }
 
 const LowProbeRow& Find(const LowProbeResult& r, const std::string& region, bool own,
                         double asked) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <utility>
 
+#include "agent/brhpo/brhpo_config.h"
 #include "common/error.h"
 #include "sim/env.h"
 
@@ -77,5 +78,18 @@ class ScriptedPathEnv final : public GoalEnv {
   int t_ = 0;
   BoxSpace box_;
 };
+
+// A small agent for these environments: subtasks of 4 steps, replays of 100, 8-wide networks.
+inline BrhpoConfig ScriptedAgentConfig(Algo algo) {
+  BrhpoConfig c;
+  c.algo = algo;
+  c.k = 4;
+  c.batch_size = 4;
+  c.low_replay = 100;
+  c.high_replay = 100;
+  c.hidden_width = 8;
+  c.threads = 1;
+  return c;
+}
 
 }  // namespace brhpo::testing

@@ -281,12 +281,17 @@ const Eigen::VectorXf& BrhpoAgent::Act(const Eigen::VectorXf& obs, const Eigen::
   if (mode == ActMode::kRandom) {
     UniformInBox(spec_.action_space, rng, &action_);
   } else {
-    const bool relative = hierarchical() && config_.low_goal_relative;
-    if (relative) low_goal_ = subgoal_ - achieved;
-    low_->Act(LowInput(obs_), relative ? low_goal_ : subgoal_, mode == ActMode::kDeterministic, rng,
-              action_);
+    LowAct(obs_, achieved, subgoal_, mode == ActMode::kDeterministic, rng, &low_goal_, &action_);
   }
   return action_;
+}
+
+void BrhpoAgent::LowAct(const Eigen::VectorXf& net_obs, const Eigen::VectorXf& achieved,
+                        const Eigen::VectorXf& subgoal, bool deterministic, Rng& rng,
+                        Eigen::VectorXf* goal, Eigen::VectorXf* action) {
+  const bool relative = hierarchical() && config_.low_goal_relative;
+  if (relative) *goal = subgoal - achieved;
+  low_->Act(LowInput(net_obs), relative ? *goal : subgoal, deterministic, rng, *action);
 }
 
 const Eigen::VectorXf& BrhpoAgent::ActLow(const Eigen::VectorXf& obs,
@@ -294,12 +299,8 @@ const Eigen::VectorXf& BrhpoAgent::ActLow(const Eigen::VectorXf& obs,
                                           const Eigen::VectorXf& subgoal) {
   if (!hierarchical()) throw Error("ActLow: the flat agent (sac) has no low level");
   NetObservation(obs, achieved, &probe_obs_);
-  if (config_.low_goal_relative) {
-    probe_goal_ = subgoal - achieved;
-  } else {
-    probe_goal_ = subgoal;
-  }
-  low_->Act(LowInput(probe_obs_), probe_goal_, /*deterministic=*/true, probe_rng_, probe_action_);
+  LowAct(probe_obs_, achieved, subgoal, /*deterministic=*/true, probe_rng_, &probe_goal_,
+         &probe_action_);
   return probe_action_;
 }
 

@@ -183,6 +183,12 @@ class BrhpoAgent {
   // NetInput with the entries low_egocentric hides set to 0 (in low_input_): what the low level
   // sees of a net observation.
   const Eigen::VectorXf& LowInput(const Eigen::VectorXf& obs);
+  // The low level's action into *action for the net observation net_obs at psi(s) = achieved
+  // towards the absolute subgoal: its goal input is the subgoal, or subgoal - psi(s) (written to
+  // *goal) with low_goal_relative; its observation LowInput(net_obs). What Act and ActLow share.
+  void LowAct(const Eigen::VectorXf& net_obs, const Eigen::VectorXf& achieved,
+              const Eigen::VectorXf& subgoal, bool deterministic, Rng& rng, Eigen::VectorXf* goal,
+              Eigen::VectorXf* action);
   // Draws a batch from `replay` into `batch`, its observations normalized when the agent
   // normalizes them (the same map NetInput applies before Act).
   void SampleBatch(const ReplayBuffer& replay, Rng& rng, Batch* batch) const;

@@ -26,6 +26,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
     if (callback) {
       EvalStepInfo info;
       info.episode = e;
+      info.reset = &reset;
       callback(env, info);
     }
     const bool recording = e < record;

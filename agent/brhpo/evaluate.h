@@ -29,12 +29,15 @@ struct EvalStepInfo {
   int episode = 0;                           // index within this evaluation
   int step = 0;                              // 1-based step within the episode; 0 after Reset
   const StepResult* result = nullptr;        // the step's result (null after Reset)
+  const ResetResult* reset = nullptr;        // the Reset's result (after Reset only)
   const Eigen::VectorXf* subgoal = nullptr;  // absolute subgoal in force (task goal if flat;
                                              // null after Reset)
   bool subtask_ended = false;                // this step ended a subtask
 };
 // Called after each episode's Reset (step 0: the state a trajectory's first point records) and
-// after each Step, with the environment (for Snapshot()) and the step's information.
+// after each Step, with the environment (for Snapshot()) and the step's information. A callback
+// that holds the environment may step it on a branch of its own, provided it restores the
+// episode (GoalEnv::RestoreEpisode) before it returns: the low-level probe (low_probe.h) does.
 using EvalStepCallback = std::function<void(const GoalEnv& env, const EvalStepInfo& info)>;
 
 struct EvalMetrics {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "agent/brhpo/evaluate.h"
 #include "common/error.h"
 
 namespace brhpo {
@@ -120,72 +121,60 @@ LowProbeResult ProbeLowLevel(GoalEnv& env, BrhpoAgent& agent, const LowProbeOpti
 
   LowProbeResult out;
   out.episodes = options.episodes;
-  ResetResult reset;
-  StepResult step, branch;
+  StepResult branch;
   EpisodeState saved;
-  Rng unused_noise(0);  // deterministic acting draws nothing
   Eigen::VectorXf obs, achieved, g;
-  double success_final = 0, final_distance = 0, r_sum = 0;
-
-  for (int e = 0; e < options.episodes; ++e) {
-    env.Reset(rng, GoalMode::kEval, &reset);
-    agent.BeginEpisode(reset);
-    bool at_goal = (reset.achieved_goal - reset.desired_goal).norm() <= env.success_radius();
-    int subtask_region = 0;
-    bool over = false;
-    int t = 0;
-    while (!over) {
-      if (!agent.subtask_open()) {
-        // A subtask starts here: branch off for every probe subgoal, then come back.
-        const int region = at_goal ? 2 : (t == 0 ? 0 : 1);
-        subtask_region = region;
-        const int steps_left = env.max_episode_steps() - t;
-        env.SaveEpisode(&saved);
-        for (int i = 0; i < nd; ++i) {
-          RowSums& row = sums[region][1 + i];
-          for (const Eigen::VectorXf& u : dirs) {
-            g = reset.achieved_goal + static_cast<float>(options.distances[i]) * u;
-            if (!env.IsFreeGoal(g)) {
-              ++row.skipped;
-              continue;
-            }
-            env.RestoreEpisode(saved);
-            obs = reset.observation;
-            achieved = reset.achieved_goal;
-            for (int j = 0; j < std::min(k, steps_left); ++j) {
-              env.Step(agent.ActLow(obs, achieved, g), &branch);
-              ++out.probe_steps;
-              obs = branch.observation;
-              achieved = branch.achieved_goal;
-              if (branch.terminated || branch.truncated || branch.physics_failed) break;
-            }
-            row.Add(reset.achieved_goal, achieved, g);
-          }
+  int subtask_region = 0;  // of the open subtask
+  // The evaluation calls this after every Reset and Step. Where a subtask ends it books the
+  // high level's own subgoal; where one is about to start (no subtask open, the episode going
+  // on) it branches off for every probe subgoal and restores the episode before it returns.
+  const EvalStepCallback probe = [&](const GoalEnv&, const EvalStepInfo& info) {
+    const StepResult* r = info.result;
+    if (info.subtask_ended) {
+      const SubtaskSummary& s = agent.last_subtask();
+      sums[subtask_region][0].Add(s.start, s.end, s.subgoal);
+      ++out.subtasks;
+    }
+    if (agent.subtask_open() ||
+        (r != nullptr && (r->terminated || r->truncated || r->physics_failed))) {
+      return;
+    }
+    const Eigen::VectorXf& start_obs = r != nullptr ? r->observation : info.reset->observation;
+    const Eigen::VectorXf& start = r != nullptr ? r->achieved_goal : info.reset->achieved_goal;
+    const bool at_goal = r != nullptr
+                             ? r->success
+                             : (start - info.reset->desired_goal).norm() <= env.success_radius();
+    const int region = at_goal ? 2 : (info.step == 0 ? 0 : 1);
+    subtask_region = region;
+    const int steps = std::min(k, env.max_episode_steps() - info.step);
+    env.SaveEpisode(&saved);
+    for (int i = 0; i < nd; ++i) {
+      RowSums& row = sums[region][1 + i];
+      for (const Eigen::VectorXf& u : dirs) {
+        g = start + static_cast<float>(options.distances[i]) * u;
+        if (!env.IsFreeGoal(g)) {
+          ++row.skipped;
+          continue;
         }
         env.RestoreEpisode(saved);
+        obs = start_obs;
+        achieved = start;
+        for (int j = 0; j < steps; ++j) {
+          env.Step(agent.ActLow(obs, achieved, g), &branch);
+          ++out.probe_steps;
+          obs = branch.observation;
+          achieved = branch.achieved_goal;
+          if (branch.terminated || branch.truncated || branch.physics_failed) break;
+        }
+        row.Add(start, achieved, g);
       }
-      const Eigen::VectorXf& action =
-          agent.Act(reset.observation, reset.achieved_goal, ActMode::kDeterministic, unused_noise);
-      env.Step(action, &step);
-      ++t;
-      const bool ended = agent.Observe(step, /*learn=*/false);
-      over = step.terminated || step.truncated || step.physics_failed;
-      at_goal = step.success;
-      if (ended) {
-        const SubtaskSummary& s = agent.last_subtask();
-        sums[subtask_region][0].Add(s.start, s.end, s.subgoal);
-        r_sum += s.reachability;
-        ++out.subtasks;
-      }
-      reset.observation = step.observation;
-      reset.achieved_goal = step.achieved_goal;
     }
-    success_final += step.success ? 1 : 0;
-    final_distance += step.distance;
-  }
-  out.success_final = static_cast<float>(success_final / options.episodes);
-  out.final_distance = static_cast<float>(final_distance / options.episodes);
-  out.reachability = out.subtasks > 0 ? r_sum / out.subtasks : kNaN;
+    env.RestoreEpisode(saved);
+  };
+  const EvalResult eval = Evaluate(env, agent, options.episodes, 0, rng, 0, probe);
+  out.success_final = eval.metrics.success_final;
+  out.final_distance = eval.metrics.final_distance;
+  out.reachability = eval.metrics.reachability;
   const char* names[3] = {"at the start", "on the way", "at the goal"};
   for (int region = 0; region < 3; ++region) {
     out.rows.push_back(sums[region][0].Row(names[region], true, 0.0));

@@ -66,7 +66,7 @@ struct LowProbeResult {
   int episodes = 0;
   float success_final = 0;
   float final_distance = 0;  // mean over episodes
-  double reachability = 0;   // mean of the agent's own R over the subtasks (its config's R)
+  double reachability = 0;   // Evaluate's reachability: the agent's own R (its config's R)
   int subtasks = 0;
   int64_t probe_steps = 0;  // environment steps the probe's branches took
 };

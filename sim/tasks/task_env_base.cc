@@ -162,10 +162,14 @@ void TaskEnvBase::Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResu
 
 // SaveEpisode's layout: running, steps, the evaluation-goal index, goal, action,
 // observation, psi(s), then the task's numbers.
+int TaskEnvBase::EpisodeHeaderSize() const {
+  return 3 + 2 * goal_dim() + action_dim() + observation_dim_;
+}
+
 void TaskEnvBase::SaveEpisode(EpisodeState* out) const {
   const int g = goal_dim(), a = action_dim(), o = observation_dim_;
   Eigen::VectorXd& n = out->numbers;
-  n.resize(3 + 2 * g + a + o + TaskStateSize());
+  n.resize(EpisodeHeaderSize() + TaskStateSize());
   n[0] = running_ ? 1.0 : 0.0;
   n[1] = steps_;
   n[2] = eval_episode_;
@@ -177,24 +181,22 @@ void TaskEnvBase::SaveEpisode(EpisodeState* out) const {
   n.segment(at, o) = observation_.cast<double>();
   at += o;
   n.segment(at, g) = achieved_.cast<double>();
-  at += g;
-  WriteTaskState(n.tail(n.size() - at));
+  WriteTaskState(n.tail(TaskStateSize()));
   out->noise = noise_rng_;
 }
 
 void TaskEnvBase::RestoreEpisode(const EpisodeState& state) {
   const int g = goal_dim(), a = action_dim(), o = observation_dim_;
   const Eigen::VectorXd& n = state.numbers;
-  const int expected = 3 + 2 * g + a + o + TaskStateSize();
+  const int expected = EpisodeHeaderSize() + TaskStateSize();
   if (n.size() != expected) {
     throw Error(name() + ": an episode state of " + std::to_string(n.size()) +
                 " numbers, expected " + std::to_string(expected) +
                 " (it was saved by another environment)");
   }
   if (!n.allFinite()) throw Error(name() + ": an episode state with non-finite numbers");
+  ReadTaskState(n.tail(TaskStateSize()));  // first: it validates the physics' part
   int at = 3;
-  const Eigen::VectorXd task = n.tail(n.size() - (3 + 2 * g + a + o));
-  ReadTaskState(task);  // first: it validates the physics' part
   running_ = n[0] != 0.0;
   steps_ = static_cast<int>(n[1]);
   eval_episode_ = static_cast<int>(n[2]);

@@ -90,6 +90,9 @@ class TaskEnvBase : public TaskEnv {
 
  private:
   void FillResult(StepResult* out, bool physics_failed);
+  // SaveEpisode's numbers before the task's: running, steps, the evaluation-goal index, goal,
+  // action, observation, psi(s).
+  int EpisodeHeaderSize() const;
 
   double noise_sigma_ = 0.0;  // m
   bool record_poses_ = false;

@@ -61,6 +61,7 @@ std::string EvalJson(const EvalResult& result, const std::string& path, bool sto
   j["final_distance"] = result.metrics.final_distance;
   j["return"] = result.metrics.episode_return;
   j["reachability"] = result.metrics.reachability;
+  j["r_to_success"] = result.metrics.r_to_success;
   j["stochastic"] = stochastic;
   return j.dump();
 }

@@ -14,6 +14,8 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   ResetResult reset;
   StepResult step;
   double success = 0, success_final = 0, final_distance = 0, total_return = 0, falls = 0;
+  double r_to_success_sum = 0;  // over the subtasks begun before their episode's first success
+  int r_to_success_n = 0;
   // Every subtask of every episode (at most ceil(T / k) + 1 an episode).
   SubtaskStats stats(episodes * (env.max_episode_steps() / agent.config().k + 2));
   Rng unused_noise(0);  // deterministic acting draws nothing; Act still takes an Rng
@@ -44,6 +46,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
     float ret = 0.0f;
     int t = 0;
     int subtask_start = 0;
+    bool subtask_before_success = true;  // the subtask in progress began before any success
     bool over = false;
     while (!over) {
       const Eigen::VectorXf& action =
@@ -59,6 +62,11 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
       if (recording) traj.achieved.push_back(step.achieved_goal);
       if (ended) {
         stats.Add(agent.last_subtask(), env.IsFreeGoal(agent.last_subtask().subgoal));
+        if (subtask_before_success) {
+          r_to_success_sum += agent.last_subtask().reachability;
+          ++r_to_success_n;
+        }
+        subtask_before_success = !any_success;
         if (recording) {
           SubtaskRecord rec;
           rec.start_step = subtask_start;
@@ -101,6 +109,8 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   out.metrics.final_distance = static_cast<float>(final_distance / n);
   out.metrics.episode_return = static_cast<float>(total_return / n);
   out.metrics.reachability = stats.MeanR();
+  out.metrics.r_to_success =
+      r_to_success_n > 0 ? static_cast<float>(r_to_success_sum / r_to_success_n) : std::nanf("");
   out.metrics.r_p50 = stats.RQuantile(0.5);
   out.metrics.r_p90 = stats.RQuantile(0.9);
   out.metrics.r_max = stats.RQuantile(1.0);
@@ -115,10 +125,16 @@ std::string FormatEvalLine(const std::string& label, const EvalResult& e) {
   char line[512];
   std::snprintf(line, sizeof(line),
                 "%s step %lld: success_final %.2f  (any step %.2f)  final_distance %.3f  return "
-                "%.2f  reachability %.3f  (%d episodes)",
+                "%.2f  reachability %.3f",
                 label.c_str(), static_cast<long long>(e.train_step), m.success_final, m.success,
-                m.final_distance, m.episode_return, m.reachability, m.episodes);
+                m.final_distance, m.episode_return, m.reachability);
   std::string text = line;
+  if (std::isfinite(m.r_to_success)) {
+    std::snprintf(line, sizeof(line), "  (to success %.3f)", m.r_to_success);
+    text += line;
+  }
+  std::snprintf(line, sizeof(line), "  (%d episodes)", m.episodes);
+  text += line;
   if (std::isfinite(m.fell)) {
     std::snprintf(line, sizeof(line), "  fell %.2f", m.fell);
     text += line;

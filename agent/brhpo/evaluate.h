@@ -8,7 +8,10 @@
 //                  stops the episode there, which does not change whether it was met);
 //   success_final  met at the last step (the paper's wording);
 //   final_distance distance to the goal at the last step; return = sum of task rewards;
-//   reachability   mean R over the episodes' subtasks (NaN for the flat agent).
+//   reachability   mean R over the episodes' subtasks (NaN for the flat agent);
+//   r_to_success   mean R over the subtasks begun before the episode's first successful step:
+//                  those an evaluation that stops at success (the released code's) would run,
+//                  so none of the subtasks spent in the goal's ball after it was reached.
 #pragma once
 
 #include <cstdint>
@@ -47,6 +50,9 @@ struct EvalMetrics {
   float final_distance = 0;  // mean over episodes, goal units
   float episode_return = 0;  // mean over episodes
   float reachability = 0;    // mean R over all subtasks (NaN when there are none)
+  // Mean R over the subtasks begun before their episode's first successful step (every
+  // subtask of an episode that never succeeds); NaN when there are none.
+  float r_to_success = std::numeric_limits<float>::quiet_NaN();
   // Over all subtasks of the evaluation (NaN when there are none): quantiles of R, share of
   // subgoal dimensions at the box face, share of subgoals in free space.
   float r_p50 = 0, r_p90 = 0, r_max = 0;
@@ -74,7 +80,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
 
 // One line of an evaluation's metrics, as `brhpo train` and `brhpo eval` print it:
 // "<label> step N: success_final S  (any step A)  final_distance D  return G  reachability R
-// (E episodes)", then "  fell F" where the world counts falls.
+// (to success R') (E episodes)", then "  fell F" where the world counts falls.
 std::string FormatEvalLine(const std::string& label, const EvalResult& eval);
 
 }  // namespace brhpo

@@ -65,6 +65,12 @@ TEST(Evaluate, PassingThroughTheGoalIsSuccessButNotFinalSuccess) {
       }
     }
     EXPECT_NEAR(r.metrics.reachability, r_sum / n, 1e-5);
+    // The first success is at step 4 (0.2 m from the goal), the first subtask's last step: the
+    // subtasks begun before it are the first of each episode; the second begins after it.
+    double first_sum = 0;
+    for (const Trajectory& t : r.trajectories) first_sum += t.subtasks[0].reachability;
+    EXPECT_NEAR(r.metrics.r_to_success, first_sum / 3.0, 1e-5);
+    EXPECT_GT(std::abs(r.metrics.r_to_success - r.metrics.reachability), 1e-3);
     EXPECT_GE(r.metrics.r_max, r.metrics.r_p90);
     EXPECT_GE(r.metrics.r_p90, r.metrics.r_p50);
   }
@@ -76,7 +82,42 @@ TEST(Evaluate, PassingThroughTheGoalIsSuccessButNotFinalSuccess) {
   EXPECT_FLOAT_EQ(r.metrics.success, 1.0f);
   EXPECT_FLOAT_EQ(r.metrics.success_final, 0.0f);
   EXPECT_TRUE(std::isnan(r.metrics.reachability));
+  EXPECT_TRUE(std::isnan(r.metrics.r_to_success));
   EXPECT_TRUE(r.trajectories.empty());
+}
+
+// An episode that never succeeds counts every subtask towards R to success; one that succeeds
+// at its first step (the reset's state is already 0.2 m from the goal here) counts none.
+TEST(Evaluate, RToSuccessCountsEverySubtaskOfAFailedEpisodeAndNoneAfterSuccess) {
+  {
+    testing::ScriptedPathEnv env(10, [](int t) {
+      return Eigen::Vector2f(-0.2f * static_cast<float>(t), 0.0f);  // walks away from (1, 0)
+    });
+    Rng init(1), rng(2);
+    BrhpoAgent agent(Config(Algo::kBrhpo), EnvSpec::Of(env), init);
+    const EvalResult r = Evaluate(env, agent, 2, 0, rng, 0);
+    EXPECT_FLOAT_EQ(r.metrics.success, 0.0f);
+    ASSERT_TRUE(std::isfinite(r.metrics.reachability));
+    EXPECT_NEAR(r.metrics.r_to_success, r.metrics.reachability, 1e-6);
+  }
+  {
+    // In the goal's ball (0.2 m off) from the reset to step 4, still, then walking away.
+    testing::ScriptedPathEnv env(10, [](int t) {
+      return Eigen::Vector2f(t <= 4 ? 0.8f : 0.8f - 0.3f * static_cast<float>(t - 4), 0.0f);
+    });
+    Rng init(1), rng(2);
+    BrhpoAgent agent(Config(Algo::kBrhpo), EnvSpec::Of(env), init);
+    const EvalResult r = Evaluate(env, agent, 2, 2, rng, 0);
+    EXPECT_FLOAT_EQ(r.metrics.success, 1.0f);
+    EXPECT_FLOAT_EQ(r.metrics.success_final, 0.0f);
+    // Only the first subtask (steps 1-4, standing still: R = 1) began before step 1's success.
+    for (const Trajectory& t : r.trajectories) {
+      ASSERT_EQ(t.subtasks.size(), 3u);
+      EXPECT_NEAR(t.subtasks[0].reachability, 1.0f, 1e-5);
+    }
+    EXPECT_NEAR(r.metrics.r_to_success, 1.0f, 1e-5);
+    EXPECT_GT(std::abs(r.metrics.reachability - 1.0f), 1e-3);
+  }
 }
 
 // The policies' means by default: every episode from the same reset picks the same subgoals.
@@ -142,6 +183,11 @@ TEST(Evaluate, FormatEvalLineIsTheCommandsLine) {
   EXPECT_EQ(FormatEvalLine("eval", r),
             "eval step 5000: success_final 0.50  (any step 0.75)  final_distance 1.250  return "
             "-42.50  reachability 0.875  (10 episodes)");
+  r.metrics.r_to_success = 0.5f;
+  r.metrics.fell = 0.25f;
+  EXPECT_EQ(FormatEvalLine("eval", r),
+            "eval step 5000: success_final 0.50  (any step 0.75)  final_distance 1.250  return "
+            "-42.50  reachability 0.875  (to success 0.500)  (10 episodes)  fell 0.25");
 }
 
 }  // namespace

@@ -80,7 +80,8 @@ TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
     for (std::string f; std::getline(r, f, ',');) row.push_back(f);
   }
   ASSERT_EQ(header.size(), row.size());
-  for (const char* name : {"success_final", "success", "final_distance", "return"}) {
+  for (const char* name :
+       {"success_final", "success", "final_distance", "return", "reachability", "r_to_success"}) {
     const size_t c =
         static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
     ASSERT_LT(c, header.size()) << name;

@@ -300,6 +300,8 @@ case "$mode" in
   collect)
     for dir in "$OUT"/*-s*/; do
       [ -f "$dir/eval.csv" ] || continue
+      # A run stopped before its first evaluation has nothing to report yet.
+      [ -n "$(last_step "$dir")" ] || { echo "skipped $dir (no evaluation yet)"; continue; }
       dest="$RESULTS/$(basename "$dir")"
       mkdir -p "$dest"
       cp "$dir/config.txt" "$dir/eval.csv" "$dir/train.csv" "$dest/"

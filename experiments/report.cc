@@ -115,15 +115,25 @@ RunResult ReadRunResult(const std::string& dir) {
   const double train_step = train.Get("step");
   run.train_step = std::isfinite(train_step) ? static_cast<int64_t>(train_step) : 0;
   // ---- eval.csv
+  const std::string eval_path = (fs::path(dir) / "eval.csv").string();
+  std::vector<std::string> columns = {"step", "success_final", "success", "final_distance",
+                                      "reachability"};
+  {
+    // r_to_success is newer than most committed runs: read it where the header has it.
+    std::ifstream in(eval_path);
+    std::string header;
+    if (in && std::getline(in, header) && FindCsvColumn(SplitCsvLine(header), "r_to_success")) {
+      columns.push_back("r_to_success");
+    }
+  }
   const CsvColumns csv =
-      ReadCsvColumns((fs::path(dir) / "eval.csv").string(),
-                     {"step", "success_final", "success", "final_distance", "reachability"},
-                     "evaluation log", {"step", "success_final", "success"});
+      ReadCsvColumns(eval_path, columns, "evaluation log", {"step", "success_final", "success"});
   run.step = csv.values[0];
   run.success_final = csv.values[1];
   run.success = csv.values[2];
   run.final_distance = csv.values[3];
   run.reachability = csv.values[4];
+  run.r_to_success = columns.size() > 5 ? csv.values[5] : std::vector<double>(csv.rows(), kNaN);
   for (size_t i = 1; i < run.step.size(); ++i) {
     if (!(run.step[i] > run.step[i - 1])) {
       throw Error(Location{csv.path, csv.lines[i], csv.columns[0][i], "step"},
@@ -226,6 +236,7 @@ RunScore ScoreRun(const RunResult& run, int last_evals) {
   s.any_success = tail_mean(run.success);
   s.final_distance = tail_mean(run.final_distance);
   s.reachability = tail_mean(run.reachability);
+  s.r_to_success = tail_mean(run.r_to_success);
   s.first_solved = kNaN;
   for (size_t i = 0; i < n; ++i) {
     if (run.success_final[i] >= 0.5) {
@@ -468,10 +479,12 @@ std::string FormatMarkdown(const Report& report) {
   }
   md += "\nPer run (final: mean success_final of the last " + last +
         " evaluations; any: the same for success at any step; first: the first evaluation "
-        "with success_final >= 0.5):\n\n";
+        "with success_final >= 0.5; R to success: the mean R over the subtasks begun before "
+        "their episode's first success, where eval.csv has it):\n\n";
   md +=
-      "| run | world | variant | seed | steps | final | any | first | mean R | final distance "
-      "| wall | env steps/s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "| run | world | variant | seed | steps | final | any | first | mean R | R to success | "
+      "final distance | wall | env steps/s "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const GroupSummary& g : report.groups) {
     for (size_t i : g.runs) {
       const RunResult& r = report.runs[i];
@@ -482,8 +495,8 @@ std::string FormatMarkdown(const Report& report) {
             Fixed(s.final_success) + " | " + Fixed(s.any_success) + " | " +
             (std::isfinite(s.first_solved) ? std::to_string(static_cast<int64_t>(s.first_solved))
                                            : "-") +
-            " | " + Fixed(s.reachability, 3) + " | " + Fixed(s.final_distance) + " | " +
-            WallText(r.wall_s) + " | " +
+            " | " + Fixed(s.reachability, 3) + " | " + Fixed(s.r_to_success, 3) + " | " +
+            Fixed(s.final_distance) + " | " + WallText(r.wall_s) + " | " +
             (r.wall_s > 0 ? Fixed(static_cast<double>(r.train_step) / r.wall_s, 0) : "-") + " |\n";
     }
   }

@@ -32,6 +32,9 @@ struct RunResult {
   int64_t train_step = 0;
   // eval.csv, one entry per evaluation.
   std::vector<double> step, success_final, success, final_distance, reachability;
+  // R over the subtasks begun before each episode's first success (eval.csv's r_to_success,
+  // written from 2026-12-24); NaN where the file or a row has none.
+  std::vector<double> r_to_success;
 
   int64_t last_step() const { return step.empty() ? 0 : static_cast<int64_t>(step.back()); }
   bool finished() const { return !step.empty() && last_step() >= budget; }
@@ -81,6 +84,7 @@ struct RunScore {
   double any_success = 0;    // mean success (any step)
   double final_distance = 0;
   double reachability = 0;  // NaN for runs without subgoals (flat SAC)
+  double r_to_success = 0;  // over the evaluations that have it; NaN when none does
   double first_solved = 0;  // first evaluation step with success_final >= 0.5; NaN if none
 };
 RunScore ScoreRun(const RunResult& run, int last_evals = 3);

@@ -71,6 +71,16 @@ TEST_F(ReportTest, ScoreIsTheMeanOfTheLastThreeEvaluations) {
   const RunResult with_train = ReadRunResult(dir.string());
   EXPECT_DOUBLE_EQ(with_train.wall_s, 21);
   EXPECT_EQ(with_train.train_step, 1000);
+  // No r_to_success column (runs before 2026-12-24): NaN. With one, the mean of the last three
+  // evaluations that have it (a resumed run's older rows are empty).
+  EXPECT_TRUE(std::isnan(s.r_to_success));
+  std::ofstream(dir / "eval.csv")
+      << "step,episodes,success_final,success,final_distance,return,reachability,r_to_success,"
+         "wall_s\n100,10,0,1,1.5,-3,0.9,,1\n200,10,1,1,1.5,-3,0.9,,1\n300,10,1,1,1.5,-3,0.9,0.5,"
+         "1\n400,10,1,1,1.5,-3,0.9,0.7,1\n";
+  const RunScore with_column = ScoreRun(ReadRunResult(dir.string()));
+  EXPECT_DOUBLE_EQ(with_column.r_to_success, 0.6);
+  EXPECT_DOUBLE_EQ(with_column.reachability, 0.9);
   // Fewer than three evaluations: those there are.
   const RunResult short_run = ReadRunResult(Run("b", "PointMaze", "brhpo", 2, {{100, 1, 1}}));
   EXPECT_DOUBLE_EQ(ScoreRun(short_run).final_success, 1.0);

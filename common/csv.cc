@@ -40,7 +40,8 @@ std::optional<size_t> FindCsvColumn(const std::vector<std::string>& header,
 }
 
 CsvColumns ReadCsvColumns(const std::string& path, const std::vector<std::string>& names,
-                          const std::string& what, const std::vector<std::string>& required) {
+                          const std::string& what, const std::vector<std::string>& required,
+                          const std::vector<std::string>& optional) {
   std::ifstream in(path);
   if (!in) throw Error(Location{path, 0, 0, ""}, "cannot open the " + what);
   CsvColumns out;
@@ -59,17 +60,20 @@ CsvColumns ReadCsvColumns(const std::string& path, const std::vector<std::string
   }
   std::vector<int> cols;
   std::vector<std::string> fields = SplitCsvLine(line, &cols);
-  std::vector<size_t> index(names.size());
+  const auto listed = [](const std::vector<std::string>& list, const std::string& name) {
+    return std::find(list.begin(), list.end(), name) != list.end();
+  };
+  std::vector<std::optional<size_t>> index(names.size());  // nullopt: an absent optional column
   std::vector<bool> needed(names.size());
   for (size_t k = 0; k < names.size(); ++k) {
     const std::optional<size_t> column = FindCsvColumn(fields, names[k]);
-    if (!column) {
+    if (!column && !listed(optional, names[k])) {
       std::string shown = line;
       if (!shown.empty() && shown.back() == '\r') shown.pop_back();
       throw Error(Location{path, 1, 0, names[k]}, "missing column in the header '" + shown + "'");
     }
-    index[k] = *column;
-    needed[k] = std::find(required.begin(), required.end(), names[k]) != required.end();
+    index[k] = column;
+    needed[k] = listed(required, names[k]);
   }
   const size_t width = fields.size();
   for (int line_no = 2; std::getline(in, line); ++line_no) {
@@ -81,8 +85,13 @@ CsvColumns ReadCsvColumns(const std::string& path, const std::vector<std::string
                                                       std::to_string(fields.size()));
     }
     for (size_t k = 0; k < names.size(); ++k) {
-      const std::string& f = fields[index[k]];
-      const int col = cols[index[k]];
+      if (!index[k]) {
+        out.values[k].push_back(std::nan(""));
+        out.columns[k].push_back(0);
+        continue;
+      }
+      const std::string& f = fields[*index[k]];
+      const int col = cols[*index[k]];
       double v = std::nan("");
       if (!f.empty()) {
         char* end = nullptr;

@@ -31,9 +31,12 @@ struct CsvColumns {
 // Reads the columns `names` of the file at path; an empty field reads as NaN. `what` names the
 // file in the message for one that cannot be opened ("cannot open the <what>"). Throws
 // brhpo::Error located at the file, line, character column and column name: a missing or empty
-// file, a column missing from the header, a row with another number of fields than the
-// header, a field that is not a number, or an empty field in one of the `required` columns.
+// file, a column missing from the header (unless it is one of the `optional` names, which then
+// read as NaN in every row, at character column 0: a column newer than the file), a row with
+// another number of fields than the header, a field that is not a number, or an empty field in
+// one of the `required` columns.
 CsvColumns ReadCsvColumns(const std::string& path, const std::vector<std::string>& names,
-                          const std::string& what, const std::vector<std::string>& required = {});
+                          const std::string& what, const std::vector<std::string>& required = {},
+                          const std::vector<std::string>& optional = {});
 
 }  // namespace brhpo

@@ -115,25 +115,17 @@ RunResult ReadRunResult(const std::string& dir) {
   const double train_step = train.Get("step");
   run.train_step = std::isfinite(train_step) ? static_cast<int64_t>(train_step) : 0;
   // ---- eval.csv
-  const std::string eval_path = (fs::path(dir) / "eval.csv").string();
-  std::vector<std::string> columns = {"step", "success_final", "success", "final_distance",
-                                      "reachability"};
-  {
-    // r_to_success is newer than most committed runs: read it where the header has it.
-    std::ifstream in(eval_path);
-    std::string header;
-    if (in && std::getline(in, header) && FindCsvColumn(SplitCsvLine(header), "r_to_success")) {
-      columns.push_back("r_to_success");
-    }
-  }
-  const CsvColumns csv =
-      ReadCsvColumns(eval_path, columns, "evaluation log", {"step", "success_final", "success"});
+  // r_to_success is newer than most committed runs: NaN where the file has no such column.
+  const CsvColumns csv = ReadCsvColumns(
+      (fs::path(dir) / "eval.csv").string(),
+      {"step", "success_final", "success", "final_distance", "reachability", "r_to_success"},
+      "evaluation log", {"step", "success_final", "success"}, {"r_to_success"});
   run.step = csv.values[0];
   run.success_final = csv.values[1];
   run.success = csv.values[2];
   run.final_distance = csv.values[3];
   run.reachability = csv.values[4];
-  run.r_to_success = columns.size() > 5 ? csv.values[5] : std::vector<double>(csv.rows(), kNaN);
+  run.r_to_success = csv.values[5];
   for (size_t i = 1; i < run.step.size(); ++i) {
     if (!(run.step[i] > run.step[i - 1])) {
       throw Error(Location{csv.path, csv.lines[i], csv.columns[0][i], "step"},

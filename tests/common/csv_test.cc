@@ -75,6 +75,23 @@ TEST(ReadCsvColumns, ReadsNamedColumnsInTheirOrderWithLinesAndNaNForEmpty) {
   EXPECT_EQ(c.columns[0], (std::vector<int>{7, 4}));
 }
 
+// An optional column absent from the header reads as NaN in every row; present, as any other;
+// a column that is not optional must still be there.
+TEST(ReadCsvColumns, AnAbsentOptionalColumnReadsAsNaN) {
+  const std::string old_file = WriteFile("old.csv", "step,r\n10,0.5\n20,0.25\n");
+  const CsvColumns c = ReadCsvColumns(old_file, {"step", "new", "r"}, "log", {}, {"new"});
+  ASSERT_EQ(c.rows(), 2u);
+  EXPECT_EQ(c.values[0], (std::vector<double>{10, 20}));
+  EXPECT_TRUE(std::isnan(c.values[1][0]));
+  EXPECT_TRUE(std::isnan(c.values[1][1]));
+  EXPECT_EQ(c.columns[1], (std::vector<int>{0, 0}));
+  EXPECT_EQ(c.values[2], (std::vector<double>{0.5, 0.25}));
+  const std::string new_file = WriteFile("new.csv", "step,new\n10,3\n");
+  EXPECT_EQ(ReadCsvColumns(new_file, {"step", "new"}, "log", {}, {"new"}).values[1],
+            (std::vector<double>{3}));
+  EXPECT_THROW(ReadCsvColumns(old_file, {"step", "new"}, "log", {}, {"other"}), Error);
+}
+
 TEST(ReadCsvColumns, RefusalsNameTheFileLineColumnAndField) {
   EXPECT_EQ(ErrorOf("/nonexistent/x.csv"), "/nonexistent/x.csv: error: cannot open the log");
   const std::string empty = WriteFile("empty.csv", "");

@@ -360,9 +360,11 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
   // rewards <= 0) and success_final stayed 0 from 550k; normalized, the critic stayed bounded
   // (loss 47-56, Q about -500) and the seed scored 1.00 over its last three evaluations at 1M
   // (bench/results/trials/ams-pre-ego-s2 against trials/ams-raw-s2). Every ant world
-  // shares the robot and its observation.
+  // shares the robot and its observation. The humanoid's observation has the ant's layout
+  // (torso position and orientation, 17 joint angles, their velocities up to tens of rad/s), so
+  // it takes the same normalization; it was not measured raw (bench/README.md, "HumanoidMaze").
   if (name == "AntMazeSmall" || name == "AntMaze" || name == "AntBigMaze" || name == "AntPush" ||
-      name == "AntFall") {
+      name == "AntFall" || name == "HumanoidMaze") {
     c.normalize_obs = true;
   }
   // AntFall: a high-level discount of one episode's horizon (25 subtasks of 20 steps; 1 - 1/25).

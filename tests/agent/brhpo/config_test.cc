@@ -57,7 +57,7 @@ TEST(BrhpoConfig, AWorldOfOnesOwnTakesAntMazesDefaults) {
   EXPECT_TRUE(mine.normalize_obs);
   EXPECT_TRUE(HasOwnDefaults("elsewhere/AntPush.yaml"));
   EXPECT_EQ(DefaultConfigFor("elsewhere/AntPush.yaml").lambda1, 0.5f);
-  EXPECT_FALSE(DefaultConfigFor("HumanoidMaze").normalize_obs);  // its own, not AntMaze's
+  EXPECT_TRUE(HasOwnDefaults("HumanoidMaze"));  // its own, not AntMaze's
   // The paper preset on a world of one's own: AntMaze's column (no automatic high entropy).
   BrhpoConfig paper = mine;
   ApplyPreset(&paper, "paper");
@@ -93,13 +93,13 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
   EXPECT_FALSE(c.normalize_obs);
   EXPECT_TRUE(DefaultConfigFor("Reacher3D").normalize_obs);
   EXPECT_TRUE(DefaultConfigFor("Pusher").normalize_obs);
-  for (const char* ant : {"AntMazeSmall", "AntMaze", "AntBigMaze", "AntPush", "AntFall"}) {
+  for (const char* ant :
+       {"AntMazeSmall", "AntMaze", "AntBigMaze", "AntPush", "AntFall", "HumanoidMaze"}) {
     EXPECT_TRUE(DefaultConfigFor(ant).normalize_obs) << ant;
     BrhpoConfig paper = DefaultConfigFor(ant);
     ApplyPreset(&paper, "paper");
     EXPECT_FALSE(paper.normalize_obs) << ant;
   }
-  EXPECT_FALSE(DefaultConfigFor("HumanoidMaze").normalize_obs);
   EXPECT_EQ(DefaultConfigFor("Reacher3D").high_target_entropy, 0.0f);
   EXPECT_EQ(DefaultConfigFor("Pusher").high_target_entropy, -1.0f);  // unused: fixed alpha
   for (const char* name : {"Reacher3D", "Pusher"}) {                 // the arm keys

@@ -370,7 +370,14 @@ def rot_to_rpy(r):
 
 
 DUMMY_MASS = 0.01     # kg, each frame between two hinges of one MuJoCo body
-DUMMY_INERTIA = 1e-5  # kg m^2 (a 5 cm ball of that mass)
+# kg m^2. At 1e-5 (a 5 cm ball of that mass) the humanoid's physics blew up under full torques
+# (base speed above 100 m/s within a control step, the episode ended as a physics failure: 8 of
+# 20 episodes of bang-bang torques, 20 of 20 with each drawn for 10 steps, and nearly every
+# training episode of the first HumanoidMaze run); at 1e-4 and 1e-3 none did
+# (tests/sim/tasks/physics_failure_test.cc). 1e-3 adds under 1 % to the inertia each hinge
+# moves (robots/README.md, "humanoid").
+DUMMY_INERTIA = 1e-3
+CARRIAGE_INERTIA = 1e-5  # kg m^2, the point's carriage (it only translates)
 
 
 def mj_body(name, pos, geoms, joints=(), children=(), quat=None):
@@ -490,7 +497,7 @@ def point():
     out = [header('point', 'A ball of r 0.25 m and 1 kg on x and y slide joints above a fixed base.')]
     out.append('  <material name="point_red"><color rgba="0.9 0.2 0.2 1"/></material>\n')
     out.append('  <link name="world"/>\n')
-    out.append(link_xml('carriage', [], 'point_red', extra_mass=(DUMMY_MASS, DUMMY_INERTIA)))
+    out.append(link_xml('carriage', [], 'point_red', extra_mass=(DUMMY_MASS, CARRIAGE_INERTIA)))
     out.append(joint_xml('slide_x', 'prismatic', 'world', 'carriage', (0, 0, r), (1, 0, 0),
                          lower=-100, upper=100, effort=5, damping=2, armature=0,
                          comment='the ball centre rides at z = r: it touches the floor'))

@@ -353,6 +353,41 @@ TEST(TaskFallsTest, HumanoidMazeCountsItsFallsAndTheAntWorldsDoNot) {
   }
 }
 
+// The humanoid's physics holds under its full torques. Torques at the action bounds, a sign
+// drawn per joint every 10 control steps: with the 10 g frame links between the hinges of one
+// MuJoCo body at 1e-5 kg m^2 every such episode blew up (base above 100 m/s, a physics
+// failure) within 1000 steps, and a trained policy's first 7-11 steps did it; at 1e-3 none does
+// (robots/models/make_models.py, DUMMY_INERTIA). Joint speeds stay at what torques of that size
+// can give.
+TEST(TaskPhysicsTest, HumanoidSurvivesBangBangTorques) {
+  auto made = MakeEnv("HumanoidMaze");
+  auto* env = dynamic_cast<tasks::MazeEnv*>(made.get());
+  ASSERT_NE(env, nullptr);
+  const BoxSpace& space = env->action_space();
+  Rng rng(11);
+  ResetResult r;
+  StepResult s;
+  Eigen::VectorXf a(env->action_dim());
+  Eigen::VectorXd qd(env->physics().num_joints(env->robot()));
+  double fastest_base = 0.0, fastest_joint = 0.0;
+  for (int episode = 0; episode < 4; ++episode) {
+    env->Reset(rng, GoalMode::kTrain, &r);
+    for (int t = 0; t < 400; ++t) {
+      if (t % 10 == 0) {
+        for (int i = 0; i < a.size(); ++i)
+          a[i] = rng.Uniform() < 0.5 ? space.low[i] : space.high[i];
+      }
+      env->Step(a, &s);
+      ASSERT_FALSE(s.physics_failed) << "episode " << episode << ", step " << t;
+      fastest_base = std::max(fastest_base, env->physics().BaseLinearVelocity(env->robot()).norm());
+      env->physics().GetJointVelocities(env->robot(), qd);
+      fastest_joint = std::max(fastest_joint, qd.cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(fastest_base, 10.0) << "m/s";
+  EXPECT_LT(fastest_joint, 100.0) << "rad/s";  // the knees swing at up to 60 under 80 N m
+}
+
 TEST(TaskFallsTest, FallHeightErrors) {
   const auto error_of = [](const std::string& text) -> std::string {
     try {

@@ -62,6 +62,7 @@ std::string EvalJson(const EvalResult& result, const std::string& path, bool sto
   j["return"] = result.metrics.episode_return;
   j["reachability"] = result.metrics.reachability;
   j["r_to_success"] = result.metrics.r_to_success;
+  j["physics_failed"] = result.metrics.physics_failed;
   j["stochastic"] = stochastic;
   return j.dump();
 }

@@ -14,6 +14,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   ResetResult reset;
   StepResult step;
   double success = 0, success_final = 0, final_distance = 0, total_return = 0, falls = 0;
+  double physics_failures = 0;
   double r_to_success_sum = 0;  // over the subtasks begun before their episode's first success
   int r_to_success_n = 0;
   // Every subtask of every episode (at most ceil(T / k) + 1 an episode).
@@ -91,6 +92,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
     }
     success += any_success ? 1 : 0;
     falls += fell ? 1 : 0;
+    physics_failures += step.physics_failed ? 1 : 0;
     success_final += step.success ? 1 : 0;
     final_distance += step.distance;
     total_return += ret;
@@ -117,6 +119,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   out.metrics.saturation = stats.Saturation();
   out.metrics.subgoal_free = stats.FreeShare();
   out.metrics.fell = env.counts_falls() ? static_cast<float>(falls / n) : std::nanf("");
+  out.metrics.physics_failed = static_cast<float>(physics_failures / n);
   return out;
 }
 
@@ -137,6 +140,10 @@ std::string FormatEvalLine(const std::string& label, const EvalResult& e) {
   text += line;
   if (std::isfinite(m.fell)) {
     std::snprintf(line, sizeof(line), "  fell %.2f", m.fell);
+    text += line;
+  }
+  if (m.physics_failed > 0) {
+    std::snprintf(line, sizeof(line), "  physics failed %.2f", m.physics_failed);
     text += line;
   }
   return text;

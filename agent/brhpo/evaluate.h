@@ -11,7 +11,9 @@
 //   reachability   mean R over the episodes' subtasks (NaN for the flat agent);
 //   r_to_success   mean R over the subtasks begun before the episode's first successful step:
 //                  those an evaluation that stops at success (the released code's) would run,
-//                  so none of the subtasks spent in the goal's ball after it was reached.
+//                  so none of the subtasks spent in the goal's ball after it was reached;
+//   physics_failed share of the episodes the physics ended (StepResult::physics_failed): a
+//                  body too fast, out of the world or non-finite; such an episode is short.
 #pragma once
 
 #include <cstdint>
@@ -61,6 +63,8 @@ struct EvalMetrics {
   // Share of episodes in which the robot was down at some step (GoalEnv::counts_falls); NaN
   // where the world does not count falls.
   float fell = std::numeric_limits<float>::quiet_NaN();
+  // Share of episodes ended by a physics failure (StepResult::physics_failed).
+  float physics_failed = 0;
 };
 
 struct EvalResult {
@@ -80,7 +84,8 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
 
 // One line of an evaluation's metrics, as `brhpo train` and `brhpo eval` print it:
 // "<label> step N: success_final S  (any step A)  final_distance D  return G  reachability R
-// (to success R') (E episodes)", then "  fell F" where the world counts falls.
+// (to success R') (E episodes)", then "  fell F" where the world counts falls and
+// "  physics failed P" where some episode ended in a physics failure.
 std::string FormatEvalLine(const std::string& label, const EvalResult& eval);
 
 }  // namespace brhpo

@@ -204,7 +204,8 @@ void RunDirectory::AppendEval(const EvalResult& eval, double wall_s) {
             << Num(m.success) << ',' << Num(m.final_distance) << ',' << Num(m.episode_return) << ','
             << Num(m.reachability) << ',' << Num(m.r_p50) << ',' << Num(m.r_p90) << ','
             << Num(m.r_max) << ',' << Num(m.saturation) << ',' << Num(m.subgoal_free) << ','
-            << Num(m.fell) << ',' << Num(m.r_to_success) << ',' << Num(wall_s) << '\n';
+            << Num(m.fell) << ',' << Num(m.r_to_success) << ',' << Num(m.physics_failed) << ','
+            << Num(wall_s) << '\n';
   eval_csv_.flush();
   if (!eval_csv_) throw Error(Location{path_ + "/eval.csv", 0, 0, ""}, "write failed");
 }

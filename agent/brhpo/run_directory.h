@@ -59,7 +59,7 @@ inline constexpr const char* kTrainColumns =
     "steps_per_s";
 inline constexpr const char* kEvalColumns =
     "step,episodes,success_final,success,final_distance,return,reachability,r_p50,r_p90,r_max,"
-    "high_saturation,subgoal_free,fell,r_to_success,wall_s";
+    "high_saturation,subgoal_free,fell,r_to_success,physics_failed,wall_s";
 
 // runs/<world stem>/<UTC time YYYYmmdd-HHMMSS>-s<seed>
 std::string DefaultRunDirectory(const BrhpoConfig& config);

@@ -160,8 +160,9 @@ TEST(EvalJson, OneObjectWithTheMetrics) {
   r.metrics.episode_return = -10.0f;
   r.metrics.reachability = 0.75f;
   r.metrics.r_to_success = 0.625f;
+  r.metrics.physics_failed = 0.25f;
   const nlohmann::json j = nlohmann::json::parse(EvalJson(r, "run/x.ckpt", true));
-  EXPECT_EQ(j.size(), 10u);
+  EXPECT_EQ(j.size(), 11u);
   EXPECT_EQ(j.at("checkpoint"), "run/x.ckpt");
   EXPECT_EQ(j.at("step"), 300);
   EXPECT_EQ(j.at("episodes"), 4);
@@ -171,6 +172,7 @@ TEST(EvalJson, OneObjectWithTheMetrics) {
   EXPECT_EQ(j.at("return"), -10.0);
   EXPECT_EQ(j.at("reachability"), 0.75);
   EXPECT_EQ(j.at("r_to_success"), 0.625);
+  EXPECT_EQ(j.at("physics_failed"), 0.25);
   EXPECT_EQ(j.at("stochastic"), true);
 }
 

@@ -3,6 +3,7 @@
 // final distance, the return, and the mean R over the subtasks.
 #include "agent/brhpo/evaluate.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -118,6 +119,25 @@ TEST(Evaluate, RToSuccessCountsEverySubtaskOfAFailedEpisodeAndNoneAfterSuccess) 
     EXPECT_NEAR(r.metrics.r_to_success, 1.0f, 1e-5);
     EXPECT_GT(std::abs(r.metrics.reachability - 1.0f), 1e-3);
   }
+}
+
+// Episodes the physics ended count in physics_failed (a share of the episodes) and end there:
+// their final distance and return are those of their last good step.
+TEST(Evaluate, PhysicsFailuresAreCountedAndEndTheirEpisodes) {
+  testing::ScriptedPathEnv env = ScriptedEnv(/*stop_at_goal=*/false);
+  Rng init(1), rng(2);
+  BrhpoAgent agent(Config(Algo::kBrhpo), EnvSpec::Of(env), init);
+  EXPECT_FLOAT_EQ(Evaluate(env, agent, 4, 0, rng, 0).metrics.physics_failed, 0.0f);
+  env.fail_at = 3;  // episodes 1 and 3 of 4 end at step 3, at psi (0.4, 0) of step 2
+  const EvalResult r = Evaluate(env, agent, 4, 4, rng, 0);
+  EXPECT_FLOAT_EQ(r.metrics.physics_failed, 0.5f);
+  ASSERT_EQ(r.trajectories.size(), 4u);
+  EXPECT_EQ(r.trajectories[0].achieved.size(), 4u);  // the reset and three steps
+  EXPECT_EQ(r.trajectories[1].achieved.size(), 11u);
+  EXPECT_NEAR(r.trajectories[0].final_distance, 0.6f, 1e-5);
+  EXPECT_NEAR(r.trajectories[1].final_distance, 1.0f, 1e-5);
+  EXPECT_NEAR(r.metrics.final_distance, 0.8f, 1e-5);
+  EXPECT_THAT(FormatEvalLine("eval", r), ::testing::EndsWith("(4 episodes)  physics failed 0.50"));
 }
 
 // The policies' means by default: every episode from the same reset picks the same subgoals.

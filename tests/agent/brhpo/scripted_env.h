@@ -3,7 +3,9 @@
 // psi(s_t) = path(t), t = 0..steps (the observation is psi(s) too); the task goal is (1, 0),
 // success within 0.3, dense reward -||psi(s) - goal||, action and subgoal box [-1, 1]^2.
 // Optionally a rule for which goals lie in free space, and whether the episode can be saved
-// (its whole state is t).
+// (its whole state is t). With `fail_at` > 0 every other episode (the first, third, ...) ends
+// at step fail_at as the tasks end bad physics: physics_failed and terminated, the last
+// observation repeated.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,8 +38,11 @@ class ScriptedPathEnv final : public GoalEnv {
   int max_episode_steps() const override { return steps_; }
   float success_radius() const override { return 0.3f; }
   double control_period() const override { return 0.1; }
+  int fail_at = 0;
+
   void Reset(Rng&, GoalMode, ResetResult* out) override {
     t_ = 0;
+    ++episode_;
     out->observation = path_(t_);
     out->achieved_goal = path_(t_);
     out->desired_goal = Goal();
@@ -45,6 +50,17 @@ class ScriptedPathEnv final : public GoalEnv {
   void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) override {
     if (action.size() != 2 || !action.allFinite()) throw Error("Scripted: bad action");
     ++t_;
+    if (fail_at > 0 && episode_ % 2 == 1 && t_ >= fail_at) {
+      out->observation = path_(t_ - 1);
+      out->achieved_goal = path_(t_ - 1);
+      out->distance = (path_(t_ - 1) - Goal()).norm();
+      out->reward = -out->distance;
+      out->success = false;
+      out->terminated = true;
+      out->truncated = false;
+      out->physics_failed = true;
+      return;
+    }
     const Eigen::Vector2f p = path_(t_);
     out->observation = p;
     out->achieved_goal = p;
@@ -76,6 +92,7 @@ class ScriptedPathEnv final : public GoalEnv {
   bool savable_;
   FreeRule free_;
   int t_ = 0;
+  int episode_ = 0;
   BoxSpace box_;
 };
 

@@ -372,10 +372,10 @@ def rot_to_rpy(r):
 DUMMY_MASS = 0.01     # kg, each frame between two hinges of one MuJoCo body
 # kg m^2. At 1e-5 (a 5 cm ball of that mass) the humanoid's physics blew up under full torques
 # (base speed above 100 m/s within a control step, the episode ended as a physics failure: 8 of
-# 20 episodes of bang-bang torques, 20 of 20 with each drawn for 10 steps, and nearly every
-# training episode of the first HumanoidMaze run); at 1e-4 and 1e-3 none did
-# (tests/sim/tasks/physics_failure_test.cc). 1e-3 adds under 1 % to the inertia each hinge
-# moves (robots/README.md, "humanoid").
+# 20 episodes of bang-bang torques, 20 of 20 with each drawn for 10 steps, and 929 of the 1,142
+# training episodes of the first HumanoidMaze run); at 1e-4 and 1e-3 none did
+# (TaskPhysicsTest.HumanoidSurvivesBangBangTorques in tests/sim/tasks/all_tasks_test.cc).
+# 1e-3 adds under 1 % to the inertia each hinge moves (robots/README.md, "humanoid").
 DUMMY_INERTIA = 1e-3
 CARRIAGE_INERTIA = 1e-5  # kg m^2, the point's carriage (it only translates)
 

@@ -50,26 +50,16 @@ class ScriptedPathEnv final : public GoalEnv {
   void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) override {
     if (action.size() != 2 || !action.allFinite()) throw Error("Scripted: bad action");
     ++t_;
-    if (fail_at > 0 && episode_ % 2 == 1 && t_ >= fail_at) {
-      out->observation = path_(t_ - 1);
-      out->achieved_goal = path_(t_ - 1);
-      out->distance = (path_(t_ - 1) - Goal()).norm();
-      out->reward = -out->distance;
-      out->success = false;
-      out->terminated = true;
-      out->truncated = false;
-      out->physics_failed = true;
-      return;
-    }
-    const Eigen::Vector2f p = path_(t_);
+    const bool failed = fail_at > 0 && episode_ % 2 == 1 && t_ >= fail_at;
+    const Eigen::Vector2f p = path_(failed ? t_ - 1 : t_);
     out->observation = p;
     out->achieved_goal = p;
     out->distance = (p - Goal()).norm();
     out->reward = -out->distance;
-    out->success = out->distance <= 0.3f;
-    out->terminated = false;
-    out->truncated = t_ >= steps_;
-    out->physics_failed = false;
+    out->success = !failed && out->distance <= 0.3f;
+    out->terminated = failed;
+    out->truncated = !failed && t_ >= steps_;
+    out->physics_failed = failed;
   }
   float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& a,
                    const Eigen::Ref<const Eigen::VectorXf>& d) const override {

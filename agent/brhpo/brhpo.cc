@@ -55,6 +55,7 @@ EnvSpec EnvSpec::Of(const GoalEnv& env) {
   s.goal_bounds = env.goal_bounds();
   s.goal_reach = env.goal_reach();
   s.max_episode_steps = env.max_episode_steps();
+  s.counts_falls = env.counts_falls();
   s.env = &env;
   return s;
 }
@@ -82,6 +83,12 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
   if (!(spec_.goal_reach.radius >= 0.0f)) {
     throw Error("environment's reach ball has radius " + std::to_string(spec_.goal_reach.radius));
   }
+  if (config_.upright_bonus > 0.0f && !spec_.counts_falls) {
+    throw Error(Location{"", 0, 0, "upright_bonus"},
+                "needs a world that counts falls (a floating-base robot and the world's "
+                "fall_height, as HumanoidMaze): here no step is ever down, so the bonus would "
+                "be a constant");
+  }
   if (config_.high_relabel > 0 && config_.hierarchical()) {
     if (spec_.env == nullptr) throw Error("high_relabel needs the environment's task reward");
     if (spec_.max_episode_steps < 1) throw Error("high_relabel needs the episode length");
@@ -91,9 +98,10 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
     obs_norm_ = std::make_unique<ObsNormalizer>(net_obs_dim_);
     net_input_.setZero(net_obs_dim_);
   }
-  low_ = std::make_unique<Sac>(LevelConfig(config_, net_obs_dim_, d, spec.action_space,
-                                           config_.low_alpha, config_.low_auto_entropy),
-                               init_rng);
+  SacConfig low_config = LevelConfig(config_, net_obs_dim_, d, spec.action_space, config_.low_alpha,
+                                     config_.low_auto_entropy);
+  if (low_config.reward_max) *low_config.reward_max += config_.upright_bonus;
+  low_ = std::make_unique<Sac>(low_config, init_rng);
   low_replay_ =
       std::make_unique<ReplayBuffer>(config_.low_replay, net_obs_dim_, d, spec.action_dim);
   low_batch_ = low_replay_->MakeBatch(config_.batch_size);
@@ -138,6 +146,7 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
   held_obs_.setZero(net_obs_dim_, k);
   held_action_.setZero(spec.action_dim, k);
   held_reward_.setZero(k);
+  held_upright_.setZero(k);
   held_next_obs_.setZero(net_obs_dim_, k);
   held_mask_.setZero(k);
   held_achieved_.setZero(d, k + 1);
@@ -324,6 +333,7 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
   held_obs_.col(j) = obs_;
   held_action_.col(j) = action_;
   held_reward_[j] = -GoalDistance(result.achieved_goal, subgoal_, config_.distance);
+  held_upright_[j] = result.fallen ? 0.0f : config_.upright_bonus;
   held_next_obs_.col(j) = next_obs_;
   held_mask_[j] = mask;
   held_achieved_.col(j + 1) = result.achieved_goal;
@@ -349,8 +359,9 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
 // goal; no subtasks.
 bool BrhpoAgent::ObserveFlat(const StepResult& result, float mask, bool learn) {
   if (learn) {
-    low_replay_->Add(obs_, desired_, action_, config_.low_reward_scale * result.reward, next_obs_,
-                     desired_, mask);
+    const float upright = result.fallen ? 0.0f : config_.upright_bonus;
+    low_replay_->Add(obs_, desired_, action_, config_.low_reward_scale * (result.reward + upright),
+                     next_obs_, desired_, mask);
   }
   return false;
 }
@@ -377,6 +388,13 @@ float ShapedLowReward(const BrhpoConfig& c, const Eigen::VectorXf& held, int n, 
   }
   const float r = c.bonus_r_max > 0.0f ? std::min(reachability, c.bonus_r_max) : reachability;
   return held[j] - lambda2 * r;
+}
+
+// What the low level learns from for transition j: Eq. 8's reward plus upright_bonus where
+// the robot was up after that step.
+float LowReward(const BrhpoConfig& c, const Eigen::VectorXf& held, const Eigen::VectorXf& upright,
+                int n, int j, float reachability) {
+  return ShapedLowReward(c, held, n, j, reachability) + upright[j];
 }
 
 }  // namespace
@@ -414,7 +432,7 @@ void BrhpoAgent::EndSubtask(bool learn, Rng* rng) {
           ? Reachability(subtask_start_, subtask_end_, subgoal_, kind, eps, config_.reach_floor)
           : reachability;
   for (int j = 0; j < n; ++j) {
-    AddLowTransition(j, subgoal_, ShapedLowReward(config_, held_reward_, n, j, learnt_r));
+    AddLowTransition(j, subgoal_, LowReward(config_, held_reward_, held_upright_, n, j, learnt_r));
   }
   if (config_.low_relabel > 0) {
     if (rng == nullptr) throw Error("BrhpoAgent::Observe: low_relabel needs an Rng");
@@ -472,7 +490,8 @@ void BrhpoAgent::RelabelSubtask(int n, Rng& rng) {
       }
       const float r = Reachability(start, end, relabel_goal_, kind, config_.reachability_eps,
                                    config_.reach_floor);
-      AddLowTransition(j, relabel_goal_, ShapedLowReward(config_, relabel_reward_, n, j, r));
+      AddLowTransition(j, relabel_goal_,
+                       LowReward(config_, relabel_reward_, held_upright_, n, j, r));
     }
   }
 }

@@ -46,6 +46,7 @@ struct EnvSpec {
   BoxSpace goal_bounds;          // where psi(s) can lie (goal_dim; +-inf when unbounded)
   GoalEnv::GoalBall goal_reach;  // the ball psi(s) cannot leave (radius +inf when none)
   int max_episode_steps = 0;
+  bool counts_falls = false;  // GoalEnv::counts_falls (for upright_bonus)
   // For the task reward of relabelled goals (GoalEnv::TaskReward); may be null when
   // high_relabel is 0. Not owned; must outlive the agent.
   const GoalEnv* env = nullptr;
@@ -237,6 +238,7 @@ class BrhpoAgent {
   Eigen::MatrixXf held_obs_;               // (obs_dim x k)
   Eigen::MatrixXf held_action_;            // (action_dim x k)
   Eigen::VectorXf held_reward_;            // r_l per step (k)
+  Eigen::VectorXf held_upright_;           // upright_bonus or 0 per step (k)
   Eigen::MatrixXf held_next_obs_;          // (obs_dim x k)
   Eigen::VectorXf held_mask_;              // (k)
   Eigen::MatrixXf held_achieved_;          // psi(s) at subtask steps 0..k (goal_dim x k + 1)

@@ -174,6 +174,7 @@ const std::vector<Key>& Keys() {
     k.push_back(BoolKey("low_goal_relative", &BrhpoConfig::low_goal_relative));
     k.push_back(BoolKey("low_egocentric", &BrhpoConfig::low_egocentric));
     k.push_back(BoolKey("value_cap", &BrhpoConfig::value_cap));
+    k.push_back(FloatKey("upright_bonus", &BrhpoConfig::upright_bonus, 0.0f));
     k.push_back(IntKey("batch_size", &BrhpoConfig::batch_size, 1));
     k.push_back(Int64Key("high_replay", &BrhpoConfig::high_replay, 1));
     k.push_back(Int64Key("low_replay", &BrhpoConfig::low_replay, 1));
@@ -257,6 +258,9 @@ void BrhpoConfig::Validate() const {
     fail("value_cap", "cannot be used with algo=released (its coded low reward is positive)");
   }
   if (value_cap && !(gamma < 1)) fail("value_cap", "needs gamma < 1");
+  if (!(upright_bonus >= 0 && std::isfinite(upright_bonus))) {
+    fail("upright_bonus", "must be a finite number >= 0");
+  }
   if (hierarchical() && low_egocentric && !low_goal_relative) {
     fail("low_egocentric",
          "needs low_goal_relative = true (a low level that does not see where it is cannot "

@@ -126,6 +126,13 @@ struct BrhpoConfig {
   // Reacher3D runs' high critics diverged to Q = +1,900 for rewards <= 0: agent/brhpo/README.md).
   // Not with algo=released, whose coded bonus is positive.
   bool value_cap = false;  //  false   false
+  // Added to the reward of the policy that moves the joints (the low level; the flat `sac`
+  // agent) at every step the robot is up, in a world that counts falls (its `fall_height`:
+  // HumanoidMaze). The distance rewards alone pay a humanoid as much for crawling as for
+  // walking, and it falls at once and lies (agent/brhpo/README.md, "HumanoidMaze"); gym's
+  // humanoid pays 5 a step for staying up. The high level's reward and every reported return
+  // stay the task's. 0 = off.
+  float upright_bonus = 0.0f;  //  0       0
 
   // ---- SAC, both levels (paper appendix) ----
   int batch_size = 128;          // samples per update (paper)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -599,6 +600,99 @@ TEST_F(ScalesTest, LowHindsightCopiesUseLaterPointsOfTheSameSubtask) {
   plain.BeginEpisode(StartAt(ag0));
   Drive(&plain, ag0, 10, Eigen::Vector2f(0.1f, -0.05f), true, rng);
   EXPECT_EQ(plain.low_replay().size(), 10);
+}
+
+// upright_bonus: the policy that moves the joints (the low level, the flat SAC) is paid the
+// bonus for every step the robot is up, originals and hindsight copies alike; the high level's
+// reward stays the task's, and value_cap raises the low level's Q_max by the bonus.
+TEST_F(ScalesTest, UprightBonusPaysTheJointPolicyForStepsUpOnly) {
+  EnvSpec spec = spec_;
+  spec.counts_falls = true;
+  const float bonus = 3.0f;
+  for (Algo algo : {Algo::kBrhpo, Algo::kSac}) {
+    SCOPED_TRACE(AlgoName(algo));
+    std::vector<std::unique_ptr<BrhpoAgent>> agents;
+    for (float b : {0.0f, bonus}) {
+      BrhpoConfig c = Paper();
+      c.algo = algo;
+      c.low_relabel = 2;
+      c.upright_bonus = b;
+      Rng init(3), rng(4);
+      agents.push_back(std::make_unique<BrhpoAgent>(c, spec, init));
+      BrhpoAgent& agent = *agents.back();
+      Eigen::VectorXf ag = Eigen::Vector2f(0, 0);
+      agent.BeginEpisode(StartAt(ag));
+      // 8 steps (two subtasks): the robot is down after steps 2, 3 and 6.
+      for (int j = 0; j < 8; ++j) {
+        agent.Act(Obs(ag, j), ag, ActMode::kRandom, rng);
+        ag = ag + Eigen::Vector2f(0.1f, 0.05f);
+        StepResult r;
+        r.achieved_goal = ag;
+        r.observation = Obs(ag, j + 1);
+        r.reward = -(ag - Eigen::Vector2f(1.5f, 1.5f)).norm();
+        r.fallen = j == 2 || j == 3 || j == 6;
+        r.truncated = j == 7;
+        agent.Observe(r, /*learn=*/true, &rng);
+      }
+    }
+    const ReplayBuffer& without = agents[0]->low_replay();
+    const ReplayBuffer& with = agents[1]->low_replay();
+    ASSERT_EQ(without.size(), with.size());
+    ASSERT_EQ(with.size(), algo == Algo::kSac ? 8 : 8 * 3);
+    Rng pick_a(5), pick_b(5);
+    Batch a = without.MakeBatch(256), b = with.MakeBatch(256);
+    without.Sample(pick_a, &a);
+    with.Sample(pick_b, &b);
+    int up = 0, down = 0;
+    for (int i = 0; i < b.size(); ++i) {
+      ASSERT_EQ(a.obs.col(i), b.obs.col(i));
+      ASSERT_EQ(a.goal.col(i), b.goal.col(i));
+      const int j = static_cast<int>(b.obs(2, i));
+      const bool fallen = j == 2 || j == 3 || j == 6;
+      EXPECT_NEAR(b.reward[i] - a.reward[i], fallen ? 0.0f : bonus, 1e-4f) << "step " << j;
+      (fallen ? down : up) += 1;
+    }
+    EXPECT_GT(up, 0);
+    EXPECT_GT(down, 0);
+    if (algo == Algo::kBrhpo) {
+      Rng pick_c(6), pick_d(6);
+      Batch ha = agents[0]->high_replay()->MakeBatch(64),
+            hb = agents[1]->high_replay()->MakeBatch(64);
+      agents[0]->high_replay()->Sample(pick_c, &ha);
+      agents[1]->high_replay()->Sample(pick_d, &hb);
+      EXPECT_EQ(ha.reward, hb.reward) << "the high level learns from the task's rewards";
+    }
+  }
+  // With value_cap, the low level's Q_max counts the bonus; the high level's does not.
+  BrhpoConfig capped = Paper();
+  capped.value_cap = true;
+  capped.upright_bonus = bonus;
+  BrhpoAgent agent(capped, spec, init_);
+  EXPECT_EQ(*agent.low().config().reward_max, bonus);
+  EXPECT_EQ(*agent.high()->config().reward_max, 0.0f);
+}
+
+TEST_F(ScalesTest, UprightBonusNeedsAWorldThatCountsFalls) {
+  BrhpoConfig c = Paper();
+  c.upright_bonus = 1.0f;
+  ASSERT_FALSE(spec_.counts_falls);
+  try {
+    BrhpoAgent agent(c, spec_, init_);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("upright_bonus: needs a world that counts falls"),
+              std::string::npos)
+        << e.what();
+  }
+  env_.set_fall_below(-1.0f);
+  EXPECT_TRUE(EnvSpec::Of(env_).counts_falls);
+  BrhpoAgent accepted(c, EnvSpec::Of(env_), init_);
+  c.upright_bonus = -1.0f;
+  EXPECT_THROW(c.Validate(), Error);
+  EXPECT_THROW(SetConfigValue(&c, "upright_bonus", "-2"), Error);
+  SetConfigValue(&c, "upright_bonus", "5");
+  EXPECT_EQ(c.upright_bonus, 5.0f);
+  EXPECT_EQ(GetConfigValue(c, "upright_bonus"), "5");
 }
 
 }  // namespace

@@ -63,6 +63,8 @@ std::string EvalJson(const EvalResult& result, const std::string& path, bool sto
   j["reachability"] = result.metrics.reachability;
   j["r_to_success"] = result.metrics.r_to_success;
   j["physics_failed"] = result.metrics.physics_failed;
+  j["fell"] = result.metrics.fell;  // NaN (null) where the world does not count falls
+  j["upright"] = result.metrics.upright;
   j["stochastic"] = stochastic;
   return j.dump();
 }

@@ -14,6 +14,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   ResetResult reset;
   StepResult step;
   double success = 0, success_final = 0, final_distance = 0, total_return = 0, falls = 0;
+  int64_t down_steps = 0, all_steps = 0;
   double physics_failures = 0;
   double r_to_success_sum = 0;  // over the subtasks begun before their episode's first success
   int r_to_success_n = 0;
@@ -59,6 +60,8 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
       ret += step.reward;
       any_success = any_success || step.success;
       fell = fell || step.fallen;
+      down_steps += step.fallen ? 1 : 0;
+      ++all_steps;
       over = step.terminated || step.truncated || step.physics_failed;
       if (recording) traj.achieved.push_back(step.achieved_goal);
       if (ended) {
@@ -119,6 +122,9 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   out.metrics.saturation = stats.Saturation();
   out.metrics.subgoal_free = stats.FreeShare();
   out.metrics.fell = env.counts_falls() ? static_cast<float>(falls / n) : std::nanf("");
+  out.metrics.upright = env.counts_falls() && all_steps > 0
+                            ? static_cast<float>(1.0 - static_cast<double>(down_steps) / all_steps)
+                            : std::nanf("");
   out.metrics.physics_failed = static_cast<float>(physics_failures / n);
   return out;
 }
@@ -139,7 +145,7 @@ std::string FormatEvalLine(const std::string& label, const EvalResult& e) {
   std::snprintf(line, sizeof(line), "  (%d episodes)", m.episodes);
   text += line;
   if (std::isfinite(m.fell)) {
-    std::snprintf(line, sizeof(line), "  fell %.2f", m.fell);
+    std::snprintf(line, sizeof(line), "  fell %.2f  upright %.2f", m.fell, m.upright);
     text += line;
   }
   if (m.physics_failed > 0) {

@@ -63,6 +63,8 @@ struct EvalMetrics {
   // Share of episodes in which the robot was down at some step (GoalEnv::counts_falls); NaN
   // where the world does not count falls.
   float fell = std::numeric_limits<float>::quiet_NaN();
+  // Share of all the evaluation's steps with the robot up (not fallen); NaN as fell.
+  float upright = std::numeric_limits<float>::quiet_NaN();
   // Share of episodes ended by a physics failure (StepResult::physics_failed).
   float physics_failed = 0;
 };
@@ -84,7 +86,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
 
 // One line of an evaluation's metrics, as `brhpo train` and `brhpo eval` print it:
 // "<label> step N: success_final S  (any step A)  final_distance D  return G  reachability R
-// (to success R') (E episodes)", then "  fell F" where the world counts falls and
+// (to success R') (E episodes)", then "  fell F  upright U" where the world counts falls and
 // "  physics failed P" where some episode ended in a physics failure.
 std::string FormatEvalLine(const std::string& label, const EvalResult& eval);
 

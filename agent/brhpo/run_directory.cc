@@ -193,7 +193,7 @@ void RunDirectory::AppendTrain(const EpisodeMetrics& m, double wall_s, double st
              << Num(Mean(u.high_reg_grad, u.high_updates)) << ','
              << Num(Mean(u.low_value_capped, u.low_updates)) << ','
              << Num(Mean(u.high_value_capped, u.high_updates)) << ',' << Num(m.fell) << ','
-             << Num(wall_s) << ',' << Num(steps_per_s) << '\n';
+             << Num(m.upright) << ',' << Num(wall_s) << ',' << Num(steps_per_s) << '\n';
   train_csv_.flush();
   if (!train_csv_) throw Error(Location{path_ + "/train.csv", 0, 0, ""}, "write failed");
 }
@@ -205,7 +205,7 @@ void RunDirectory::AppendEval(const EvalResult& eval, double wall_s) {
             << Num(m.reachability) << ',' << Num(m.r_p50) << ',' << Num(m.r_p90) << ','
             << Num(m.r_max) << ',' << Num(m.saturation) << ',' << Num(m.subgoal_free) << ','
             << Num(m.fell) << ',' << Num(m.r_to_success) << ',' << Num(m.physics_failed) << ','
-            << Num(wall_s) << '\n';
+            << Num(m.upright) << ',' << Num(wall_s) << '\n';
   eval_csv_.flush();
   if (!eval_csv_) throw Error(Location{path_ + "/eval.csv", 0, 0, ""}, "write failed");
 }

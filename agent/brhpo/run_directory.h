@@ -55,11 +55,11 @@ inline constexpr const char* kTrainColumns =
     "low_updates,high_updates,low_critic_loss,low_actor_loss,low_alpha,high_critic_loss,"
     "high_actor_loss,high_alpha,high_reg_term,low_entropy,high_entropy,low_mean_q,high_mean_q,"
     "physics_failed,r_p50,r_p90,r_max,high_saturation,subgoal_norm,reach,subgoal_free,"
-    "subgoal_clipped,high_q_grad,high_reg_grad,low_value_capped,high_value_capped,fell,wall_s,"
-    "steps_per_s";
+    "subgoal_clipped,high_q_grad,high_reg_grad,low_value_capped,high_value_capped,fell,upright,"
+    "wall_s,steps_per_s";
 inline constexpr const char* kEvalColumns =
     "step,episodes,success_final,success,final_distance,return,reachability,r_p50,r_p90,r_max,"
-    "high_saturation,subgoal_free,fell,r_to_success,physics_failed,wall_s";
+    "high_saturation,subgoal_free,fell,r_to_success,physics_failed,upright,wall_s";
 
 // runs/<world stem>/<UTC time YYYYmmdd-HHMMSS>-s<seed>
 std::string DefaultRunDirectory(const BrhpoConfig& config);

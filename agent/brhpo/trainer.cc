@@ -134,6 +134,7 @@ void Trainer::BeginEpisode() {
   episode_return_ = 0;
   episode_success_ = false;
   episode_fell_ = false;
+  episode_down_steps_ = 0;
   episode_stats_.Clear();
   episode_random_ = env_steps_ < config_.start_steps;
   episode_start_step_ = env_steps_;
@@ -164,6 +165,7 @@ bool Trainer::Step() {
   episode_return_ += step_.reward;
   episode_success_ = episode_success_ || step_.success;
   episode_fell_ = episode_fell_ || step_.fallen;
+  episode_down_steps_ += step_.fallen ? 1 : 0;
   if (subtask_ended) {
     const SubtaskSummary& sub = agent_->last_subtask();
     episode_stats_.Add(sub, env_->IsFreeGoal(sub.subgoal));
@@ -209,6 +211,9 @@ void Trainer::EndEpisode(const StepResult& last) {
   m.subgoal_free = episode_stats_.FreeShare();
   m.subgoal_clipped = episode_stats_.ClippedShare();
   m.fell = env_->counts_falls() ? (episode_fell_ ? 1.0f : 0.0f) : std::nanf("");
+  m.upright = env_->counts_falls() && episode_length_ > 0
+                  ? 1.0f - static_cast<float>(episode_down_steps_) / episode_length_
+                  : std::nanf("");
   m.updates = agent_->TakeUpdateTotals();
   episode_finished_ = true;
 

@@ -79,6 +79,8 @@ struct EpisodeMetrics {
   // 1 when the robot was down at some step (GoalEnv::counts_falls: HumanoidMaze), else 0; NaN
   // where the world does not count falls.
   float fell = std::numeric_limits<float>::quiet_NaN();
+  // Share of the episode's steps with the robot up (not fallen); NaN as fell.
+  float upright = std::numeric_limits<float>::quiet_NaN();
 };
 
 class Trainer {
@@ -154,6 +156,7 @@ class Trainer {
   float episode_return_ = 0;
   bool episode_success_ = false;
   bool episode_fell_ = false;
+  int episode_down_steps_ = 0;
   SubtaskStats episode_stats_;  // the episode's subtasks: R, saturation, ...
   bool episode_random_ = false;
   int64_t episode_start_step_ = 0;

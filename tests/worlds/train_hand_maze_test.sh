@@ -42,7 +42,7 @@ head -1 "$run/eval.csv" | grep -q "^step,episodes,success_final,success,final_di
   fail "eval.csv header: $(head -1 "$run/eval.csv")"
 [ "$(cut -d, -f1,2 "$run/eval.csv" | tail -2 | tr '\n' ' ')" = "400,2 800,2 " ] ||
   fail "eval.csv steps: $(cat "$run/eval.csv")"
-finite_but_fell "$run/eval.csv" || fail "non-finite eval numbers (or a fell column): $(cat "$run/eval.csv")"
+finite_but_fell "$run/eval.csv" || fail "non-finite eval numbers (or a fell or upright column): $(cat "$run/eval.csv")"
 # The evaluation episodes ran on the hand-written world's goals, in the file's order (G, A).
 for ep in 0 1; do
   [ -s "$run/trajectories/step_000000800_ep$ep.json" ] || fail "no trajectory of episode $ep"

@@ -58,7 +58,7 @@ done
 [ "$(wc -l < "$run/eval.csv")" = 3 ] || fail "eval.csv rows: $(cat "$run/eval.csv")"
 [ "$(cut -d, -f1,2 "$run/eval.csv" | tail -2 | tr '\n' ' ')" = "300,2 600,2 " ] ||
   fail "eval.csv steps: $(cat "$run/eval.csv")"
-finite_but_fell "$run/eval.csv" || fail "non-finite eval numbers (or a fell column): $(cat "$run/eval.csv")"
-finite_but_fell "$run/train.csv" || fail "non-finite train numbers (or a fell column)"
+finite_but_fell "$run/eval.csv" || fail "non-finite eval numbers (or a fell or upright column): $(cat "$run/eval.csv")"
+finite_but_fell "$run/train.csv" || fail "non-finite train numbers (or a fell or upright column)"
 echo "train_third_party_arm_test: ok"
 cat "$run/eval.csv"

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -161,8 +162,10 @@ TEST(EvalJson, OneObjectWithTheMetrics) {
   r.metrics.reachability = 0.75f;
   r.metrics.r_to_success = 0.625f;
   r.metrics.physics_failed = 0.25f;
+  r.metrics.fell = 0.5f;
+  r.metrics.upright = 0.75f;
   const nlohmann::json j = nlohmann::json::parse(EvalJson(r, "run/x.ckpt", true));
-  EXPECT_EQ(j.size(), 11u);
+  EXPECT_EQ(j.size(), 13u);
   EXPECT_EQ(j.at("checkpoint"), "run/x.ckpt");
   EXPECT_EQ(j.at("step"), 300);
   EXPECT_EQ(j.at("episodes"), 4);
@@ -173,7 +176,14 @@ TEST(EvalJson, OneObjectWithTheMetrics) {
   EXPECT_EQ(j.at("reachability"), 0.75);
   EXPECT_EQ(j.at("r_to_success"), 0.625);
   EXPECT_EQ(j.at("physics_failed"), 0.25);
+  EXPECT_EQ(j.at("fell"), 0.5);
+  EXPECT_EQ(j.at("upright"), 0.75);
   EXPECT_EQ(j.at("stochastic"), true);
+  // Where the world counts no falls both are null.
+  r.metrics.fell = r.metrics.upright = std::nanf("");
+  const nlohmann::json none = nlohmann::json::parse(EvalJson(r, "run/x.ckpt", true));
+  EXPECT_TRUE(none.at("fell").is_null());
+  EXPECT_TRUE(none.at("upright").is_null());
 }
 
 int LineCount(const std::string& path) {

@@ -205,9 +205,11 @@ TEST(Evaluate, FormatEvalLineIsTheCommandsLine) {
             "-42.50  reachability 0.875  (10 episodes)");
   r.metrics.r_to_success = 0.5f;
   r.metrics.fell = 0.25f;
+  r.metrics.upright = 0.875f;
   EXPECT_EQ(FormatEvalLine("eval", r),
             "eval step 5000: success_final 0.50  (any step 0.75)  final_distance 1.250  return "
-            "-42.50  reachability 0.875  (to success 0.500)  (10 episodes)  fell 0.25");
+            "-42.50  reachability 0.875  (to success 0.500)  (10 episodes)  fell 0.25  upright "
+            "0.88");
 }
 
 }  // namespace

@@ -244,9 +244,10 @@ TEST(Trainer, ResumeEqualsUninterrupted) {
 }
 
 // `fell` (train.csv per episode, eval.csv as a share): NaN where the env counts no falls, else
-// whether the robot was down at some step.
+// whether the robot was down at some step; `upright`, the share of steps it was up. Below
+// y = 0 the point (which starts at the origin) is down for part of some episodes.
 TEST(Trainer, FallsAreCountedWhereTheEnvCountsThem) {
-  for (const float below : {std::nanf(""), -10.0f, 10.0f}) {
+  for (const float below : {std::nanf(""), -10.0f, 10.0f, 0.0f}) {
     SCOPED_TRACE("fallen below y = " + std::to_string(below));
     const BrhpoConfig c = TinyConfig(Algo::kBrhpo);
     PointEnv env, eval_env;
@@ -257,18 +258,40 @@ TEST(Trainer, FallsAreCountedWhereTheEnvCountsThem) {
     RunToEnd(&t, &run);
     ASSERT_FALSE(run.episodes.empty());
     ASSERT_FALSE(run.evals.empty());
+    int partly_up = 0;
     for (const EpisodeMetrics& m : run.episodes) {
       if (std::isnan(below)) {
         EXPECT_TRUE(std::isnan(m.fell));
+        EXPECT_TRUE(std::isnan(m.upright));
+      } else if (below == 0.0f) {
+        EXPECT_GE(m.upright, 0.0f);
+        EXPECT_LE(m.upright, 1.0f);
+        EXPECT_EQ(m.fell, m.upright < 1.0f ? 1.0f : 0.0f);
+        // A share of the episode's steps: a whole number of them.
+        const float steps_up = m.upright * static_cast<float>(m.length);
+        EXPECT_NEAR(steps_up, std::round(steps_up), 1e-3f);
+        partly_up += m.upright > 0.0f && m.upright < 1.0f ? 1 : 0;
       } else {
         EXPECT_EQ(m.fell, below > 0 ? 1.0f : 0.0f);  // always down, or never
+        EXPECT_EQ(m.upright, below > 0 ? 0.0f : 1.0f);
       }
+    }
+    if (below == 0.0f) {
+      EXPECT_GT(partly_up, 0);
+      for (const EvalResult& e : run.evals) {
+        EXPECT_GE(e.metrics.upright, 0.0f);
+        EXPECT_LE(e.metrics.upright, 1.0f);
+        EXPECT_GE(e.metrics.fell, e.metrics.upright < 1.0f ? 0.1f : 0.0f);
+      }
+      continue;
     }
     for (const EvalResult& e : run.evals) {
       if (std::isnan(below)) {
         EXPECT_TRUE(std::isnan(e.metrics.fell));
+        EXPECT_TRUE(std::isnan(e.metrics.upright));
         EXPECT_EQ(FormatEvalLine("eval", e).find("fell"), std::string::npos);
       } else {
+        EXPECT_EQ(e.metrics.upright, below > 0 ? 0.0f : 1.0f);
         EXPECT_EQ(e.metrics.fell, below > 0 ? 1.0f : 0.0f);
         EXPECT_NE(FormatEvalLine("eval", e).find(below > 0 ? "  fell 1.00" : "  fell 0.00"),
                   std::string::npos);

@@ -321,9 +321,14 @@ const Eigen::VectorXf& BrhpoAgent::ActLow(const Eigen::VectorXf& obs,
 // default it bootstraps from the last good state like a time limit, so that a failed episode
 // is never worth more (0) than one that goes on.
 bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
-  const bool stops = result.physics_failed ? config_.failure_terminal : result.terminated;
+  // fall_terminal: a fall in training ends the episode, a termination for the joint-moving
+  // policy only (the high level bootstraps through it, as through a time limit).
+  const bool fall_ends = learn && config_.fall_terminal && result.fallen;
+  const bool stops =
+      fall_ends || (result.physics_failed ? config_.failure_terminal : result.terminated);
   const float mask = stops ? 0.0f : 1.0f;
-  const bool episode_over = result.terminated || result.truncated || result.physics_failed;
+  const bool episode_over =
+      result.terminated || result.truncated || result.physics_failed || fall_ends;
   NetObservation(result.observation, result.achieved_goal, &next_obs_);
   if (learn && obs_norm_) obs_norm_->Observe(next_obs_);
 
@@ -341,7 +346,7 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
   subtask_end_ = result.achieved_goal;
   end_obs_ = next_obs_;
   high_reward_ += result.reward;
-  subtask_terminated_ = subtask_terminated_ || mask == 0.0f;
+  subtask_terminated_ = subtask_terminated_ || (mask == 0.0f && !fall_ends);
   if (ep_achieved_.cols() > 0 && ep_steps_ + 1 < ep_achieved_.cols()) {
     ep_achieved_.col(++ep_steps_) = result.achieved_goal;
   }

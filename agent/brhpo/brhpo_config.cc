@@ -175,6 +175,7 @@ const std::vector<Key>& Keys() {
     k.push_back(BoolKey("low_egocentric", &BrhpoConfig::low_egocentric));
     k.push_back(BoolKey("value_cap", &BrhpoConfig::value_cap));
     k.push_back(FloatKey("upright_bonus", &BrhpoConfig::upright_bonus, 0.0f));
+    k.push_back(BoolKey("fall_terminal", &BrhpoConfig::fall_terminal));
     k.push_back(IntKey("batch_size", &BrhpoConfig::batch_size, 1));
     k.push_back(Int64Key("high_replay", &BrhpoConfig::high_replay, 1));
     k.push_back(Int64Key("low_replay", &BrhpoConfig::low_replay, 1));
@@ -260,6 +261,11 @@ void BrhpoConfig::Validate() const {
   if (value_cap && !(gamma < 1)) fail("value_cap", "needs gamma < 1");
   if (!(upright_bonus >= 0 && std::isfinite(upright_bonus))) {
     fail("upright_bonus", "must be a finite number >= 0");
+  }
+  if (fall_terminal && !(upright_bonus > 0)) {
+    fail("fall_terminal",
+         "needs upright_bonus > 0: with the task's negative rewards alone, ending an episode by "
+         "falling would be worth more than going on");
   }
   if (hierarchical() && low_egocentric && !low_goal_relative) {
     fail("low_egocentric",

@@ -133,6 +133,14 @@ struct BrhpoConfig {
   // humanoid pays 5 a step for staying up. The high level's reward and every reported return
   // stay the task's. 0 = off.
   float upright_bonus = 0.0f;  //  0       0
+  // A fall ends the training episode (gym's humanoid resets when it is down): a real
+  // termination for the joint-moving policy, which so loses the upright bonuses it would have
+  // earned, and a time limit for the high level, which bootstraps (its task rewards are all
+  // negative, so a termination would make an early end worth more than going on). Evaluation
+  // episodes go on after a fall, as the task does. Needs upright_bonus > 0, and is exploit-free
+  // only where the bonus outweighs the low level's most negative reward (-D - lambda2 R, about
+  // -27 on HumanoidMaze: D up to 7 m in its +-5 m box, lambda2 R up to 20 with bonus_r_max 2).
+  bool fall_terminal = false;  //  false   false
 
   // ---- SAC, both levels (paper appendix) ----
   int batch_size = 128;          // samples per update (paper)

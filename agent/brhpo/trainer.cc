@@ -172,7 +172,8 @@ bool Trainer::Step() {
   }
   state_.observation = step_.observation;
   state_.achieved_goal = step_.achieved_goal;
-  if (step_.terminated || step_.truncated || step_.physics_failed) EndEpisode(step_);
+  const bool fall_ends = config_.fall_terminal && step_.fallen;  // BrhpoConfig::fall_terminal
+  if (step_.terminated || step_.truncated || step_.physics_failed || fall_ends) EndEpisode(step_);
   if (timed) {
     profile_->total += SteadySeconds() - t0;
     profile_->env += (t1 - t0) + (t3 - t2);  // the reset at an episode start counts as env

@@ -672,6 +672,48 @@ TEST_F(ScalesTest, UprightBonusPaysTheJointPolicyForStepsUpOnly) {
   EXPECT_EQ(*agent.high()->config().reward_max, 0.0f);
 }
 
+// fall_terminal: the fall closes the subtask and the episode; the low level's transition into
+// it is terminal, the high level's bootstraps; in evaluation (learn = false) nothing ends.
+TEST_F(ScalesTest, FallTerminalStopsTheLowLevelsBootstrapOnly) {
+  EnvSpec spec = spec_;
+  spec.counts_falls = true;
+  for (bool terminal : {false, true}) {
+    SCOPED_TRACE(terminal ? "fall_terminal" : "off");
+    BrhpoConfig c = Paper();
+    c.upright_bonus = 1.0f;
+    c.fall_terminal = terminal;
+    Rng init(3), rng(4);
+    BrhpoAgent agent(c, spec, init);
+    for (bool learn : {true, false}) {
+      Eigen::VectorXf ag = Eigen::Vector2f(0, 0);
+      agent.BeginEpisode(StartAt(ag));
+      // k = 4; the robot falls at the second step.
+      for (int j = 0; j < 2; ++j) {
+        agent.Act(Obs(ag, j), ag, ActMode::kRandom, rng);
+        ag = ag + Eigen::Vector2f(0.1f, 0.0f);
+        StepResult r;
+        r.achieved_goal = ag;
+        r.observation = Obs(ag, j + 1);
+        r.reward = -1.0f;
+        r.fallen = j == 1;
+        const bool ended = agent.Observe(r, learn, &rng);
+        EXPECT_EQ(ended, j == 1 && terminal && learn) << "step " << j;
+      }
+    }
+    ASSERT_EQ(agent.low_replay().size(), terminal ? 2 : 0);
+    if (!terminal) continue;
+    Batch b = agent.low_replay().MakeBatch(64);
+    agent.low_replay().Sample(rng, &b);
+    for (int i = 0; i < b.size(); ++i) {
+      EXPECT_EQ(b.mask[i], b.obs(2, i) == 1.0f ? 0.0f : 1.0f);
+    }
+    ASSERT_EQ(agent.high_replay()->size(), 1 + c.high_relabel);
+    Batch h = agent.high_replay()->MakeBatch(8);
+    agent.high_replay()->Sample(rng, &h);
+    for (int i = 0; i < h.size(); ++i) EXPECT_EQ(h.mask[i], 1.0f);
+  }
+}
+
 TEST_F(ScalesTest, UprightBonusNeedsAWorldThatCountsFalls) {
   BrhpoConfig c = Paper();
   c.upright_bonus = 1.0f;

@@ -300,6 +300,50 @@ TEST(Trainer, FallsAreCountedWhereTheEnvCountsThem) {
   }
 }
 
+// fall_terminal: a fall ends the training episode at the step it happens; evaluation episodes
+// go on to the time limit.
+TEST(Trainer, FallTerminalEndsTrainingEpisodesOnly) {
+  for (Algo algo : {Algo::kBrhpo, Algo::kSac}) {
+    SCOPED_TRACE(AlgoName(algo));
+    BrhpoConfig c = TinyConfig(algo);
+    c.upright_bonus = 1.0f;
+    c.fall_terminal = true;
+    c.steps = 400;
+    PointEnv env, eval_env;
+    env.set_fall_below(0.0f);
+    eval_env.set_fall_below(0.0f);
+    Trainer t(c, &env, &eval_env);
+    Recorded run;
+    RunToEnd(&t, &run);
+    int ended_by_falls = 0;
+    for (const EpisodeMetrics& m : run.episodes) {
+      if (m.fell == 1.0f) {
+        ++ended_by_falls;
+        EXPECT_NEAR(m.upright, static_cast<float>(m.length - 1) / m.length, 1e-6f);
+      } else {
+        EXPECT_EQ(m.length, env.max_episode_steps());
+      }
+    }
+    EXPECT_GT(ended_by_falls, 3);
+    ASSERT_FALSE(run.evals.empty());
+    for (const EvalResult& e : run.evals) {
+      ASSERT_FALSE(e.trajectories.empty());
+      EXPECT_EQ(static_cast<int>(e.trajectories[0].achieved.size()),
+                eval_env.max_episode_steps() + 1);
+    }
+  }
+  BrhpoConfig no_bonus = TinyConfig(Algo::kBrhpo);
+  no_bonus.fall_terminal = true;
+  try {
+    no_bonus.Validate();
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fall_terminal: needs upright_bonus > 0"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // KeysIgnoredBy: the keys `brhpo report` and `plot` leave out of a run's group. Changing any
 // one of them changes nothing the run does (every episode's metrics and losses, every
 // evaluation and its recorded subtasks, bit for bit on one machine); changing a key the

@@ -602,6 +602,21 @@ TEST_F(ScalesTest, LowHindsightCopiesUseLaterPointsOfTheSameSubtask) {
   EXPECT_EQ(plain.low_replay().size(), 10);
 }
 
+// One scripted step from step j at *ag: the agent acts (random mode), the point moves by delta
+// and is down after it when `fallen`. Returns what Observe returns (the subtask ended).
+bool StepDown(BrhpoAgent* agent, Eigen::VectorXf* ag, int j, const Eigen::Vector2f& delta,
+              bool fallen, bool truncated, bool learn, Rng& rng) {
+  agent->Act(Obs(*ag, j), *ag, ActMode::kRandom, rng);
+  *ag = *ag + delta;
+  StepResult r;
+  r.achieved_goal = *ag;
+  r.observation = Obs(*ag, j + 1);
+  r.reward = -(*ag - Eigen::Vector2f(1.5f, 1.5f)).norm();
+  r.fallen = fallen;
+  r.truncated = truncated;
+  return agent->Observe(r, learn, &rng);
+}
+
 // upright_bonus: the policy that moves the joints (the low level, the flat SAC) is paid the
 // bonus for every step the robot is up, originals and hindsight copies alike; the high level's
 // reward stays the task's, and value_cap raises the low level's Q_max by the bonus.
@@ -624,15 +639,8 @@ TEST_F(ScalesTest, UprightBonusPaysTheJointPolicyForStepsUpOnly) {
       agent.BeginEpisode(StartAt(ag));
       // 8 steps (two subtasks): the robot is down after steps 2, 3 and 6.
       for (int j = 0; j < 8; ++j) {
-        agent.Act(Obs(ag, j), ag, ActMode::kRandom, rng);
-        ag = ag + Eigen::Vector2f(0.1f, 0.05f);
-        StepResult r;
-        r.achieved_goal = ag;
-        r.observation = Obs(ag, j + 1);
-        r.reward = -(ag - Eigen::Vector2f(1.5f, 1.5f)).norm();
-        r.fallen = j == 2 || j == 3 || j == 6;
-        r.truncated = j == 7;
-        agent.Observe(r, /*learn=*/true, &rng);
+        StepDown(&agent, &ag, j, Eigen::Vector2f(0.1f, 0.05f), j == 2 || j == 3 || j == 6, j == 7,
+                 /*learn=*/true, rng);
       }
     }
     const ReplayBuffer& without = agents[0]->low_replay();
@@ -689,14 +697,8 @@ TEST_F(ScalesTest, FallTerminalStopsTheLowLevelsBootstrapOnly) {
       agent.BeginEpisode(StartAt(ag));
       // k = 4; the robot falls at the second step.
       for (int j = 0; j < 2; ++j) {
-        agent.Act(Obs(ag, j), ag, ActMode::kRandom, rng);
-        ag = ag + Eigen::Vector2f(0.1f, 0.0f);
-        StepResult r;
-        r.achieved_goal = ag;
-        r.observation = Obs(ag, j + 1);
-        r.reward = -1.0f;
-        r.fallen = j == 1;
-        const bool ended = agent.Observe(r, learn, &rng);
+        const bool ended =
+            StepDown(&agent, &ag, j, Eigen::Vector2f(0.1f, 0.0f), j == 1, false, learn, rng);
         EXPECT_EQ(ended, j == 1 && terminal && learn) << "step " << j;
       }
     }

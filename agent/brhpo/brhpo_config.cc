@@ -386,6 +386,17 @@ BrhpoConfig DefaultConfigFor(const std::string& world) {
   // same seed turned to the goal from 450k: 0.6 at 450k, 1.0 at 500k, 0.5-1.0 at most
   // evaluations after (agent/brhpo/README.md, "AntFall").
   if (name == "AntFall") c.high_gamma = 0.96f;
+  // HumanoidMaze: paid for staying up, and reset when down, as gym's humanoid. On the distance
+  // rewards alone the humanoid fell within 10 steps of every reset and lay there: upright 0.00
+  // to 900k (bench/results/learning: the run now in trials/humanoid-distance-only-s1); with a
+  // bonus of 5 and no reset the same (0.01 to 175k, trials/humanoid-upright5-s1: 99 % of its
+  // data was of a humanoid lying down). With a bonus of 30, above the low level's most negative
+  // reward (about -27), and a reset on a fall, its evaluation episodes stood 82 % of their steps
+  // at 800k (bench/README.md, "HumanoidMaze").
+  if (name == "HumanoidMaze") {
+    c.upright_bonus = 30.0f;
+    c.fall_terminal = true;
+  }
   // Reacher3D observes q, the target and qd, not the tip psi(s) (Pusher observes it).
   if (name == "Reacher3D") c.observe_achieved = true;
   if (name == "Pusher") c.high_relabel = 0;  // psi(s) is the tip, the task judges the puck
@@ -456,6 +467,8 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->low_alpha = 0.2f;
   c->high_gamma = 0.0f;
   c->high_alpha = 0.2f;
+  c->upright_bonus = 0.0f;
+  c->fall_terminal = false;
 }
 
 void SetConfigValue(BrhpoConfig* config, const std::string& key, const std::string& value,

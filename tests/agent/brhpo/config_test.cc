@@ -100,6 +100,17 @@ TEST(BrhpoConfig, PresetPaperRestoresTheLiteralConstants) {
     ApplyPreset(&paper, "paper");
     EXPECT_FALSE(paper.normalize_obs) << ant;
   }
+  // Only the humanoid is paid for staying up and reset when down; the paper preset takes both
+  // away.
+  for (const std::string& name : ShippedWorldNames()) {
+    const BrhpoConfig world = DefaultConfigFor(name);
+    EXPECT_EQ(world.upright_bonus, name == "HumanoidMaze" ? 30.0f : 0.0f) << name;
+    EXPECT_EQ(world.fall_terminal, name == "HumanoidMaze") << name;
+    BrhpoConfig paper = world;
+    ApplyPreset(&paper, "paper");
+    EXPECT_EQ(paper.upright_bonus, 0.0f) << name;
+    EXPECT_FALSE(paper.fall_terminal) << name;
+  }
   EXPECT_EQ(DefaultConfigFor("Reacher3D").high_target_entropy, 0.0f);
   EXPECT_EQ(DefaultConfigFor("Pusher").high_target_entropy, -1.0f);  // unused: fixed alpha
   for (const char* name : {"Reacher3D", "Pusher"}) {                 // the arm keys

@@ -211,6 +211,13 @@ void RunDirectory::AppendEval(const EvalResult& eval, double wall_s) {
 }
 
 void RunDirectory::WriteTrajectories(const EvalResult& eval) const {
+  // A run copied without its trajectories (config.txt and a checkpoint) gets the folder back.
+  std::error_code ec;
+  fs::create_directories(fs::path(path_) / "trajectories", ec);
+  if (ec) {
+    throw Error(Location{path_ + "/trajectories", 0, 0, ""},
+                "cannot create the trajectories folder: " + ec.message());
+  }
   for (const Trajectory& t : eval.trajectories) {
     WriteTrajectory(t, path_ + "/trajectories/step_" + Padded(eval.train_step) + "_ep" +
                            std::to_string(t.episode) + ".json");

@@ -167,6 +167,26 @@ TEST_F(BestCheckpointTest, RecordedTrajectoriesOfTheNewestOrAGivenStepByEpisode)
             folder + ": error: --from: no trajectory recorded at steps 300 to 400");
 }
 
+// `brhpo eval --record` on a run directory copied without its trajectories/ folder.
+TEST_F(BestCheckpointTest, WriteTrajectoriesCreatesAMissingFolder) {
+  BrhpoConfig config;
+  config.world = "PointMaze";
+  { RunDirectory::Create(dir_.string(), config); }
+  fs::remove_all(dir_ / "trajectories");
+  EvalResult eval;
+  eval.train_step = 300;
+  Trajectory t;
+  t.task = "PointMaze";
+  t.algo = "brhpo";
+  t.goal_dim = 2;
+  t.episode = 1;
+  t.desired_goal = Eigen::Vector2f(1, 2);
+  t.achieved.push_back(Eigen::Vector2f(0, 0));
+  eval.trajectories.push_back(t);
+  RunDirectory::Open(dir_.string()).WriteTrajectories(eval);
+  EXPECT_TRUE(fs::exists(dir_ / "trajectories" / "step_000000300_ep1.json"));
+}
+
 TEST_F(BestCheckpointTest, FindEvalLogOfARunAFileAndNeither) {
   const std::string run = dir_.string();
   EXPECT_EQ(ErrorOf([&] { FindEvalLog(run); }),

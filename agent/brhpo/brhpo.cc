@@ -323,7 +323,7 @@ const Eigen::VectorXf& BrhpoAgent::ActLow(const Eigen::VectorXf& obs,
 bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
   // fall_terminal: a fall in training ends the episode, a termination for the joint-moving
   // policy only (the high level bootstraps through it, as through a time limit).
-  const bool fall_ends = learn && config_.fall_terminal && result.fallen;
+  const bool fall_ends = learn && FallEndsEpisode(result);
   const bool stops =
       fall_ends || (result.physics_failed ? config_.failure_terminal : result.terminated);
   const float mask = stops ? 0.0f : 1.0f;
@@ -338,7 +338,7 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
   held_obs_.col(j) = obs_;
   held_action_.col(j) = action_;
   held_reward_[j] = -GoalDistance(result.achieved_goal, subgoal_, config_.distance);
-  held_upright_[j] = result.fallen ? 0.0f : config_.upright_bonus;
+  held_upright_[j] = UprightBonus(result);
   held_next_obs_.col(j) = next_obs_;
   held_mask_[j] = mask;
   held_achieved_.col(j + 1) = result.achieved_goal;
@@ -364,9 +364,9 @@ bool BrhpoAgent::Observe(const StepResult& result, bool learn, Rng* rng) {
 // goal; no subtasks.
 bool BrhpoAgent::ObserveFlat(const StepResult& result, float mask, bool learn) {
   if (learn) {
-    const float upright = result.fallen ? 0.0f : config_.upright_bonus;
-    low_replay_->Add(obs_, desired_, action_, config_.low_reward_scale * (result.reward + upright),
-                     next_obs_, desired_, mask);
+    low_replay_->Add(obs_, desired_, action_,
+                     config_.low_reward_scale * (result.reward + UprightBonus(result)), next_obs_,
+                     desired_, mask);
   }
   return false;
 }

@@ -121,6 +121,11 @@ class BrhpoAgent {
   // with high_relabel > 0 (low_relabel > 0) the relabelled copies are drawn from *rng at the
   // episode's (subtask's) end; rng must then be given.
   bool Observe(const StepResult& result, bool learn, Rng* rng = nullptr);
+  // Whether a training step ends its episode beyond the environment's own ends: a fall, with
+  // fall_terminal (Observe, with learn, closes the subtask there; the trainer ends the episode).
+  bool FallEndsEpisode(const StepResult& result) const {
+    return config_.fall_terminal && result.fallen;
+  }
   // The low level's deterministic action (its policy's mean) for the state (obs, psi(s))
   // towards an absolute subgoal of the caller's, as Act would give it under that subgoal.
   // Touches nothing of the episode (no subtask is opened or held): the low-level probe
@@ -177,6 +182,10 @@ class BrhpoAgent {
   // inputs g (or g - psi(s_j) and g - psi(s_j+1) with low_goal_relative).
   void AddLowTransition(int j, const Eigen::VectorXf& g, float reward);
   bool ObserveFlat(const StepResult& result, float mask, bool learn);
+  // upright_bonus where the robot is up after the step, else 0.
+  float UprightBonus(const StepResult& result) const {
+    return result.fallen ? 0.0f : config_.upright_bonus;
+  }
   // [obs; psi(s)] with observe_achieved, obs otherwise, into *out (net_obs_dim_).
   // What the networks see of a net observation: obs itself, or its normalized copy (in
   // net_input_) with normalize_obs.

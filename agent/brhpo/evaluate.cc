@@ -44,7 +44,8 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
       traj.desired_goal = reset.desired_goal;
       traj.achieved.push_back(reset.achieved_goal);
     }
-    bool any_success = false, fell = false;
+    bool any_success = false;
+    int down = 0;  // steps with the robot down
     float ret = 0.0f;
     int t = 0;
     int subtask_start = 0;
@@ -59,9 +60,7 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
       const bool ended = agent.Observe(step, /*learn=*/false);
       ret += step.reward;
       any_success = any_success || step.success;
-      fell = fell || step.fallen;
-      down_steps += step.fallen ? 1 : 0;
-      ++all_steps;
+      down += step.fallen ? 1 : 0;
       over = step.terminated || step.truncated || step.physics_failed;
       if (recording) traj.achieved.push_back(step.achieved_goal);
       if (ended) {
@@ -94,7 +93,9 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
       reset.achieved_goal = step.achieved_goal;
     }
     success += any_success ? 1 : 0;
-    falls += fell ? 1 : 0;
+    falls += down > 0 ? 1 : 0;
+    down_steps += down;
+    all_steps += t;
     physics_failures += step.physics_failed ? 1 : 0;
     success_final += step.success ? 1 : 0;
     final_distance += step.distance;

@@ -133,7 +133,6 @@ void Trainer::BeginEpisode() {
   episode_length_ = 0;
   episode_return_ = 0;
   episode_success_ = false;
-  episode_fell_ = false;
   episode_down_steps_ = 0;
   episode_stats_.Clear();
   episode_random_ = env_steps_ < config_.start_steps;
@@ -164,7 +163,6 @@ bool Trainer::Step() {
   ++episode_length_;
   episode_return_ += step_.reward;
   episode_success_ = episode_success_ || step_.success;
-  episode_fell_ = episode_fell_ || step_.fallen;
   episode_down_steps_ += step_.fallen ? 1 : 0;
   if (subtask_ended) {
     const SubtaskSummary& sub = agent_->last_subtask();
@@ -172,8 +170,10 @@ bool Trainer::Step() {
   }
   state_.observation = step_.observation;
   state_.achieved_goal = step_.achieved_goal;
-  const bool fall_ends = config_.fall_terminal && step_.fallen;  // BrhpoConfig::fall_terminal
-  if (step_.terminated || step_.truncated || step_.physics_failed || fall_ends) EndEpisode(step_);
+  if (step_.terminated || step_.truncated || step_.physics_failed ||
+      agent_->FallEndsEpisode(step_)) {
+    EndEpisode(step_);
+  }
   if (timed) {
     profile_->total += SteadySeconds() - t0;
     profile_->env += (t1 - t0) + (t3 - t2);  // the reset at an episode start counts as env
@@ -211,7 +211,7 @@ void Trainer::EndEpisode(const StepResult& last) {
   m.reach = episode_stats_.Reach();
   m.subgoal_free = episode_stats_.FreeShare();
   m.subgoal_clipped = episode_stats_.ClippedShare();
-  m.fell = env_->counts_falls() ? (episode_fell_ ? 1.0f : 0.0f) : std::nanf("");
+  m.fell = env_->counts_falls() ? (episode_down_steps_ > 0 ? 1.0f : 0.0f) : std::nanf("");
   m.upright = env_->counts_falls() && episode_length_ > 0
                   ? 1.0f - static_cast<float>(episode_down_steps_) / episode_length_
                   : std::nanf("");

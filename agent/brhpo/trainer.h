@@ -155,8 +155,7 @@ class Trainer {
   int episode_length_ = 0;
   float episode_return_ = 0;
   bool episode_success_ = false;
-  bool episode_fell_ = false;
-  int episode_down_steps_ = 0;
+  int episode_down_steps_ = 0;  // steps with the robot down (fell, upright)
   SubtaskStats episode_stats_;  // the episode's subtasks: R, saturation, ...
   bool episode_random_ = false;
   int64_t episode_start_step_ = 0;

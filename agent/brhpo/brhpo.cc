@@ -100,7 +100,7 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
   }
   SacConfig low_config = LevelConfig(config_, net_obs_dim_, d, spec.action_space, config_.low_alpha,
                                      config_.low_auto_entropy);
-  if (low_config.reward_max) *low_config.reward_max += config_.upright_bonus;
+  if (low_config.reward_max) *low_config.reward_max = LowRewardMax();
   low_ = std::make_unique<Sac>(low_config, init_rng);
   low_replay_ =
       std::make_unique<ReplayBuffer>(config_.low_replay, net_obs_dim_, d, spec.action_dim);
@@ -568,6 +568,7 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
     totals_.low_entropy += s.entropy;
     totals_.low_mean_q += s.mean_q;
     totals_.low_value_capped += s.value_capped;
+    totals_.low_value_bound += low_->ValueBound(LowRewardMax(), s.alpha);
   }
   if (!hierarchical()) return;
   if (env_step % config_.HighUpdateEvery() == 0 && high_replay_->size() >= config_.batch_size) {
@@ -585,6 +586,7 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
     totals_.high_q_grad += s.q_grad_norm;
     totals_.high_reg_grad += s.extra_grad_norm;
     totals_.high_value_capped += s.value_capped;
+    totals_.high_value_bound += high_->ValueBound(0.0f, s.alpha);
   }
 }
 

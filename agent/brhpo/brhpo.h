@@ -85,6 +85,9 @@ struct UpdateTotals {
   double high_q_grad = 0, high_reg_grad = 0;
   // Fraction of the critic targets' bootstrapped values above Q_max (value_cap; 0 when off).
   double low_value_capped = 0, high_value_capped = 0;
+  // Sac::ValueBound at each update's temperature, whether value_cap is on or not: the most any
+  // policy can be worth. A mean Q above it is a diverged critic (CriticDivergenceWarning).
+  double low_value_bound = 0, high_value_bound = 0;
 };
 
 // Wall-clock seconds that training steps spend in each of their parts, filled while a
@@ -186,6 +189,9 @@ class BrhpoAgent {
   float UprightBonus(const StepResult& result) const {
     return result.fallen ? 0.0f : config_.upright_bonus;
   }
+  // The most one stored low-level reward can be: the task reward and r_l - lambda2 R are <= 0,
+  // plus upright_bonus, times low_reward_scale. The high level's is 0.
+  float LowRewardMax() const { return config_.low_reward_scale * config_.upright_bonus; }
   // [obs; psi(s)] with observe_achieved, obs otherwise, into *out (net_obs_dim_).
   // What the networks see of a net observation: obs itself, or its normalized copy (in
   // net_input_) with normalize_obs.

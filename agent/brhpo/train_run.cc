@@ -88,7 +88,18 @@ TrainLoopResult TrainRun(const TrainRequest& request, const TrainWorld& world) {
     line.Show(text);
   };
   // Evaluations are printed as they happen, on their own line.
+  // A critic that diverges is named once per level, when its mean Q first passes its bound.
+  bool warned[2] = {false, false};
   options.on_episode = [&](const Trainer& t) {
+    for (int high = 0; high < 2; ++high) {
+      if (warned[high]) continue;
+      const std::string warning = CriticDivergenceWarning(t.last_episode(), t.config(), high);
+      if (warning.empty()) continue;
+      warned[high] = true;
+      line.Break();
+      std::printf("%s\n", warning.c_str());
+      std::fflush(stdout);
+    }
     if (!t.eval_finished()) return;
     last_success = t.last_eval().metrics.success_final;
     line.Break();

@@ -1,6 +1,7 @@
 #include "agent/brhpo/trainer.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "common/clock.h"
@@ -271,6 +272,31 @@ void Trainer::Load(const Checkpoint& checkpoint) {
   update_rng_ = update_rng;
   episode_open_ = false;
   episode_finished_ = eval_finished_ = checkpoint_due_ = false;
+}
+
+std::string CriticDivergenceWarning(const EpisodeMetrics& m, const BrhpoConfig& config, bool high) {
+  const UpdateTotals& u = m.updates;
+  const int64_t n = high ? u.high_updates : u.low_updates;
+  if (n <= 0) return "";
+  const double mean_q = (high ? u.high_mean_q : u.low_mean_q) / static_cast<double>(n);
+  const double bound = (high ? u.high_value_bound : u.low_value_bound) / static_cast<double>(n);
+  if (!(mean_q > bound)) return "";
+  const std::string level = !config.hierarchical() ? "critic"
+                            : high                 ? "high-level critic"
+                                                   : "low-level critic";
+  char head[256];
+  std::snprintf(head, sizeof(head),
+                "warning: step %lld: the %s's mean Q is %+.1f, above %+.1f, the most any policy "
+                "can be worth here (no reward above %g, entropy at most the action box's)",
+                static_cast<long long>(m.step), level.c_str(), mean_q, bound,
+                high ? 0.0 : static_cast<double>(config.low_reward_scale * config.upright_bonus));
+  std::string text = head;
+  text += ": it has diverged, and its policy follows values no reward supports.";
+  text += config.value_cap
+              ? " value_cap is on and did not hold it."
+              : " `--set value_cap=true` caps its targets at that bound (agent/brhpo/README.md, "
+                "\"value_cap\").";
+  return text;
 }
 
 }  // namespace brhpo

@@ -19,6 +19,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "agent/brhpo/brhpo.h"
 #include "agent/brhpo/brhpo_config.h"
@@ -82,6 +83,13 @@ struct EpisodeMetrics {
   // Share of the episode's steps with the robot up (not fallen); NaN as fell.
   float upright = std::numeric_limits<float>::quiet_NaN();
 };
+
+// A warning when one level's critic ended the episode's updates with a mean Q above the most
+// any policy can be worth (UpdateTotals' value bounds, at the updates' temperatures): the
+// critic has diverged, and the policy it trains follows values that no reward supports. high
+// picks the high level's critic, otherwise the low level's (the flat SAC's for --algo sac).
+// Empty when that critic is within its bound or did not update.
+std::string CriticDivergenceWarning(const EpisodeMetrics& m, const BrhpoConfig& config, bool high);
 
 class Trainer {
  public:

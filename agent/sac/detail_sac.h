@@ -55,8 +55,9 @@ class SacImpl {
   std::array<MlpWork, 2> target_work;  // target critic j on [s'; g'; a'] (main thread)
   std::array<MlpWork, 2> critic_work;  // critic j on [s; g; a] (worker) then [s; g; a~] (j)
   Eigen::RowVectorXf y;                // TD target (B)
-  float max_entropy = 0;   // H_max = sum_i log(2 h_i) of the action box (SacConfig::reward_max)
-  float value_capped = 0;  // fraction of the last target's batch above Q_max
+  float max_entropy = 0;  // H_max = sum_i log(2 h_i) of the action box (SacConfig::reward_max)
+  float ValueBound(float reward_max, float alpha) const;  // Sac::ValueBound
+  float value_capped = 0;                  // fraction of the last target's batch above Q_max
   std::array<Eigen::RowVectorXf, 2> q_pi;  // Q_j(s, a~) (B)
   std::array<Eigen::MatrixXf, 2> dq_da;    // dQ_j(s, a~)/da~ (A x B)
   std::array<float, 2> critic_loss{};      // per-critic mean squared TD error

@@ -172,6 +172,10 @@ void SacImpl::CriticPhase(int j, bool apply) {
 
 // Phase 1, calling thread. The critic target, with a' ~ pi(.|s'):
 //   y = r + gamma * mask * (min_j Q'_j(s', a') - alpha log pi(a'|s')).
+float SacImpl::ValueBound(float reward_max, float alpha) const {
+  return (reward_max + config.gamma * alpha * max_entropy) / (1.0f - config.gamma);
+}
+
 void SacImpl::TargetPhase(const Batch& b, float alpha) {
   const int o = config.obs_dim, g = config.goal_dim;
   Eigen::MatrixXf& in = sample_next.work.input();
@@ -190,8 +194,7 @@ void SacImpl::TargetPhase(const Batch& b, float alpha) {
   y = target_work[0].output().row(0).cwiseMin(target_work[1].output().row(0));
   value_capped = 0.0f;
   if (config.reward_max) {
-    const float q_max =
-        (*config.reward_max + config.gamma * alpha * max_entropy) / (1.0f - config.gamma);
+    const float q_max = ValueBound(*config.reward_max, alpha);
     value_capped = static_cast<float>((y.array() > q_max).count()) / static_cast<float>(batch);
     y = y.cwiseMin(q_max);
   }
@@ -325,6 +328,9 @@ Sac& Sac::operator=(Sac&&) noexcept = default;
 
 const SacConfig& Sac::config() const { return impl_->config; }
 float Sac::alpha() const { return std::exp(impl_->log_alpha); }
+float Sac::ValueBound(float reward_max, float alpha) const {
+  return impl_->ValueBound(reward_max, alpha);
+}
 int64_t Sac::update_count() const { return impl_->updates; }
 
 Sac::HandOffs Sac::hand_offs() const {

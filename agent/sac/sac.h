@@ -138,7 +138,11 @@ class Sac {
                const Eigen::Ref<const Eigen::VectorXf>& action);
 
   const SacConfig& config() const;
-  float alpha() const;           // current temperature
+  float alpha() const;  // current temperature
+  // The most any policy in the action box can be worth, from any state, when no reward exceeds
+  // reward_max and the temperature is alpha: (reward_max + gamma * alpha * H_max) / (1 - gamma),
+  // SacConfig::reward_max's Q_max. A mean Q above it means the critic has diverged.
+  float ValueBound(float reward_max, float alpha) const;
   int64_t update_count() const;  // Updates done so far
   // With threads == 2: the update's tasks offered to the worker thread so far, and those the
   // calling thread ran itself because the worker had not claimed them in time (both 0 with one

@@ -678,6 +678,10 @@ TEST_F(ScalesTest, UprightBonusPaysTheJointPolicyForStepsUpOnly) {
   BrhpoAgent agent(capped, spec, init_);
   EXPECT_EQ(*agent.low().config().reward_max, bonus);
   EXPECT_EQ(*agent.high()->config().reward_max, 0.0f);
+  // The stored reward is low_reward_scale * (r + bonus), and so is its bound.
+  capped.low_reward_scale = 2.0f;
+  BrhpoAgent scaled(capped, spec, init_);
+  EXPECT_EQ(*scaled.low().config().reward_max, 2.0f * bonus);
 }
 
 // fall_terminal: the fall closes the subtask and the episode; the low level's transition into

@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "agent/brhpo/run_directory.h"
+#include "agent/sac/detail_sac.h"
 #include "common/atomic_file.h"
 #include "common/csv.h"
 #include "common/trajectory.h"
@@ -692,6 +694,63 @@ TEST(Trainer, ANonFiniteLossStopsTheRunWithAClearError) {
               std::string::npos)
         << message;
     EXPECT_NE(message.find("gave a non-finite loss"), std::string::npos) << message;
+  }
+}
+
+// Each update records its critic's value bound (Sac::ValueBound at the update's temperature),
+// whether value_cap is on or not. A healthy run stays below it, at every episode and both
+// levels; a critic lifted far above it (here by hand: +1,000 on the output bias of both low
+// critics and their targets, for rewards <= 0) is named by CriticDivergenceWarning with its
+// level, its mean Q and the bound, and the other level is not.
+TEST(Trainer, ACriticAboveItsValueBoundIsNamed) {
+  for (Algo algo : {Algo::kBrhpo, Algo::kSac}) {
+    SCOPED_TRACE(AlgoName(algo));
+    const BrhpoConfig c = TinyConfig(algo);
+    PointEnv env, eval_env;
+    Trainer t(c, &env, &eval_env);
+    const float low_bound = t.agent().low().ValueBound(0.0f, c.low_alpha);  // alpha fixed here
+    // The point's box is [-1, 1]^2: H_max = 2 log 2.
+    EXPECT_NEAR(low_bound, c.gamma * c.low_alpha * 2.0f * std::log(2.0f) / (1.0f - c.gamma), 1e-3f);
+    int episodes = 0;
+    while (t.env_steps() < 100 && t.Step()) {
+      if (!t.episode_finished()) continue;
+      const EpisodeMetrics& m = t.last_episode();
+      ++episodes;
+      if (m.updates.low_updates > 0) {
+        EXPECT_NEAR(m.updates.low_value_bound / m.updates.low_updates, low_bound, 1e-3f);
+      }
+      EXPECT_EQ(CriticDivergenceWarning(m, c, false), "");
+      EXPECT_EQ(CriticDivergenceWarning(m, c, true), "");
+    }
+    ASSERT_GE(episodes, 2);
+    detail::SacImpl& low = t.agent().low().impl();
+    const int out = static_cast<int>(c.hidden_layers);  // the output layer's index
+    for (int j = 0; j < 2; ++j) {
+      low.critic[j].b(out).array() += 1000.0f;
+      low.target[j].b(out).array() += 1000.0f;
+    }
+    std::string warning, high_warning = "(none)";
+    while (t.Step()) {
+      if (!t.episode_finished()) continue;
+      warning = CriticDivergenceWarning(t.last_episode(), c, false);
+      high_warning = CriticDivergenceWarning(t.last_episode(), c, true);
+      break;
+    }
+    const std::string level =
+        algo == Algo::kSac ? "the critic's mean Q is +" : "the low-level critic's mean Q is +";
+    EXPECT_NE(warning.find(level), std::string::npos) << warning;
+    char bound_text[32];
+    std::snprintf(bound_text, sizeof(bound_text), "above %+.1f,", low_bound);
+    EXPECT_NE(warning.find(bound_text), std::string::npos) << warning;
+    EXPECT_NE(warning.find("--set value_cap=true"), std::string::npos) << warning;
+    EXPECT_EQ(high_warning, "");
+    // With value_cap on, the warning says the cap did not hold (it caps targets, and the
+    // critic's own output is still far above them after one episode).
+    BrhpoConfig capped = c;
+    capped.value_cap = true;
+    const std::string capped_warning = CriticDivergenceWarning(t.last_episode(), capped, false);
+    EXPECT_NE(capped_warning.find("value_cap is on and did not hold it"), std::string::npos)
+        << capped_warning;
   }
 }
 

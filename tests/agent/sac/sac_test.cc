@@ -246,6 +246,8 @@ TEST(SacTest, RewardMaxCapsTheBootstrappedValueAndCountsTheCappedShare) {
   q.DrawNoise(noise2);
   const SacUpdateStats stats = q.Step(batch, nullptr, /*apply=*/false);
   EXPECT_NEAR(stats.value_capped, 0.5f, 1e-6f);
+  EXPECT_NEAR(capped.ValueBound(*capped_config.reward_max, alpha), q_max,
+              1e-4f * (1.0f + std::abs(q_max)));
   for (int s = 0; s < batch.size(); ++s) {
     const float entropy_part = -alpha * q.sample_next.log_prob[s];
     const float expect =

@@ -111,6 +111,10 @@ class GoalEnv {
     (void)goal;
     return true;
   }
+  // The evaluation goals when GoalMode::kEval draws from a fixed list (a world's eval_goals:
+  // AntBigMaze's near and far goal, Reacher3D's ten targets), in the list's order; empty when the
+  // environment does not declare one. Evaluate breaks success down by them.
+  virtual std::vector<Eigen::VectorXf> eval_goal_points() const { return {}; }
 
   // For each entry of psi(s), the observation entry that holds the same number, or -1 where
   // the observation does not hold it. Mazes: the robot's x and y (and z for 3-D goals) are

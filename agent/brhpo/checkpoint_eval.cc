@@ -66,6 +66,18 @@ std::string EvalJson(const EvalResult& result, const std::string& path, bool sto
   j["fell"] = result.metrics.fell;  // NaN (null) where the world does not count falls
   j["upright"] = result.metrics.upright;
   j["stochastic"] = stochastic;
+  // Per listed evaluation goal (two or more: AntBigMaze's two), else null.
+  nlohmann::json by_goal = nullptr;
+  for (const GoalOutcome& o : result.metrics.by_goal) {
+    nlohmann::json g;
+    g["goal"] = std::vector<float>(o.goal.data(), o.goal.data() + o.goal.size());
+    g["episodes"] = o.episodes;
+    g["success_final"] = o.success_final;  // NaN (null) for a goal no episode asked for
+    g["success"] = o.success;
+    g["final_distance"] = o.final_distance;
+    by_goal.push_back(g);
+  }
+  j["by_goal"] = by_goal;
   return j.dump();
 }
 

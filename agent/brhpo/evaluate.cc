@@ -24,8 +24,22 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
   Rng& act_rng = explore_rng != nullptr ? *explore_rng : unused_noise;
   const ActMode mode = explore_rng != nullptr ? ActMode::kExplore : ActMode::kDeterministic;
 
+  const std::vector<Eigen::VectorXf> points = env.eval_goal_points();
+  std::vector<GoalOutcome>& by_goal = out.metrics.by_goal;
+  if (points.size() >= 2) {
+    for (const Eigen::VectorXf& p : points) by_goal.push_back(GoalOutcome{p, 0, 0, 0, 0});
+  }
+
   for (int e = 0; e < episodes; ++e) {
     env.Reset(rng, GoalMode::kEval, &reset);
+    GoalOutcome* outcome = nullptr;  // the listed goal this episode asks for
+    for (GoalOutcome& o : by_goal) {
+      if (o.goal.size() != reset.desired_goal.size()) continue;
+      if (outcome == nullptr || (o.goal - reset.desired_goal).squaredNorm() <
+                                    (outcome->goal - reset.desired_goal).squaredNorm()) {
+        outcome = &o;
+      }
+    }
     agent.BeginEpisode(reset);
     if (callback) {
       EvalStepInfo info;
@@ -100,6 +114,12 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
     success_final += step.success ? 1 : 0;
     final_distance += step.distance;
     total_return += ret;
+    if (outcome != nullptr) {  // sums here, divided below
+      ++outcome->episodes;
+      outcome->success_final += step.success ? 1.0f : 0.0f;
+      outcome->success += any_success ? 1.0f : 0.0f;
+      outcome->final_distance += step.distance;
+    }
     if (recording) {
       traj.success = any_success;
       traj.success_final = step.success;
@@ -127,6 +147,12 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
                             ? static_cast<float>(1.0 - static_cast<double>(down_steps) / all_steps)
                             : std::nanf("");
   out.metrics.physics_failed = static_cast<float>(physics_failures / n);
+  for (GoalOutcome& o : by_goal) {
+    const float m = o.episodes > 0 ? static_cast<float>(o.episodes) : std::nanf("");
+    o.success_final /= m;
+    o.success /= m;
+    o.final_distance /= m;
+  }
   return out;
 }
 
@@ -152,6 +178,21 @@ std::string FormatEvalLine(const std::string& label, const EvalResult& e) {
   if (m.physics_failed > 0) {
     std::snprintf(line, sizeof(line), "  physics failed %.2f", m.physics_failed);
     text += line;
+  }
+  if (m.by_goal.size() >= 2 && m.by_goal.size() <= 4) {
+    text += "  by goal:";
+    for (size_t i = 0; i < m.by_goal.size(); ++i) {
+      const GoalOutcome& o = m.by_goal[i];
+      text += i == 0 ? " (" : ", (";
+      for (int d = 0; d < o.goal.size(); ++d) {
+        std::snprintf(line, sizeof(line), d == 0 ? "%g" : ", %g", o.goal[d]);
+        text += line;
+      }
+      const int reached =
+          o.episodes > 0 ? static_cast<int>(std::lround(o.success_final * o.episodes)) : 0;
+      std::snprintf(line, sizeof(line), ") %d/%d", reached, o.episodes);
+      text += line;
+    }
   }
   return text;
 }

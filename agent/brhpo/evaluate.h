@@ -45,6 +45,17 @@ struct EvalStepInfo {
 // episode (GoalEnv::RestoreEpisode) before it returns: the low-level probe (low_probe.h) does.
 using EvalStepCallback = std::function<void(const GoalEnv& env, const EvalStepInfo& info)>;
 
+// One evaluation goal's share of the episodes, where the evaluation draws its goals from a fixed
+// list of two or more (GoalEnv::eval_goal_points): the headline success_final averages a goal
+// that is always reached with one that never is (AntBigMaze's near and far goal).
+struct GoalOutcome {
+  Eigen::VectorXf goal;     // the list's point
+  int episodes = 0;         // episodes that asked for it (nearest listed point to their goal)
+  float success_final = 0;  // fractions of those episodes (NaN when there are none)
+  float success = 0;
+  float final_distance = 0;  // their mean
+};
+
 struct EvalMetrics {
   int episodes = 0;
   float success = 0;         // fraction of episodes
@@ -67,6 +78,8 @@ struct EvalMetrics {
   float upright = std::numeric_limits<float>::quiet_NaN();
   // Share of episodes ended by a physics failure (StepResult::physics_failed).
   float physics_failed = 0;
+  // Per listed evaluation goal, in the list's order, when there are two or more; else empty.
+  std::vector<GoalOutcome> by_goal;
 };
 
 struct EvalResult {
@@ -87,7 +100,8 @@ EvalResult Evaluate(GoalEnv& env, BrhpoAgent& agent, int episodes, int record, R
 // One line of an evaluation's metrics, as `brhpo train` and `brhpo eval` print it:
 // "<label> step N: success_final S  (any step A)  final_distance D  return G  reachability R
 // (to success R') (E episodes)", then "  fell F  upright U" where the world counts falls and
-// "  physics failed P" where some episode ended in a physics failure.
+// "  physics failed P" where some episode ended in a physics failure, and with two to four
+// listed evaluation goals "  by goal: (32, 8) 7/7, (66, 0) 0/3" (final successes of episodes).
 std::string FormatEvalLine(const std::string& label, const EvalResult& eval);
 
 }  // namespace brhpo

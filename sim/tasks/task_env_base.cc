@@ -94,6 +94,13 @@ float TaskEnvBase::TaskReward(const Eigen::Ref<const Eigen::VectorXf>& achieved,
   return d <= success_radius() ? 0.0f : -1.0f;
 }
 
+std::vector<Eigen::VectorXf> TaskEnvBase::eval_goal_points() const {
+  std::vector<Eigen::VectorXf> points;
+  points.reserve(spec_.eval_goals.points.size());
+  for (const Eigen::VectorXd& p : spec_.eval_goals.points) points.push_back(p.cast<float>());
+  return points;
+}
+
 void TaskEnvBase::Reset(Rng& rng, GoalMode mode, ResetResult* out) {
   // The goal first, then the physics' start noise, then the per-step noise stream.
   Eigen::VectorXd goal;

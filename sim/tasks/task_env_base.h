@@ -33,6 +33,7 @@ class TaskEnvBase : public TaskEnv {
   void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) override;
   BoxSpace goal_bounds() const override;
   bool IsFreeGoal(const Eigen::Ref<const Eigen::VectorXf>& goal) const override;
+  std::vector<Eigen::VectorXf> eval_goal_points() const override;  // the world's eval_goals
   // Dense: -||achieved - desired||; sparse: 0 if that distance <= success_radius, else -1.
   float TaskReward(const Eigen::Ref<const Eigen::VectorXf>& achieved,
                    const Eigen::Ref<const Eigen::VectorXf>& desired) const override;

@@ -165,7 +165,8 @@ TEST(EvalJson, OneObjectWithTheMetrics) {
   r.metrics.fell = 0.5f;
   r.metrics.upright = 0.75f;
   const nlohmann::json j = nlohmann::json::parse(EvalJson(r, "run/x.ckpt", true));
-  EXPECT_EQ(j.size(), 13u);
+  EXPECT_EQ(j.size(), 14u);
+  EXPECT_TRUE(j.at("by_goal").is_null());  // no listed goals
   EXPECT_EQ(j.at("checkpoint"), "run/x.ckpt");
   EXPECT_EQ(j.at("step"), 300);
   EXPECT_EQ(j.at("episodes"), 4);
@@ -184,6 +185,21 @@ TEST(EvalJson, OneObjectWithTheMetrics) {
   const nlohmann::json none = nlohmann::json::parse(EvalJson(r, "run/x.ckpt", true));
   EXPECT_TRUE(none.at("fell").is_null());
   EXPECT_TRUE(none.at("upright").is_null());
+  // Per listed evaluation goal, in the list's order; a goal no episode asked for has null rates.
+  r.metrics.by_goal = {
+      GoalOutcome{Eigen::Vector2f(32, 8), 3, 1.0f, 1.0f, 2.5f},
+      GoalOutcome{Eigen::Vector2f(66, 0), 0, std::nanf(""), std::nanf(""), std::nanf("")}};
+  const nlohmann::json goals = nlohmann::json::parse(EvalJson(r, "run/x.ckpt", false));
+  ASSERT_TRUE(goals.at("by_goal").is_array());
+  ASSERT_EQ(goals.at("by_goal").size(), 2u);
+  const nlohmann::json& g0 = goals.at("by_goal")[0];
+  EXPECT_EQ(g0.at("goal"), nlohmann::json::parse("[32.0, 8.0]"));
+  EXPECT_EQ(g0.at("episodes"), 3);
+  EXPECT_EQ(g0.at("success_final"), 1.0);
+  EXPECT_EQ(g0.at("success"), 1.0);
+  EXPECT_EQ(g0.at("final_distance"), 2.5);
+  EXPECT_EQ(goals.at("by_goal")[1].at("episodes"), 0);
+  EXPECT_TRUE(goals.at("by_goal")[1].at("success_final").is_null());
 }
 
 int LineCount(const std::string& path) {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -210,6 +211,48 @@ TEST(Evaluate, FormatEvalLineIsTheCommandsLine) {
             "eval step 5000: success_final 0.50  (any step 0.75)  final_distance 1.250  return "
             "-42.50  reachability 0.875  (to success 0.500)  (10 episodes)  fell 0.25  upright "
             "0.88");
+}
+
+// With two or more listed evaluation goals, each one's episodes are counted apart: here the
+// robot stops at (1, 0), so the episodes that ask for (1, 0) end there and those that ask for
+// (2, 0) end 1 m short. The headline 0.5 is 1.0 on one goal and 0.0 on the other; the line names
+// both. One listed goal gives no breakdown.
+TEST(Evaluate, SuccessIsBrokenDownByTheListedEvalGoals) {
+  testing::ScriptedPathEnv env = ScriptedEnv(/*stop_at_goal=*/true);
+  env.eval_goals = {Eigen::Vector2f(1.0f, 0.0f), Eigen::Vector2f(2.0f, 0.0f)};
+  Rng init(1), rng(2);
+  BrhpoAgent agent(Config(Algo::kBrhpo), EnvSpec::Of(env), init);
+  const EvalResult r = Evaluate(env, agent, 5, 0, rng, 10);
+  EXPECT_FLOAT_EQ(r.metrics.success_final, 3.0f / 5.0f);
+  ASSERT_EQ(r.metrics.by_goal.size(), 2u);
+  const GoalOutcome& near = r.metrics.by_goal[0];
+  const GoalOutcome& far = r.metrics.by_goal[1];
+  EXPECT_EQ(near.goal, env.eval_goals[0]);
+  EXPECT_EQ(far.goal, env.eval_goals[1]);
+  EXPECT_EQ(near.episodes, 3);  // episodes 0, 2, 4
+  EXPECT_EQ(far.episodes, 2);
+  EXPECT_FLOAT_EQ(near.success_final, 1.0f);
+  EXPECT_FLOAT_EQ(near.success, 1.0f);
+  EXPECT_NEAR(near.final_distance, 0.0f, 1e-5f);
+  EXPECT_FLOAT_EQ(far.success_final, 0.0f);
+  EXPECT_FLOAT_EQ(far.success, 0.0f);
+  EXPECT_NEAR(far.final_distance, 1.0f, 1e-5f);
+  EXPECT_THAT(FormatEvalLine("eval", r),
+              ::testing::EndsWith("(5 episodes)  by goal: (1, 0) 3/3, (2, 0) 0/2"));
+  // A goal no episode asked for has no rates.
+  const EvalResult one = Evaluate(env, agent, 1, 0, rng, 10);
+  ASSERT_EQ(one.metrics.by_goal.size(), 2u);
+  EXPECT_EQ(one.metrics.by_goal[0].episodes + one.metrics.by_goal[1].episodes, 1);
+  const GoalOutcome& unasked = one.metrics.by_goal[one.metrics.by_goal[0].episodes == 0 ? 0 : 1];
+  EXPECT_TRUE(std::isnan(unasked.success_final));
+  EXPECT_THAT(FormatEvalLine("eval", one), ::testing::HasSubstr(" 0/0"));
+
+  testing::ScriptedPathEnv single = ScriptedEnv(true);
+  single.eval_goals = {Eigen::Vector2f(1.0f, 0.0f)};
+  BrhpoAgent agent2(Config(Algo::kBrhpo), EnvSpec::Of(single), init);
+  const EvalResult s = Evaluate(single, agent2, 2, 0, rng, 10);
+  EXPECT_TRUE(s.metrics.by_goal.empty());
+  EXPECT_EQ(FormatEvalLine("eval", s).find("by goal"), std::string::npos);
 }
 
 }  // namespace

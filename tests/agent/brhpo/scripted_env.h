@@ -5,13 +5,15 @@
 // Optionally a rule for which goals lie in free space, and whether the episode can be saved
 // (its whole state is t). With `fail_at` > 0 every other episode (the first, third, ...) ends
 // at step fail_at as the tasks end bad physics: physics_failed and terminated, the last
-// observation repeated.
+// observation repeated. With `eval_goals` set, evaluation episodes ask for them in turn instead
+// of (1, 0), and eval_goal_points() lists them.
 #pragma once
 
 #include <Eigen/Core>
 #include <functional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "agent/brhpo/brhpo_config.h"
 #include "common/error.h"
@@ -39,13 +41,19 @@ class ScriptedPathEnv final : public GoalEnv {
   float success_radius() const override { return 0.3f; }
   double control_period() const override { return 0.1; }
   int fail_at = 0;
+  std::vector<Eigen::VectorXf> eval_goals;
 
-  void Reset(Rng&, GoalMode, ResetResult* out) override {
+  std::vector<Eigen::VectorXf> eval_goal_points() const override { return eval_goals; }
+  void Reset(Rng&, GoalMode mode, ResetResult* out) override {
     t_ = 0;
     ++episode_;
+    goal_ = Eigen::Vector2f(1.0f, 0.0f);
+    if (mode == GoalMode::kEval && !eval_goals.empty()) {
+      goal_ = eval_goals[static_cast<size_t>(eval_n_++) % eval_goals.size()];
+    }
     out->observation = path_(t_);
     out->achieved_goal = path_(t_);
-    out->desired_goal = Goal();
+    out->desired_goal = goal_;
   }
   void Step(const Eigen::Ref<const Eigen::VectorXf>& action, StepResult* out) override {
     if (action.size() != 2 || !action.allFinite()) throw Error("Scripted: bad action");
@@ -54,7 +62,7 @@ class ScriptedPathEnv final : public GoalEnv {
     const Eigen::Vector2f p = path_(failed ? t_ - 1 : t_);
     out->observation = p;
     out->achieved_goal = p;
-    out->distance = (p - Goal()).norm();
+    out->distance = (p - goal_).norm();
     out->reward = -out->distance;
     out->success = !failed && out->distance <= 0.3f;
     out->terminated = failed;
@@ -76,7 +84,8 @@ class ScriptedPathEnv final : public GoalEnv {
   void RestoreEpisode(const EpisodeState& s) override { t_ = static_cast<int>(s.numbers[0]); }
 
  private:
-  static Eigen::Vector2f Goal() { return Eigen::Vector2f(1.0f, 0.0f); }
+  Eigen::Vector2f goal_ = Eigen::Vector2f(1.0f, 0.0f);
+  int eval_n_ = 0;
   int steps_;
   Path path_;
   bool savable_;

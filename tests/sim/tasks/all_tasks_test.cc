@@ -423,6 +423,13 @@ TEST(TaskGoalsTest, AntBigMazePicksOneOfTwoEvalGoalsAtRandom) {
   }
   EXPECT_GT(a, 5);
   EXPECT_GT(b, 5);
+  // The list an evaluation breaks its success down by (EvalMetrics::by_goal), in the file's
+  // order; a one-goal world lists its goal alone.
+  const std::vector<Eigen::VectorXf> points = env->eval_goal_points();
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0], Eigen::Vector2f(32, 8));
+  EXPECT_EQ(points[1], Eigen::Vector2f(66, 0));
+  EXPECT_EQ(MakeEnv("PointMaze")->eval_goal_points().size(), 1u);
 }
 
 TEST(TaskGoalsTest, Reacher3DEvalTargetsAreAFixedList) {

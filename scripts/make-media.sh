@@ -22,7 +22,10 @@
 # ten evaluation episodes, the first that succeeds as media/antpush-damped.png, the first that
 # fails as media/antpush-damped-fail.png); antfall (an AntFall BrHPO run, AF_RUN, default
 # runs/learning/AntFall-brhpo-s1: the checkpoint AF_CHECKPOINT, default best, its first
-# evaluation episode from above as media/antfall-trained.mp4 and .png); paper-curves (issue 12's rows from the committed
+# evaluation episode from above as media/antfall-trained.mp4 and .png); antbigmaze (the
+# AntBigMaze run ABM_RUN, default runs/learning/AntBigMaze-brhpo-s1, at ABM_CHECKPOINT, default
+# its latest: the first evaluation episode that succeeds as media/antbigmaze-near.png and the
+# first that fails as media/antbigmaze-far.png, from above); paper-curves (issue 12's rows from the committed
 # small files of bench/results/learning, no training: media/pusher-curves.png, BrHPO against
 # flat SAC; media/antpush-curves.png, the same on AntPush; media/antfall-curves.png, AntFall's
 # row against its old defaults' run (bench/results/trials/antfall-olddefaults-s1);
@@ -126,6 +129,20 @@ for part in $parts; do
       [[ -d "$run" ]] || { echo "make-media: no AntFall run at $run (bench/learning.sh paper AntFall)" >&2; exit 1; }
       "$brhpo" render "$run" --checkpoint "${AF_CHECKPOINT:-best}" --episodes 1 --camera top \
         --size 480x480 -o media/antfall-trained.mp4
+      ;;
+    antbigmaze)
+      # The checkpoint ABM_CHECKPOINT (default the run's latest) of the AntBigMaze run ABM_RUN:
+      # its first five evaluation episodes (the evaluation's goals: three near, then two far),
+      # the first that succeeds and the first that fails as stills from above.
+      run=${ABM_RUN:-runs/learning/AntBigMaze-brhpo-s1}
+      [[ -d "$run" ]] || { echo "make-media: no AntBigMaze run at $run (bench/learning.sh paper AntBigMaze)" >&2; exit 1; }
+      log=$("$brhpo" render "$run" --checkpoint "${ABM_CHECKPOINT:-$run/checkpoints/latest.ckpt}" \
+        --episodes 5 --stride 25 --size 800x400 -o runs/media/antbigmaze.mp4)
+      echo "$log"
+      won=$(sed -n 's/^\(runs\/media\/[^ ]*\.png\) (episode [0-9]*: success yes.*/\1/p' <<< "$log" | head -n 1)
+      lost=$(sed -n 's/^\(runs\/media\/[^ ]*\.png\) (episode [0-9]*: success no.*/\1/p' <<< "$log" | head -n 1)
+      if [[ -n "$won" ]]; then cp "$won" media/antbigmaze-near.png; fi
+      if [[ -n "$lost" ]]; then cp "$lost" media/antbigmaze-far.png; fi
       ;;
     paper-curves)
       results=bench/results/learning

@@ -101,6 +101,10 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
   SacConfig low_config = LevelConfig(config_, net_obs_dim_, d, spec.action_space, config_.low_alpha,
                                      config_.low_auto_entropy);
   if (low_config.reward_max) *low_config.reward_max = LowRewardMax();
+  // low_target_entropy per dimension of the [-1, 1]-scaled box, in the env units of log pi.
+  low_config.target_entropy =
+      config_.low_target_entropy * static_cast<float>(spec.action_dim) +
+      (0.5f * (spec.action_space.high - spec.action_space.low)).array().log().sum();
   low_ = std::make_unique<Sac>(low_config, init_rng);
   low_replay_ =
       std::make_unique<ReplayBuffer>(config_.low_replay, net_obs_dim_, d, spec.action_dim);

@@ -193,6 +193,7 @@ const std::vector<Key>& Keys() {
     k.push_back(BoolKey("high_auto_entropy", &BrhpoConfig::high_auto_entropy));
     k.push_back(FloatKey("high_target_entropy", &BrhpoConfig::high_target_entropy, -100.0f));
     k.push_back(BoolKey("low_auto_entropy", &BrhpoConfig::low_auto_entropy));
+    k.push_back(FloatKey("low_target_entropy", &BrhpoConfig::low_target_entropy, -100.0f));
     k.push_back(IntKey("threads", &BrhpoConfig::threads, 1));
     k.push_back(Int64Key("eval_every", &BrhpoConfig::eval_every, 1));
     k.push_back(IntKey("eval_episodes", &BrhpoConfig::eval_episodes, 0));

@@ -165,7 +165,13 @@ struct BrhpoConfig {
   // normalized units of high_normalized the uniform policy has log 2 = 0.69 per dimension).
   float high_target_entropy = -1.0f;
   bool low_auto_entropy = false;  // paper table: off everywhere
-  int threads = 2;                // SAC update threads (1 or 2; results are identical)
+  // The low level's automatic-entropy target per action dimension (low_auto_entropy only), in
+  // the units of its action box scaled to [-1, 1], as high_target_entropy: -1 is SAC's -dim
+  // there, -dim + sum_i log h_i nats of the env's actions (h_i the box's half-widths). SAC's -dim
+  // in the env's own units would, for the ant's +-30 N m, aim 8 nats below 0 against the uniform
+  // policy's 32.8: it would lower alpha until the policy is nearly deterministic.
+  float low_target_entropy = -1.0f;
+  int threads = 2;  // SAC update threads (1 or 2; results are identical)
 
   // ---- Evaluation and the run directory ----
   int64_t eval_every = 25000;  // env steps between evaluations (mazes 25k, arms 4k)

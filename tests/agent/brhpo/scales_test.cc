@@ -190,9 +190,27 @@ TEST_F(ScalesTest, HighTargetEntropyIsPerSubgoalDimension) {
   c.high_auto_entropy = true;
   BrhpoAgent agent(c, spec_, init_);
   EXPECT_FLOAT_EQ(agent.high()->config().ResolvedTargetEntropy(), 0.5f);  // d = 2
-  // Only the high level's: the low SAC keeps -action_dim.
+  // Only the high level's: the low SAC keeps -action_dim (its box is [-1, 1]^2 here).
   EXPECT_FLOAT_EQ(agent.low().config().ResolvedTargetEntropy(),
                   -static_cast<float>(spec_.action_dim));
+}
+
+// low_target_entropy is per action dimension of the box scaled to [-1, 1]: in the env units
+// log pi is taken in (torques of +-30 here), target = t * dim + sum_i log h_i.
+TEST_F(ScalesTest, LowTargetEntropyIsPerDimensionOfTheUnitBox) {
+  EnvSpec spec = spec_;
+  spec.action_space.low = Eigen::Vector2f(-30.0f, -30.0f);
+  spec.action_space.high = Eigen::Vector2f(30.0f, 30.0f);
+  for (Algo algo : {Algo::kBrhpo, Algo::kSac}) {
+    BrhpoConfig c = Paper();
+    c.algo = algo;
+    c.low_auto_entropy = true;
+    EXPECT_NEAR(BrhpoAgent(c, spec, init_).low().config().ResolvedTargetEntropy(),
+                -2.0f + 2.0f * std::log(30.0f), 1e-5f);
+    c.low_target_entropy = 0.5f;
+    EXPECT_NEAR(BrhpoAgent(c, spec, init_).low().config().ResolvedTargetEntropy(),
+                1.0f + 2.0f * std::log(30.0f), 1e-5f);
+  }
 }
 
 TEST_F(ScalesTest, HighGammaIsTheHighLevelsDiscountOnly) {

@@ -100,7 +100,7 @@ BrhpoAgent::BrhpoAgent(const BrhpoConfig& config, const EnvSpec& spec, Rng& init
   }
   SacConfig low_config = LevelConfig(config_, net_obs_dim_, d, spec.action_space, config_.low_alpha,
                                      config_.low_auto_entropy);
-  if (low_config.reward_max) *low_config.reward_max = LowRewardMax();
+  if (low_config.reward_max) *low_config.reward_max = config_.LowRewardMax();
   // low_target_entropy per dimension of the [-1, 1]-scaled box, in the env units of log pi.
   low_config.target_entropy =
       config_.low_target_entropy * static_cast<float>(spec.action_dim) +
@@ -572,7 +572,7 @@ void BrhpoAgent::UpdateAfterStep(int64_t env_step, Rng& rng) {
     totals_.low_entropy += s.entropy;
     totals_.low_mean_q += s.mean_q;
     totals_.low_value_capped += s.value_capped;
-    totals_.low_value_bound += low_->ValueBound(LowRewardMax(), s.alpha);
+    totals_.low_value_bound += low_->ValueBound(config_.LowRewardMax(), s.alpha);
   }
   if (!hierarchical()) return;
   if (env_step % config_.HighUpdateEvery() == 0 && high_replay_->size() >= config_.batch_size) {

@@ -189,9 +189,6 @@ class BrhpoAgent {
   float UprightBonus(const StepResult& result) const {
     return result.fallen ? 0.0f : config_.upright_bonus;
   }
-  // The most one stored low-level reward can be: the task reward and r_l - lambda2 R are <= 0,
-  // plus upright_bonus, times low_reward_scale. The high level's is 0.
-  float LowRewardMax() const { return config_.low_reward_scale * config_.upright_bonus; }
   // [obs; psi(s)] with observe_achieved, obs otherwise, into *out (net_obs_dim_).
   // What the networks see of a net observation: obs itself, or its normalized copy (in
   // net_input_) with normalize_obs.

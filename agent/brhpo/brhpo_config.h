@@ -187,6 +187,10 @@ struct BrhpoConfig {
   float EffectiveLambda2() const;
   bool hierarchical() const { return algo != Algo::kSac; }
   int HighUpdateEvery() const { return high_update_every > 0 ? high_update_every : k; }
+  // The most one stored low-level reward can be: the task reward and r_l - lambda2 R are <= 0,
+  // plus upright_bonus, times low_reward_scale (the high level's is 0). value_cap's and the
+  // divergence warning's bound.
+  float LowRewardMax() const { return low_reward_scale * upright_bonus; }
 };
 
 // Named bundles of settings applied on top of a world's defaults: "paper" (the paper's literal

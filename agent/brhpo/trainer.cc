@@ -289,13 +289,13 @@ std::string CriticDivergenceWarning(const EpisodeMetrics& m, const BrhpoConfig& 
                 "warning: step %lld: the %s's mean Q is %+.1f, above %+.1f, the most any policy "
                 "can be worth here (no reward above %g, entropy at most the action box's)",
                 static_cast<long long>(m.step), level.c_str(), mean_q, bound,
-                high ? 0.0 : static_cast<double>(config.low_reward_scale * config.upright_bonus));
+                high ? 0.0 : static_cast<double>(config.LowRewardMax()));
   std::string text = head;
   text += ": it has diverged, and its policy follows values no reward supports.";
   text += config.value_cap
               ? " value_cap is on and did not hold it."
               : " `--set value_cap=true` caps its targets at that bound (agent/brhpo/README.md, "
-                "\"value_cap\").";
+                "\"A diverged critic is named in the log\").";
   return text;
 }
 

@@ -257,9 +257,13 @@ void BrhpoConfig::Validate() const {
   if (!(high_reward_scale > 0)) fail("high_reward_scale", "must be > 0");
   if (!(low_reward_scale > 0)) fail("low_reward_scale", "must be > 0");
   if (value_cap && algo == Algo::kReleased) {
-    fail("value_cap", "cannot be used with algo=released (its coded low reward is positive)");
+    fail("value_cap",
+         "cannot be used with algo=released (its coded low reward is positive; set "
+         "value_cap=false)");
   }
-  if (value_cap && !(gamma < 1)) fail("value_cap", "needs gamma < 1");
+  if (value_cap && !(gamma < 1)) {
+    fail("value_cap", "needs gamma < 1 (set value_cap=false to bootstrap uncapped)");
+  }
   if (!(upright_bonus >= 0 && std::isfinite(upright_bonus))) {
     fail("upright_bonus", "must be a finite number >= 0");
   }
@@ -470,6 +474,7 @@ void ApplyPreset(BrhpoConfig* c, const std::string& preset) {
   c->high_alpha = 0.2f;
   c->upright_bonus = 0.0f;
   c->fall_terminal = false;
+  c->value_cap = false;
 }
 
 void SetConfigValue(BrhpoConfig* config, const std::string& key, const std::string& value,
@@ -583,15 +588,13 @@ void ApplyConfigFile(BrhpoConfig* config, const std::string& path) {
   ApplyConfigText(config, ReadWholeFile(path), path);
 }
 
-BrhpoConfig ResolveConfig(const ConfigSources& a, const WorldAgentBlock& world_block) {
-  std::string world = a.world;
-  if (world.empty() && !a.config_file.empty()) {
-    BrhpoConfig probe;
-    ApplyConfigFile(&probe, a.config_file);
-    world = probe.world;
-  }
-  if (world.empty()) world = "AntMaze";
+namespace {
+
+// ResolveConfig with value_cap's default replaced by cap_default before any source is applied.
+BrhpoConfig ResolveWithCapDefault(const ConfigSources& a, const WorldAgentBlock& world_block,
+                                  const std::string& world, bool cap_default) {
   BrhpoConfig c = DefaultConfigFor(world);
+  c.value_cap = cap_default;
   if (world_block) {
     for (const auto& [key, value] : world_block(world)) {
       SetConfigValue(&c, key, value, Location{world + " (its agent: block)", 0, 0, key});
@@ -604,6 +607,28 @@ BrhpoConfig ResolveConfig(const ConfigSources& a, const WorldAgentBlock& world_b
   if (a.steps > 0) c.steps = a.steps;
   if (a.seed >= 0) c.seed = static_cast<uint64_t>(a.seed);
   for (const std::string& s : a.sets) ApplyConfigAssignment(&c, s);
+  return c;
+}
+
+}  // namespace
+
+BrhpoConfig ResolveConfig(const ConfigSources& a, const WorldAgentBlock& world_block) {
+  std::string world = a.world;
+  if (world.empty() && !a.config_file.empty()) {
+    BrhpoConfig probe;
+    ApplyConfigFile(&probe, a.config_file);
+    world = probe.world;
+  }
+  if (world.empty()) world = "AntMaze";
+  BrhpoConfig c = ResolveWithCapDefault(a, world_block, world, true);
+  // The released formulas' coded bonus is positive and unbounded (R' = r_l(last) / r_l(first)),
+  // so no value bound exists to cap at: for algo=released value_cap defaults to off. Resolved
+  // again with the other default, a value_cap that no source set follows it; one that a source
+  // set to true stays, and Validate refuses it.
+  if (c.algo == Algo::kReleased && c.value_cap) {
+    BrhpoConfig off = ResolveWithCapDefault(a, world_block, world, false);
+    if (!off.value_cap) c = off;
+  }
   c.Validate();
   return c;
 }

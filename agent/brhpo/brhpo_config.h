@@ -121,11 +121,15 @@ struct BrhpoConfig {
   // not an observation entry).
   bool low_egocentric = false;  //  false   false
   // Both levels' critic targets bootstrap from min(min_j Q'_j, Q_max), the most a policy could
-  // earn when no reward is above 0 (every reward of this project's tasks and of Eq. 8's shaped
-  // low reward; SacConfig::reward_max). Off by default until measured on every task (the
-  // Reacher3D runs' high critics diverged to Q = +1,900 for rewards <= 0: agent/brhpo/README.md).
-  // Not with algo=released, whose coded bonus is positive.
-  bool value_cap = false;  //  false   false
+  // earn when no reward is above LowRewardMax (every reward of this project's tasks and of Eq.
+  // 8's shaped low reward is <= 0, plus upright_bonus; SacConfig::reward_max). A target above
+  // Q_max is an overestimate no policy can realize; capped, the critic cannot feed on its own
+  // overestimates. It acts only then: a run whose targets stay below the bound is bit for bit
+  // the uncapped one (AntMazeSmall seed 1 to 1M; AntFall seed 2 until 697,500), and where a low
+  // critic diverged it held it (AntFall seed 2 from 744k, AntBigMaze at 2.95M, AntMazeSmall at
+  // sigma 0.01; agent/brhpo/README.md, "value_cap is on by default"). Not with algo=released,
+  // whose coded bonus is positive and unbounded: ResolveConfig turns it off there.
+  bool value_cap = true;  //  false   true
   // Added to the reward of the policy that moves the joints (the low level; the flat `sac`
   // agent) at every step the robot is up, in a world that counts falls (its `fall_height`:
   // HumanoidMaze). The distance rewards alone pay a humanoid as much for crawling as for

@@ -347,5 +347,83 @@ TEST(ResolveConfig, EachSourceOverridesTheOnesBeforeIt) {
   }
 }
 
+// value_cap is on by default on every world and for every algorithm but the released formulas
+// (their coded bonus is positive and unbounded: there is no bound to cap at), whichever source
+// names the algorithm; the paper preset takes it off; a source that asks for it with the
+// released formulas is refused, naming the key.
+TEST(ResolveConfig, ValueCapIsOnByDefaultButNotForTheReleasedFormulas) {
+  for (const std::string& name : ShippedWorldNames()) {
+    EXPECT_TRUE(DefaultConfigFor(name).value_cap) << name;
+    BrhpoConfig paper = DefaultConfigFor(name);
+    ApplyPreset(&paper, "paper");
+    EXPECT_FALSE(paper.value_cap) << name;
+  }
+  for (const char* algo : {"brhpo", "noreg", "nobonus", "vanilla", "sac"}) {
+    ConfigSources s;
+    s.world = "AntMazeSmall";
+    s.algo = algo;
+    EXPECT_TRUE(ResolveConfig(s, nullptr).value_cap) << algo;
+  }
+  ConfigSources released;
+  released.world = "AntMazeSmall";
+  released.algo = "released";
+  EXPECT_FALSE(ResolveConfig(released, nullptr).value_cap);
+
+  // The algorithm from a config file, and from the world's agent block.
+  const std::string file = ::testing::TempDir() + "resolve_value_cap_test.txt";
+  auto write = [&](const char* text) {
+    std::FILE* f = std::fopen(file.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(text, f);
+    std::fclose(f);
+  };
+  write("algo = released\n");
+  ConfigSources from_file;
+  from_file.world = "AntMazeSmall";
+  from_file.config_file = file;
+  EXPECT_FALSE(ResolveConfig(from_file, nullptr).value_cap);
+  const WorldAgentBlock block = [](const std::string&) {
+    return std::vector<std::pair<std::string, std::string>>{{"algo", "released"}};
+  };
+  ConfigSources from_block;
+  from_block.world = "AntMazeSmall";
+  EXPECT_FALSE(ResolveConfig(from_block, block).value_cap);
+  // --algo sac after a file that says released: the cap is back on.
+  from_file.algo = "sac";
+  EXPECT_TRUE(ResolveConfig(from_file, nullptr).value_cap);
+
+  // Asked for explicitly, by --set or by the file, with the released formulas: refused.
+  const std::string refused =
+      "error: value_cap: cannot be used with algo=released (its coded low reward is positive; "
+      "set value_cap=false)";
+  ConfigSources set = released;
+  set.sets = {"value_cap=true"};
+  write("algo = released\nvalue_cap = true\n");
+  ConfigSources file_on;
+  file_on.world = "AntMazeSmall";
+  file_on.config_file = file;
+  for (const ConfigSources& bad : {set, file_on}) {
+    try {
+      ResolveConfig(bad, nullptr);
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), refused);
+    }
+  }
+  // gamma = 1 has no bound either: the message says how to go on.
+  ConfigSources undiscounted;
+  undiscounted.world = "AntMazeSmall";
+  undiscounted.sets = {"gamma=1"};
+  try {
+    ResolveConfig(undiscounted, nullptr);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "error: value_cap: needs gamma < 1 (set value_cap=false to bootstrap uncapped)");
+  }
+  undiscounted.sets.push_back("value_cap=false");
+  EXPECT_FALSE(ResolveConfig(undiscounted, nullptr).value_cap);
+}
+
 }  // namespace
 }  // namespace brhpo

@@ -509,7 +509,7 @@ TEST_F(ScalesTest, ValueCapSetsRewardMaxZeroOnBothLevels) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()),
               "error: value_cap: cannot be used with algo=released (its coded low reward is "
-              "positive)");
+              "positive; set value_cap=false)");
   }
 }
 

@@ -35,6 +35,7 @@ BrhpoConfig TinyConfig(Algo algo, const std::string& preset = "paper") {
   c.world = "PointTest";
   ApplyPreset(&c, preset);
   c.algo = algo;
+  if (algo == Algo::kReleased) c.value_cap = false;  // as ResolveConfig resolves it
   c.seed = 5;
   c.k = 5;
   c.batch_size = 16;

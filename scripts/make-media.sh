@@ -150,9 +150,16 @@ for part in $parts; do
         --right final_distance --title "Pusher: BrHPO and flat SAC (mean +- s.e. over the seeds)"
       "$brhpo" plot "$results"/AntPush-{brhpo,sac}-s* -o media/antpush-curves.png --size 900x360 \
         --right final_distance --title "AntPush: BrHPO and flat SAC"
-      "$brhpo" plot "$results"/AntFall-brhpo-s* bench/results/trials/antfall-olddefaults-s1 \
+      # Seed 1 and the uncapped seed 2 share a configuration (value_cap off), seed 2's rerun
+      # with value_cap (the default since 2026-12-25) has its own curve.
+      "$brhpo" plot "$results"/AntFall-brhpo-s* bench/results/trials/antfall-uncapped-s2 \
+        bench/results/trials/antfall-olddefaults-s1 \
         -o media/antfall-curves.png --size 900x360 --right final_distance \
-        --title "AntFall: BrHPO, high_gamma 0.96 (today's default) and 0.99 (the mazes')"
+        --title "AntFall: BrHPO with and without value_cap, and the old high_gamma"
+      "$brhpo" plot "$results"/AntMazeSmall-brhpo-noise_sigma=*-s1 "$results"/AntMazeSmall-brhpo-s1 \
+        bench/results/trials/ams-sig01-uncapped-s1 bench/results/trials/ams-sig10-uncapped-s1 \
+        -o media/stochastic-curves.png --size 900x360 --right final_distance \
+        --title "AntMazeSmall, seed 1: noise sigma 0.01, 0.05, 0.1 and none"
       ablations=()
       # BrHPO under the defaults the ablations ran with (before AntMazeSmall's egocentric low
       # level), then the three variants.

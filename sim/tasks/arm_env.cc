@@ -146,7 +146,8 @@ Eigen::Vector3d ArmEnv::TipPosition() const {
   return physics_->LinkTransform(robot_, tip_link_).translation();
 }
 
-void ArmEnv::ResetPhysics(Rng& rng, const Eigen::VectorXf& /*goal*/) {
+void ArmEnv::ResetPhysics(Rng& rng, const Eigen::VectorXf& /*goal*/,
+                          const Eigen::Vector2d& /*start*/) {
   // The arm at its initial pose (docs/tasks.md, "The original Reacher3D" and "The original
   // Pusher"); Pusher: small joint velocities U(-0.005, 0.005) and the puck at its start plus
   // N(0, sigma^2) per axis.

@@ -43,7 +43,7 @@ class ArmEnv final : public TaskEnvBase {
   Eigen::Vector3d TipPosition() const;
 
  protected:
-  void ResetPhysics(Rng& rng, const Eigen::VectorXf& goal) override;
+  void ResetPhysics(Rng& rng, const Eigen::VectorXf& goal, const Eigen::Vector2d& start) override;
   bool AdvancePhysics(const Eigen::VectorXf& action) override;
   void ApplyNoise(const Eigen::Vector3d& noise) override;
   void Observe(Eigen::VectorXf* observation, Eigen::VectorXf* achieved) override;

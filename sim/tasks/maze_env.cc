@@ -150,7 +150,8 @@ MazeEnv::MazeEnv(WorldSpec spec, RobotModel robot, const EnvOptions& options)
   Init(ActuatorBox(model), observation_dim);
 }
 
-void MazeEnv::ResetPhysics(Rng& rng, const Eigen::VectorXf& /*goal*/) {
+void MazeEnv::ResetPhysics(Rng& rng, const Eigen::VectorXf& /*goal*/,
+                           const Eigen::Vector2d& start) {
   // Blocks, time and commands back to the world as built.
   physics_->SetState(initial_state_);
   const RobotModel& model = physics_->Model(robot_);
@@ -161,6 +162,7 @@ void MazeEnv::ResetPhysics(Rng& rng, const Eigen::VectorXf& /*goal*/) {
   Eigen::Isometry3d pose = base_pose_;
   if (floating_) {
     Eigen::Vector3d p = base_pose_.translation();
+    p.head<2>() += start;
     for (int i = 0; i < 3; ++i) p[i] += rng.Uniform(-r, r);
     const Eigen::Quaterniond q0(base_pose_.linear());
     Eigen::Vector4d wxyz(q0.w(), q0.x(), q0.y(), q0.z());
@@ -173,6 +175,10 @@ void MazeEnv::ResetPhysics(Rng& rng, const Eigen::VectorXf& /*goal*/) {
   for (int i = 0; i < num_joints_; ++i) {
     q_[i] = model.joints[static_cast<size_t>(joints[static_cast<size_t>(i)])].initial_position +
             rng.Uniform(-r, r);
+  }
+  if (!floating_) {  // the point robot's slides carry its (x, y)
+    q_[slide_x_] += sign_x_ * start.x();
+    q_[slide_y_] += sign_y_ * start.y();
   }
   Eigen::Vector3d v = Eigen::Vector3d::Zero(), w_body = Eigen::Vector3d::Zero();
   if (floating_) {

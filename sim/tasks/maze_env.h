@@ -46,7 +46,7 @@ class MazeEnv final : public TaskEnvBase {
   bool floating_base() const { return floating_; }
 
  protected:
-  void ResetPhysics(Rng& rng, const Eigen::VectorXf& goal) override;
+  void ResetPhysics(Rng& rng, const Eigen::VectorXf& goal, const Eigen::Vector2d& start) override;
   bool AdvancePhysics(const Eigen::VectorXf& action) override;
   void ApplyNoise(const Eigen::Vector3d& noise) override;
   void Observe(Eigen::VectorXf* observation, Eigen::VectorXf* achieved) override;

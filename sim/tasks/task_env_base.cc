@@ -102,17 +102,20 @@ std::vector<Eigen::VectorXf> TaskEnvBase::eval_goal_points() const {
 }
 
 void TaskEnvBase::Reset(Rng& rng, GoalMode mode, ResetResult* out) {
-  // The goal first, then the physics' start noise, then the per-step noise stream.
+  // The goal first, then the training start (no draw unless the world's train_starts asks for
+  // one), then the physics' start noise, then the per-step noise stream.
   Eigen::VectorXd goal;
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
   if (mode == GoalMode::kTrain) {
     goal = SampleTrainingGoal(spec_, rng);
+    start = SampleTrainingStart(spec_, rng);
   } else if (spec_.eval_goals.pick == EvalPick::kCycle) {
     goal = EvalGoal(spec_, eval_episode_++);
   } else {
     goal = EvalGoal(spec_, rng);
   }
   goal_ = goal.cast<float>();
-  ResetPhysics(rng, goal_);
+  ResetPhysics(rng, goal_, start);
   noise_rng_ = Rng(rng.Split());
   steps_ = 0;
   running_ = true;

@@ -64,8 +64,11 @@ class TaskEnvBase : public TaskEnv {
   void Init(BoxSpace action_space, int observation_dim);
 
   // --- Hooks ---
-  // Puts the physics at the start of an episode (start noise from rng) for the goal `goal`.
-  virtual void ResetPhysics(Rng& rng, const Eigen::VectorXf& goal) = 0;
+  // Puts the physics at the start of an episode (start noise from rng) for the goal `goal`,
+  // with the robot moved by `start` in (x, y) from where the world puts it (a maze's training
+  // start, SampleTrainingStart; zero in evaluation and in every arm world).
+  virtual void ResetPhysics(Rng& rng, const Eigen::VectorXf& goal,
+                            const Eigen::Vector2d& start) = 0;
   // One control step with the clipped action (action_dim). Returns false when the physics
   // failed (non-finite state or a body outside the world).
   virtual bool AdvancePhysics(const Eigen::VectorXf& action) = 0;

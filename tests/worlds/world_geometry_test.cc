@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <set>
+#include <utility>
 
 #include "worlds/loader/world_loader.h"
 
@@ -154,6 +157,38 @@ TEST(WorldGeometry, SamplingIsDeterministicPerRngState) {
     differs |= ga != SampleTrainingGoal(w, c);
   }
   EXPECT_TRUE(differs);
+}
+
+TEST(WorldGeometry, TrainingStartsAreFloorCellCentres) {
+  // The start cell by default, without a draw; with `free`, every floor cell's centre and
+  // nothing else: not a wall, not the chasm, not the block's cell (AntFall's layout).
+  const WorldSpec fall = LoadWorldByName("AntFall");
+  Rng r(5), untouched(5);
+  EXPECT_EQ(SampleTrainingStart(fall, r), Eigen::Vector2d::Zero());
+  EXPECT_TRUE(r == untouched);
+
+  WorldSpec w = fall;
+  w.train_starts = StartSampling::kFreeCells;
+  std::set<std::pair<int, int>> floor, seen;
+  for (int i = 0; i < w.grid.rows; ++i) {
+    for (int j = 0; j < w.grid.cols; ++j) {
+      const CellKind k = w.grid.At(i, j);
+      if (k == CellKind::kFree || k == CellKind::kStart || k == CellKind::kGoal) {
+        floor.insert({i, j});
+      }
+    }
+  }
+  ASSERT_GT(floor.size(), 3u);
+  Rng rng(7);
+  for (int n = 0; n < 2000; ++n) {
+    const Eigen::Vector2d s = SampleTrainingStart(w, rng);
+    const std::optional<CellIndex> cell = CellAt(w, s.x(), s.y());
+    ASSERT_TRUE(cell.has_value());
+    ASSERT_TRUE(floor.count({cell->row, cell->col})) << "row " << cell->row << " col " << cell->col;
+    EXPECT_EQ(s, CellCenter(w, *cell));
+    seen.insert({cell->row, cell->col});
+  }
+  EXPECT_EQ(seen, floor);
 }
 
 TEST(WorldGeometry, EvalGoalCyclesByIndex) {

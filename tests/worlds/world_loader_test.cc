@@ -46,6 +46,7 @@ TEST(WorldLoader, MinimalFileGetsTheDocumentedDefaults) {
   EXPECT_EQ(w.robot.base_offset, Eigen::Vector3d::Zero());
   EXPECT_EQ(w.goal_dim, 2);
   EXPECT_EQ(w.train_goals.kind, GoalSampling::kFreeCells);
+  EXPECT_EQ(w.train_starts, StartSampling::kStartCell);
   ASSERT_EQ(w.eval_goals.points.size(), 1u);
   EXPECT_EQ(w.eval_goals.points[0], Eigen::Vector2d(16, 0));
   EXPECT_EQ(w.eval_goals.pick, EvalPick::kCycle);
@@ -246,6 +247,21 @@ TEST(WorldLoaderErrors, TrainingGoalSampling) {
             "'normal', got 'boxes' (did you mean 'box'?)");
   EXPECT_EQ(ErrorOf(kGrid + "train_goals: {sample: list}\n"),
             "w.yaml:5:14: error: train_goals: 'sample: list' needs 'points'");
+}
+
+TEST(WorldLoader, TrainingStarts) {
+  EXPECT_EQ(LoadWorldFromString(kGrid + "train_starts: free\n", "w.yaml").train_starts,
+            StartSampling::kFreeCells);
+  EXPECT_EQ(LoadWorldFromString(kGrid + "train_starts: start\n", "w.yaml").train_starts,
+            StartSampling::kStartCell);
+  EXPECT_EQ(ErrorOf(kGrid + "train_starts: anywhere\n"),
+            "w.yaml:5:15: error: train_starts: expected one of 'start', 'free', got 'anywhere'");
+  EXPECT_EQ(ErrorOf(kGrid + "train_starts: fre\n"),
+            "w.yaml:5:15: error: train_starts: expected one of 'start', 'free', got 'fre' (did "
+            "you mean 'free'?)");
+  EXPECT_EQ(ErrorOf("kind: arm\nrobot: robots/models/arm/arm.urdf\ntrain_goals: {sample: list, "
+                    "points: [[0, 0, 0]]}\ntrain_starts: free\n"),
+            "w.yaml:4:1: error: train_starts: only for maze worlds (kind is arm)");
 }
 
 // ---- Block checks ---------------------------------------------------------------------------

@@ -89,6 +89,16 @@ TEST(WorldReport, TextPreviewDrawsTheGridWithCoordinates) {
   EXPECT_NE(arm.find("training goals: normal mean (0, 0.25, 0) sigma (0.1, 0.1, 0.1)"),
             std::string::npos)
       << arm;
+  EXPECT_EQ(text.find("training starts"), std::string::npos) << text;
+  WorldSpec anywhere = LoadWorldByName("AntPush");
+  anywhere.train_starts = StartSampling::kFreeCells;
+  const std::string free = TextPreview(anywhere);
+  // Five floor cells: S and the one beside it, the two beside the block, the goal cell G (not
+  // the block's).
+  EXPECT_NE(free.find("training starts: any of 5 floor cells, at its centre (evaluation starts "
+                      "at S)\n"),
+            std::string::npos)
+      << free;
 }
 
 }  // namespace

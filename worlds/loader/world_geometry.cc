@@ -181,6 +181,23 @@ Eigen::VectorXd SampleTrainingGoal(const WorldSpec& spec, Rng& rng) {
   throw Error("SampleTrainingGoal: unknown sampling kind");
 }
 
+Eigen::Vector2d SampleTrainingStart(const WorldSpec& spec, Rng& rng) {
+  if (spec.train_starts == StartSampling::kStartCell) return Eigen::Vector2d::Zero();
+  RequireMaze(spec, "SampleTrainingStart");
+  const MazeGrid& grid = spec.grid;
+  auto floor = [&](int i) {
+    const CellKind k = grid.kinds[static_cast<size_t>(i)];
+    return k == CellKind::kFree || k == CellKind::kStart || k == CellKind::kGoal;
+  };
+  uint64_t count = 0;
+  for (int i = 0; i < grid.rows * grid.cols; ++i) count += floor(i) ? 1 : 0;
+  uint64_t pick = rng.UniformInt(count);
+  for (int i = 0; i < grid.rows * grid.cols; ++i) {
+    if (floor(i) && pick-- == 0) return CellCenter(spec, {i / grid.cols, i % grid.cols});
+  }
+  throw Error("SampleTrainingStart: world '" + spec.name + "' has no floor cell");
+}
+
 Eigen::VectorXd EvalGoal(const WorldSpec& spec, int index) {
   const auto& p = spec.eval_goals.points;
   if (p.empty()) throw Error("EvalGoal: world '" + spec.name + "' has no evaluation goal");

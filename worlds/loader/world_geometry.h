@@ -56,6 +56,12 @@ bool IsFree(const WorldSpec& spec, double x, double y);
 // kFreeCells and kBox. Deterministic for a given rng state.
 Eigen::VectorXd SampleTrainingGoal(const WorldSpec& spec, Rng& rng);
 
+// Where a training episode starts, as the (x, y) offset from the start cell's centre (the
+// origin): zero, with no draw from rng, for StartSampling::kStartCell (every arm world);
+// for kFreeCells the centre of a floor cell (free, start or goal: not a wall, chasm or block
+// cell), uniformly.
+Eigen::Vector2d SampleTrainingStart(const WorldSpec& spec, Rng& rng);
+
 // Evaluation goal of episode `index` (points[index % size]); for kCycle worlds, and usable on
 // any world to enumerate the list.
 Eigen::VectorXd EvalGoal(const WorldSpec& spec, int index);

@@ -276,9 +276,9 @@ const std::vector<std::string> kTopKeys = {
     "success_radius", "reward",          "subgoal_box", "episode_steps",
     "control_period", "physics_substep", "gravity",     "contacts",
     "noise_sigma",    "fall_height",     "table",       "puck",
-    "agent"};
-const std::vector<std::string> kMazeOnlyKeys = {"layout",    "cell_size", "wall_height",
-                                                "elevation", "blocks",    "fall_height"};
+    "agent",          "train_starts"};
+const std::vector<std::string> kMazeOnlyKeys = {"layout", "cell_size",   "wall_height", "elevation",
+                                                "blocks", "fall_height", "train_starts"};
 const std::vector<std::string> kArmOnlyKeys = {"table", "puck"};
 
 struct BlockTemplate {
@@ -832,6 +832,15 @@ void ParseTableAndPuck(const Ctx& ctx, const MapReader& top, bool maze, WorldSpe
   }
 }
 
+// `train_starts`: the start cell (the default) or any floor cell. Maze worlds only (checked with
+// the other maze-only keys); the start cell is floor, so `free` always has a cell to draw.
+void ParseTrainStarts(const Ctx& ctx, const MapReader& top, WorldSpec& spec) {
+  if (!top.Has("train_starts")) return;
+  const std::string s =
+      ParseChoice(ctx, top.Get("train_starts"), "train_starts", {"start", "free"});
+  spec.train_starts = s == "free" ? StartSampling::kFreeCells : StartSampling::kStartCell;
+}
+
 // `train_goals`: free cells, a box, a list or a normal distribution.
 void ParseTrainGoals(const Ctx& ctx, const YAML::Node& root, const MapReader& top, bool maze,
                      WorldSpec& spec) {
@@ -1081,6 +1090,7 @@ WorldSpec Parse(const Ctx& ctx, const YAML::Node& root, const std::string& defau
   ParseTaskNumbers(ctx, root, top, maze, spec);
   ParseTableAndPuck(ctx, top, maze, spec);
   ParseTrainGoals(ctx, root, top, maze, spec);
+  ParseTrainStarts(ctx, top, spec);
   ParseEvalGoals(ctx, root, top, maze, cell_pos, spec);
   ParseAgentDefaults(ctx, top, spec);
   return spec;

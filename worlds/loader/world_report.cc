@@ -183,6 +183,14 @@ std::string TextPreview(const WorldSpec& spec) {
   if (t.kind == GoalSampling::kList) o << ", " << Plural(t.points.size(), "point");
   if (t.kind == GoalSampling::kNormal)
     o << " mean " << Point(t.mean) << " sigma " << Point(t.sigma);
+  if (spec.train_starts == StartSampling::kFreeCells) {
+    size_t floor = 0;
+    for (CellKind k : spec.grid.kinds) {
+      floor += (k == CellKind::kFree || k == CellKind::kStart || k == CellKind::kGoal) ? 1 : 0;
+    }
+    o << "\ntraining starts: any of " << Plural(floor, "floor cell")
+      << ", at its centre (evaluation starts at S)";
+  }
   o << "\nevaluation goals (" << (spec.eval_goals.pick == EvalPick::kRandom ? "random" : "cycle")
     << "):";
   for (const Eigen::VectorXd& p : spec.eval_goals.points) o << " " << Point(p);

@@ -41,6 +41,14 @@ enum class GoalSampling {
   kNormal,     // mean + sigma * N(0, 1) per axis (arm targets)
 };
 
+// Where a training episode starts (SampleTrainingStart in world_geometry.h). Evaluation
+// episodes always start at the start cell.
+enum class StartSampling {
+  kStartCell,  // the start cell 'S', every episode (the default; no random draw)
+  kFreeCells,  // a floor cell uniformly (free, start and goal cells: not walls, chasms or
+               // blocks), the robot at its centre
+};
+
 // How an evaluation episode picks among several evaluation goals.
 enum class EvalPick {
   kCycle,   // episode n uses points[n % size] (EvalGoal(spec, index))
@@ -190,6 +198,7 @@ struct WorldSpec {
   // ---- Goals ----
   int goal_dim = 2;  // 2 (torso x, y), or 3 (AntFall torso x, y, z; arm tip x, y, z)
   GoalSamplingSpec train_goals;
+  StartSampling train_starts = StartSampling::kStartCell;
   EvalGoalsSpec eval_goals;
   Eigen::VectorXd subgoal_low;   // (goal_dim), the high level's relative-subgoal box
   Eigen::VectorXd subgoal_high;  // (goal_dim), > subgoal_low

@@ -7,7 +7,10 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
@@ -265,6 +268,40 @@ TEST(TaskEnvTest, TrainingGoalsAreNeverInsideWalls) {
       outside_inner_wall_box |= g.y() > 1.5 * S;
     }
     EXPECT_TRUE(outside_inner_wall_box);
+  }
+}
+
+TEST(TaskEnvTest, TrainingStartsAnywhereOnTheFloorWhenTheWorldSaysSo) {
+  // `train_starts: free`: a training episode starts at a floor cell's centre (plus the reset
+  // noise), the robot standing there; an evaluation episode at the start cell, as always.
+  for (const char* name : {"PointMaze", "AntBigMaze"}) {
+    WorldSpec spec = LoadWorldByName(name);
+    spec.train_starts = StartSampling::kFreeCells;
+    auto env = MakeEnv(spec);
+    Rng rng(11);
+    ResetResult r;
+    StepResult s;
+    std::set<std::pair<int, int>> cells;
+    for (int i = 0; i < 60; ++i) {
+      env->Reset(rng, GoalMode::kTrain, &r);
+      const Eigen::Vector2d a = r.achieved_goal.cast<double>();
+      const std::optional<CellIndex> cell = CellAt(spec, a.x(), a.y());
+      ASSERT_TRUE(cell.has_value()) << name << " " << a.transpose();
+      const CellKind k = spec.grid.At(cell->row, cell->col);
+      ASSERT_TRUE(k == CellKind::kFree || k == CellKind::kStart || k == CellKind::kGoal);
+      EXPECT_LE((a - CellCenter(spec, *cell)).norm(), 0.15) << name;
+      cells.insert({cell->row, cell->col});
+      if (i < 3) {  // it stands where it was put
+        for (int t = 0; t < 10; ++t) env->Step(Eigen::VectorXf::Zero(env->action_dim()), &s);
+        EXPECT_FALSE(s.physics_failed);
+        EXPECT_LE((s.achieved_goal.cast<double>() - a).norm(), 0.5) << name;
+      }
+    }
+    EXPECT_GE(cells.size(), 5u) << name;
+    for (int i = 0; i < 3; ++i) {
+      env->Reset(rng, GoalMode::kEval, &r);
+      EXPECT_LE(r.achieved_goal.cwiseAbs().maxCoeff(), 0.15f) << name;
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <optional>
 
 #include "common/error.h"
 
@@ -16,6 +17,22 @@ void RequireMaze(const WorldSpec& spec, const char* what) {
 }
 
 int Index(const MazeGrid& grid, CellIndex c) { return c.row * grid.cols + c.col; }
+
+// A cell drawn uniformly among those whose kind `keep` accepts: one rng.UniformInt over their
+// count, the n-th in reading order; nullopt, with no draw, when there is none.
+template <class Keep>
+std::optional<CellIndex> DrawCell(const MazeGrid& grid, Rng& rng, Keep keep) {
+  uint64_t count = 0;
+  for (CellKind k : grid.kinds) count += keep(k) ? 1 : 0;
+  if (count == 0) return std::nullopt;
+  uint64_t pick = rng.UniformInt(count);
+  for (int i = 0; i < grid.rows * grid.cols; ++i) {
+    if (keep(grid.kinds[static_cast<size_t>(i)]) && pick-- == 0) {
+      return CellIndex{i / grid.cols, i % grid.cols};
+    }
+  }
+  return std::nullopt;
+}
 
 // Chasm cells a falling block can slide into: along each horizontal axis it moves on, in both
 // directions, the first chasm cell within its travel (whole cells), stopping at walls.
@@ -139,27 +156,16 @@ Eigen::VectorXd SampleTrainingGoal(const WorldSpec& spec, Rng& rng) {
   switch (t.kind) {
     case GoalSampling::kFreeCells: {
       RequireMaze(spec, "SampleTrainingGoal");
-      // Count the free cells, pick the n-th, then a uniform point inside it.
-      const MazeGrid& grid = spec.grid;
-      uint64_t count = 0;
-      for (int i = 0; i < grid.rows * grid.cols; ++i) {
-        const CellKind k = grid.kinds[static_cast<size_t>(i)];
-        count += (k != CellKind::kWall && k != CellKind::kChasm) ? 1 : 0;
-      }
-      uint64_t pick = rng.UniformInt(count);
-      for (int i = 0; i < grid.rows * grid.cols; ++i) {
-        const CellKind k = grid.kinds[static_cast<size_t>(i)];
-        if (k == CellKind::kWall || k == CellKind::kChasm) continue;
-        if (pick-- == 0) {
-          const Eigen::Vector2d c = CellCenter(spec, {i / grid.cols, i % grid.cols});
-          const double h = spec.cell_size / 2.0;
-          g[0] = rng.Uniform(c.x() - h, c.x() + h);
-          g[1] = rng.Uniform(c.y() - h, c.y() + h);
-          if (d == 3) g[2] = t.z;
-          return g;
-        }
-      }
-      throw Error("SampleTrainingGoal: world '" + spec.name + "' has no free cell");
+      // A free cell, then a uniform point inside it.
+      const std::optional<CellIndex> cell = DrawCell(
+          spec.grid, rng, [](CellKind k) { return k != CellKind::kWall && k != CellKind::kChasm; });
+      if (!cell) throw Error("SampleTrainingGoal: world '" + spec.name + "' has no free cell");
+      const Eigen::Vector2d c = CellCenter(spec, *cell);
+      const double h = spec.cell_size / 2.0;
+      g[0] = rng.Uniform(c.x() - h, c.x() + h);
+      g[1] = rng.Uniform(c.y() - h, c.y() + h);
+      if (d == 3) g[2] = t.z;
+      return g;
     }
     case GoalSampling::kBox: {
       // Rejection sampling; the loader checked that the box holds free space, and a cap on
@@ -181,21 +187,16 @@ Eigen::VectorXd SampleTrainingGoal(const WorldSpec& spec, Rng& rng) {
   throw Error("SampleTrainingGoal: unknown sampling kind");
 }
 
+bool IsFloorCell(CellKind kind) {
+  return kind == CellKind::kFree || kind == CellKind::kStart || kind == CellKind::kGoal;
+}
+
 Eigen::Vector2d SampleTrainingStart(const WorldSpec& spec, Rng& rng) {
   if (spec.train_starts == StartSampling::kStartCell) return Eigen::Vector2d::Zero();
   RequireMaze(spec, "SampleTrainingStart");
-  const MazeGrid& grid = spec.grid;
-  auto floor = [&](int i) {
-    const CellKind k = grid.kinds[static_cast<size_t>(i)];
-    return k == CellKind::kFree || k == CellKind::kStart || k == CellKind::kGoal;
-  };
-  uint64_t count = 0;
-  for (int i = 0; i < grid.rows * grid.cols; ++i) count += floor(i) ? 1 : 0;
-  uint64_t pick = rng.UniformInt(count);
-  for (int i = 0; i < grid.rows * grid.cols; ++i) {
-    if (floor(i) && pick-- == 0) return CellCenter(spec, {i / grid.cols, i % grid.cols});
-  }
-  throw Error("SampleTrainingStart: world '" + spec.name + "' has no floor cell");
+  const std::optional<CellIndex> cell = DrawCell(spec.grid, rng, IsFloorCell);
+  if (!cell) throw Error("SampleTrainingStart: world '" + spec.name + "' has no floor cell");
+  return CellCenter(spec, *cell);
 }
 
 Eigen::VectorXd EvalGoal(const WorldSpec& spec, int index) {

@@ -56,6 +56,10 @@ bool IsFree(const WorldSpec& spec, double x, double y);
 // kFreeCells and kBox. Deterministic for a given rng state.
 Eigen::VectorXd SampleTrainingGoal(const WorldSpec& spec, Rng& rng);
 
+// Floor a robot can stand on at reset: free, start and goal cells (not walls, chasms or block
+// cells).
+bool IsFloorCell(CellKind kind);
+
 // Where a training episode starts, as the (x, y) offset from the start cell's centre (the
 // origin): zero, with no draw from rng, for StartSampling::kStartCell (every arm world);
 // for kFreeCells the centre of a floor cell (free, start or goal: not a wall, chasm or block

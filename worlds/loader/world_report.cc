@@ -1,5 +1,6 @@
 #include "worlds/loader/world_report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -184,10 +185,8 @@ std::string TextPreview(const WorldSpec& spec) {
   if (t.kind == GoalSampling::kNormal)
     o << " mean " << Point(t.mean) << " sigma " << Point(t.sigma);
   if (spec.train_starts == StartSampling::kFreeCells) {
-    size_t floor = 0;
-    for (CellKind k : spec.grid.kinds) {
-      floor += (k == CellKind::kFree || k == CellKind::kStart || k == CellKind::kGoal) ? 1 : 0;
-    }
+    const size_t floor = static_cast<size_t>(
+        std::count_if(spec.grid.kinds.begin(), spec.grid.kinds.end(), IsFloorCell));
     o << "\ntraining starts: any of " << Plural(floor, "floor cell")
       << ", at its centre (evaluation starts at S)";
   }

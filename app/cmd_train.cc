@@ -1,7 +1,10 @@
 // `brhpo train` and `brhpo eval`: argument parsing and wiring of sim/tasks' MakeEnv and the
 // world files' agent blocks into a training run (agent/brhpo/train_run.h), and of a run's
 // checkpoint into its evaluation (agent/brhpo/checkpoint_eval.h, agent/brhpo/run_directory.h).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +17,7 @@
 #include "agent/brhpo/trainer.h"
 #include "agent/sac/checkpoint.h"
 #include "app/commands.h"
+#include "common/error.h"
 #include "sim/tasks/make_env.h"
 #include "worlds/loader/world_geometry.h"
 #include "worlds/loader/world_loader.h"
@@ -41,12 +45,67 @@ struct EvalArgs {
   bool json = false;
   bool record = false;
   bool stochastic = false;
+  std::vector<std::string> goals;  // --goal X,Y[,Z], repeatable
+  std::string start;               // --start X,Y
 };
+
+// "66,0" -> {66, 0}: numbers separated by commas, finite, `count` of them.
+std::vector<double> ParsePoint(const std::string& text, const std::string& flag, int count,
+                               const std::string& what) {
+  std::vector<double> v;
+  size_t at = 0;
+  while (at <= text.size()) {
+    const size_t comma = std::min(text.find(',', at), text.size());
+    const std::string field = text.substr(at, comma - at);
+    char* end = nullptr;
+    const double x = std::strtod(field.c_str(), &end);
+    if (field.empty() || end != field.c_str() + field.size() || !std::isfinite(x)) {
+      throw Error(Location{"", 0, 0, flag}, "'" + text +
+                                                "': expected finite numbers separated by commas "
+                                                "(x,y" +
+                                                (count == 3 ? ",z" : "") + "), got '" + field +
+                                                "'");
+    }
+    v.push_back(x);
+    at = comma + 1;
+  }
+  if (static_cast<int>(v.size()) != count) {
+    throw Error(Location{"", 0, 0, flag}, "'" + text + "': " + what + " has " +
+                                              std::to_string(count) + " numbers, got " +
+                                              std::to_string(v.size()));
+  }
+  return v;
+}
+
+// --goal: the evaluation asks for these goals in turn (episode n: goals[n % size]) instead of
+// the world's eval_goals. Each must have the world's goal size and, in a maze, lie on its floor.
+EvalGoalsSpec EvalGoalsFromFlags(const WorldSpec& world, const std::vector<std::string>& goals) {
+  EvalGoalsSpec spec;
+  spec.pick = EvalPick::kCycle;
+  for (const std::string& text : goals) {
+    const std::vector<double> p =
+        ParsePoint(text, "--goal", world.goal_dim, world.name + "'s goal");
+    if (world.kind == WorldKind::kMaze && !IsFree(world, p[0], p[1])) {
+      throw Error(Location{"", 0, 0, "--goal"},
+                  "'" + text + "' is not on the floor of " + world.name + " (" +
+                      DescribePlace(world, p[0], p[1]) + "); no episode could reach it");
+    }
+    spec.points.push_back(Eigen::Map<const Eigen::VectorXd>(p.data(), world.goal_dim));
+  }
+  return spec;
+}
 
 void RunEval(const EvalArgs& a) {
   RunDirectory dir = RunDirectory::Open(a.run);
   const std::string path = ResolveCheckpoint(a.run, a.checkpoint);
-  auto env = MakeEnv(dir.config().world, NoiseOptions(dir.config().noise_sigma));
+  WorldSpec world = LoadWorldByNameOrPath(dir.config().world);
+  if (!a.goals.empty()) world.eval_goals = EvalGoalsFromFlags(world, a.goals);
+  EnvOptions env_options = NoiseOptions(dir.config().noise_sigma);
+  if (!a.start.empty()) {
+    const std::vector<double> p = ParsePoint(a.start, "--start", 2, "a start");
+    env_options.eval_start = Eigen::Vector2d(p[0], p[1]);
+  }
+  auto env = MakeEnv(world, env_options);
   env->set_eval_episode(0);
   CheckpointEvalOptions options;
   options.episodes = a.episodes > 0 ? a.episodes : dir.config().eval_episodes;
@@ -55,11 +114,16 @@ void RunEval(const EvalArgs& a) {
   const EvalResult result = EvaluateCheckpoint(path, dir.config(), *env, options);
   if (a.record) dir.WriteTrajectories(result);
   if (a.json) {
-    std::printf("%s\n", EvalJson(result, path, a.stochastic).c_str());
+    std::printf("%s\n", EvalJson(result, path, a.stochastic, env_options.eval_start).c_str());
   } else {
-    std::printf(
-        "%s\n%s\n", path.c_str(),
-        FormatEvalLine(a.stochastic ? "eval (stochastic actions)" : "eval", result).c_str());
+    std::string label = a.stochastic ? "eval (stochastic actions)" : "eval";
+    if (env_options.eval_start) {
+      char from[64];
+      std::snprintf(from, sizeof from, " from (%g, %g)", env_options.eval_start->x(),
+                    env_options.eval_start->y());
+      label += from;
+    }
+    std::printf("%s\n%s\n", path.c_str(), FormatEvalLine(label, result).c_str());
   }
 }
 
@@ -152,6 +216,13 @@ void RegisterTrainCommands(CLI::App& app) {
   eval->add_flag("--stochastic", e->stochastic,
                  "sample actions at both levels as in training, not the policies' means (a "
                  "diagnostic; the run's eval.csv is always deterministic)");
+  eval->add_option("--goal", e->goals,
+                   "evaluate on this goal instead of the world's eval_goals: X,Y, or X,Y,Z where "
+                   "the world's goals have three numbers; repeat it for several, taken in turn "
+                   "(by_goal says how each went)");
+  eval->add_option("--start", e->start,
+                   "start every episode at X,Y (m, S is 0,0) instead of at S: a point on a "
+                   "maze's floor (does the policy get on from there?)");
   eval->callback([e] { RunEval(*e); });
 
   auto st = std::make_shared<SubtasksArgs>();

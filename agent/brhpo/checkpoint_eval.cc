@@ -51,7 +51,8 @@ EvalResult EvaluateCheckpoint(const std::string& path, const BrhpoConfig& config
   return result;
 }
 
-std::string EvalJson(const EvalResult& result, const std::string& path, bool stochastic) {
+std::string EvalJson(const EvalResult& result, const std::string& path, bool stochastic,
+                     const std::optional<Eigen::Vector2d>& start) {
   nlohmann::json j;
   j["checkpoint"] = path;
   j["step"] = result.train_step;
@@ -66,6 +67,8 @@ std::string EvalJson(const EvalResult& result, const std::string& path, bool sto
   j["fell"] = result.metrics.fell;  // NaN (null) where the world does not count falls
   j["upright"] = result.metrics.upright;
   j["stochastic"] = stochastic;
+  j["start"] = nullptr;
+  if (start) j["start"] = std::vector<double>{start->x(), start->y()};
   // Per listed evaluation goal (two or more: AntBigMaze's two), else null.
   nlohmann::json by_goal = nullptr;
   for (const GoalOutcome& o : result.metrics.by_goal) {

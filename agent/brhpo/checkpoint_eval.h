@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,7 +41,9 @@ EvalResult EvaluateCheckpoint(const std::string& checkpoint_path, const BrhpoCon
 
 // `brhpo eval --json`: one JSON object with the checkpoint's path, its step, the number of
 // episodes, success_final, success, final_distance, return, reachability and whether the
-// actions were sampled (stochastic).
-std::string EvalJson(const EvalResult& result, const std::string& checkpoint_path, bool stochastic);
+// actions were sampled (stochastic), the per-goal outcomes (by_goal) and the start the episodes
+// began at when it was not the world's (`brhpo eval --start`; null otherwise).
+std::string EvalJson(const EvalResult& result, const std::string& checkpoint_path, bool stochastic,
+                     const std::optional<Eigen::Vector2d>& start = std::nullopt);
 
 }  // namespace brhpo

@@ -31,6 +31,12 @@ struct EnvOptions {
   // Snapshot(), for recording an episode and re-rendering it without physics). Off by default
   // because it costs a pass over every visual per step.
   bool record_poses = false;
+  // Moves every evaluation episode's start (GoalMode::kEval) to this (x, y), m, in the world
+  // frame (the start cell's centre is the origin), with the usual reset noise: a diagnostic
+  // (`brhpo eval --start`) that asks whether a policy gets on from a given place. Maze worlds
+  // only, and the point must lie in a floor cell (free, start or goal); training starts are
+  // unchanged. MakeEnv refuses anything else with a brhpo::Error naming the place.
+  std::optional<Eigen::Vector2d> eval_start;
 };
 
 // Options whose noise_sigma overrides the world's when sigma >= 0; a negative sigma keeps the

@@ -1,6 +1,8 @@
 #include "sim/tasks/task_env_base.h"
 
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -24,6 +26,23 @@ TaskEnvBase::TaskEnvBase(WorldSpec spec, const EnvOptions& options)
                   "must be a finite number >= 0, got " + std::to_string(sigma));
     }
     noise_sigma_ = sigma;
+  }
+  if (options.eval_start.has_value()) {
+    const Eigen::Vector2d& p = *options.eval_start;
+    char at[64];
+    std::snprintf(at, sizeof at, "(%g, %g)", p.x(), p.y());
+    const Location where{"", 0, 0, "eval start"};
+    if (spec_.kind != WorldKind::kMaze) {
+      throw Error(where, "only for maze worlds (" + spec_.name + " is an arm world)");
+    }
+    if (!p.allFinite()) throw Error(where, std::string("must be finite, got ") + at);
+    const std::optional<CellIndex> cell = CellAt(spec_, p.x(), p.y());
+    if (!cell || !IsFloorCell(spec_.grid.At(cell->row, cell->col))) {
+      throw Error(where, std::string(at) + " is not on the floor of " + spec_.name + " (" +
+                             DescribePlace(spec_, p.x(), p.y()) +
+                             "); give a point in a free, start or goal cell");
+    }
+    eval_start_ = p;
   }
 }
 
@@ -109,10 +128,10 @@ void TaskEnvBase::Reset(Rng& rng, GoalMode mode, ResetResult* out) {
   if (mode == GoalMode::kTrain) {
     goal = SampleTrainingGoal(spec_, rng);
     start = SampleTrainingStart(spec_, rng);
-  } else if (spec_.eval_goals.pick == EvalPick::kCycle) {
-    goal = EvalGoal(spec_, eval_episode_++);
   } else {
-    goal = EvalGoal(spec_, rng);
+    goal = spec_.eval_goals.pick == EvalPick::kCycle ? EvalGoal(spec_, eval_episode_++)
+                                                     : EvalGoal(spec_, rng);
+    start = eval_start_;
   }
   goal_ = goal.cast<float>();
   ResetPhysics(rng, goal_, start);

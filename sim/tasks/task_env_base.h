@@ -109,6 +109,7 @@ class TaskEnvBase : public TaskEnv {
   bool running_ = false;  // between Reset and the end of the episode
   int steps_ = 0;
   int eval_episode_ = 0;
+  Eigen::Vector2d eval_start_ = Eigen::Vector2d::Zero();  // EnvOptions::eval_start, or S
   Rng noise_rng_;                    // the per-step noise stream, split off the Reset rng
   Eigen::VectorXf goal_;             // (goal_dim)
   Eigen::VectorXf action_;           // (action_dim), clipped

@@ -165,7 +165,7 @@ TEST(EvalJson, OneObjectWithTheMetrics) {
   r.metrics.fell = 0.5f;
   r.metrics.upright = 0.75f;
   const nlohmann::json j = nlohmann::json::parse(EvalJson(r, "run/x.ckpt", true));
-  EXPECT_EQ(j.size(), 14u);
+  EXPECT_EQ(j.size(), 15u);
   EXPECT_TRUE(j.at("by_goal").is_null());  // no listed goals
   EXPECT_EQ(j.at("checkpoint"), "run/x.ckpt");
   EXPECT_EQ(j.at("step"), 300);
@@ -180,6 +180,10 @@ TEST(EvalJson, OneObjectWithTheMetrics) {
   EXPECT_EQ(j.at("fell"), 0.5);
   EXPECT_EQ(j.at("upright"), 0.75);
   EXPECT_EQ(j.at("stochastic"), true);
+  EXPECT_TRUE(j.at("start").is_null());  // the world's start
+  const nlohmann::json moved =
+      nlohmann::json::parse(EvalJson(r, "run/x.ckpt", true, Eigen::Vector2d(48, 16)));
+  EXPECT_EQ(moved.at("start"), nlohmann::json::parse("[48.0, 16.0]"));
   // Where the world counts no falls both are null.
   r.metrics.fell = r.metrics.upright = std::nanf("");
   const nlohmann::json none = nlohmann::json::parse(EvalJson(r, "run/x.ckpt", true));

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "tests/support/run_captured.h"
@@ -92,6 +93,35 @@ TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
                                 "/checkpoints/step_000000500.ckpt --episodes 1");
   EXPECT_EQ(eval_old.code, 0) << eval_old.output;
   EXPECT_NE(eval_old.output.find("step 500"), std::string::npos) << eval_old.output;
+
+  // `--goal` (repeatable, taken in turn) and `--start` replace the world's evaluation goals and
+  // start; a start in the goal's ball succeeds at once. Bad points are refused, naming them.
+  const CliRun moved =
+      Brhpo("eval " + out + " --goal 8,8 --goal 0,8 --start 0,7 --episodes 2 --json");
+  ASSERT_EQ(moved.code, 0) << moved.output;
+  const nlohmann::json m = nlohmann::json::parse(moved.output);
+  EXPECT_EQ(m.at("start"), nlohmann::json::parse("[0.0, 7.0]"));
+  ASSERT_EQ(m.at("by_goal").size(), 2u) << moved.output;
+  EXPECT_EQ(m.at("by_goal")[0].at("goal"), nlohmann::json::parse("[8.0, 8.0]"));
+  EXPECT_EQ(m.at("by_goal")[0].at("episodes"), 1);
+  EXPECT_EQ(m.at("by_goal")[1].at("episodes"), 1);
+  EXPECT_EQ(m.at("by_goal")[1].at("success"), 1.0) << moved.output;  // it starts 1 m from (0, 8)
+  const CliRun text = Brhpo("eval " + out + " --start 8,8 --episodes 1");
+  EXPECT_EQ(text.code, 0) << text.output;
+  EXPECT_NE(text.output.find("eval from (8, 8)"), std::string::npos) << text.output;
+  for (const auto& [flags, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--start 4,4",
+            "eval start: (4, 4) is not on the floor of PointMaze (cell (2, 2) at "
+            "(4, 4): wall)"},
+           {"--goal 4,4", "--goal: '4,4' is not on the floor of PointMaze"},
+           {"--goal 1,2,3", "--goal: '1,2,3': PointMaze's goal has 2 numbers, got 3"},
+           {"--start 1,y",
+            "--start: '1,y': expected finite numbers separated by commas (x,y), "
+            "got 'y'"}}) {
+    const CliRun bad = Brhpo("eval " + out + " " + flags + " --episodes 1");
+    EXPECT_EQ(bad.code, 1) << flags << ": " << bad.output;
+    EXPECT_NE(bad.output.find(message), std::string::npos) << flags << ": " << bad.output;
+  }
 
   // `brhpo subtasks`: the recorded evaluation episodes' subtasks, grouped (PointMaze's radius).
   const CliRun subtasks = Brhpo("subtasks " + out + " --from 1000");

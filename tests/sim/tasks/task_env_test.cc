@@ -305,6 +305,55 @@ TEST(TaskEnvTest, TrainingStartsAnywhereOnTheFloorWhenTheWorldSaysSo) {
   }
 }
 
+// The message of the brhpo::Error that f throws; fails the test when it throws none.
+template <typename F>
+void ExpectErrorContains(F f, const std::string& text) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected one containing: " << text;
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(text));
+  }
+}
+
+TEST(TaskEnvTest, EvaluationStartsWhereTheOptionsSay) {
+  // EnvOptions::eval_start (`brhpo eval --start`): every evaluation episode starts there, the
+  // robot standing; training starts stay at S; a point off the floor, or an arm world, is
+  // refused with the place named.
+  for (const char* name : {"PointMaze", "AntBigMaze"}) {
+    WorldSpec spec = LoadWorldByName(name);
+    const Eigen::Vector2d at =
+        std::string(name) == "PointMaze" ? Eigen::Vector2d(8, 3) : Eigen::Vector2d(48, 16);
+    EnvOptions options;
+    options.eval_start = at;
+    auto env = MakeEnv(spec, options);
+    Rng rng(5);
+    ResetResult r;
+    StepResult s;
+    for (int i = 0; i < 3; ++i) {
+      env->Reset(rng, GoalMode::kEval, &r);
+      EXPECT_LE((r.achieved_goal.cast<double>() - at).norm(), 0.15) << name;
+      for (int t = 0; t < 10; ++t) env->Step(Eigen::VectorXf::Zero(env->action_dim()), &s);
+      EXPECT_FALSE(s.physics_failed) << name;
+      EXPECT_LE((s.achieved_goal.cast<double>() - at).norm(), 0.5) << name;
+      env->Reset(rng, GoalMode::kTrain, &r);
+      EXPECT_LE(r.achieved_goal.cwiseAbs().maxCoeff(), 0.15f) << name;
+    }
+  }
+  EnvOptions wall;
+  wall.eval_start = Eigen::Vector2d(56, 0);
+  ExpectErrorContains([&] { MakeEnv("AntBigMaze", wall); },
+                      "eval start: (56, 0) is not on the floor of AntBigMaze (cell (1, 8) at "
+                      "(56, 0): wall)");
+  EnvOptions outside;
+  outside.eval_start = Eigen::Vector2d(-20, 0);
+  ExpectErrorContains([&] { MakeEnv("AntBigMaze", outside); }, "(outside the grid)");
+  EnvOptions arm;
+  arm.eval_start = Eigen::Vector2d(0, 0);
+  ExpectErrorContains([&] { MakeEnv("Reacher3D", arm); },
+                      "eval start: only for maze worlds (Reacher3D is an arm world)");
+}
+
 TEST(TaskEnvTest, EvalGoalsAreExactlyAsSpecified) {
   struct Case {
     const char* name;

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "agent/brhpo/checkpoint_eval.h"
 #include "agent/brhpo/goal_approach.h"
+#include "agent/brhpo/high_qmap.h"
 #include "agent/brhpo/low_probe.h"
 #include "agent/brhpo/run_directory.h"
 #include "agent/brhpo/train_run.h"
@@ -95,17 +97,28 @@ EvalGoalsSpec EvalGoalsFromFlags(const WorldSpec& world, const std::vector<std::
   return spec;
 }
 
+// The run's world with --goal's goals and --start's start in place of its own (eval, qmap).
+struct EvalWorld {
+  WorldSpec world;
+  EnvOptions options;
+};
+EvalWorld EvalWorldFromFlags(const BrhpoConfig& config, const std::vector<std::string>& goals,
+                             const std::string& start) {
+  EvalWorld w{LoadWorldByNameOrPath(config.world), NoiseOptions(config.noise_sigma)};
+  if (!goals.empty()) w.world.eval_goals = EvalGoalsFromFlags(w.world, goals);
+  if (!start.empty()) {
+    const std::vector<double> p = ParsePoint(start, "--start", 2, "a start");
+    w.options.eval_start = Eigen::Vector2d(p[0], p[1]);
+  }
+  return w;
+}
+
 void RunEval(const EvalArgs& a) {
   RunDirectory dir = RunDirectory::Open(a.run);
   const std::string path = ResolveCheckpoint(a.run, a.checkpoint);
-  WorldSpec world = LoadWorldByNameOrPath(dir.config().world);
-  if (!a.goals.empty()) world.eval_goals = EvalGoalsFromFlags(world, a.goals);
-  EnvOptions env_options = NoiseOptions(dir.config().noise_sigma);
-  if (!a.start.empty()) {
-    const std::vector<double> p = ParsePoint(a.start, "--start", 2, "a start");
-    env_options.eval_start = Eigen::Vector2d(p[0], p[1]);
-  }
-  auto env = MakeEnv(world, env_options);
+  const EvalWorld w = EvalWorldFromFlags(dir.config(), a.goals, a.start);
+  const EnvOptions& env_options = w.options;
+  auto env = MakeEnv(w.world, env_options);
   env->set_eval_episode(0);
   CheckpointEvalOptions options;
   options.episodes = a.episodes > 0 ? a.episodes : dir.config().eval_episodes;
@@ -179,6 +192,54 @@ void RunProbe(const ProbeArgs& a) {
       FormatLowProbe(result).c_str());
 }
 
+struct QMapArgs {
+  std::string run;
+  std::string checkpoint;
+  std::vector<std::string> goals;
+  std::string start;
+  int cells = 21;
+};
+
+void RunQMap(const QMapArgs& a) {
+  RunDirectory dir = RunDirectory::Open(a.run);
+  const std::string path = ResolveCheckpoint(a.run, a.checkpoint);
+  if (a.goals.size() > 1) {
+    throw Error(Location{"", 0, 0, "--goal"},
+                "qmap maps one goal, got " + std::to_string(a.goals.size()));
+  }
+  const EvalWorld w = EvalWorldFromFlags(dir.config(), a.goals, a.start);
+  auto env = MakeEnv(w.world, w.options);
+  env->set_eval_episode(0);
+  const TrainedPolicy policy =
+      LoadTrainedPolicy(Checkpoint::Load(path), dir.config(), EnvSpec::Of(*env));
+  if (!policy.agent->hierarchical()) {
+    throw Error(Location{path, 0, 0, ""},
+                "qmap needs a high level; this run is flat SAC (algo sac)");
+  }
+  // The state: the first evaluation episode's reset (the run's evaluation generator), at S or
+  // at --start, for the world's first evaluation goal or --goal's.
+  Rng rng = EvalRng(dir.config().seed);
+  ResetResult reset;
+  env->Reset(rng, GoalMode::kEval, &reset);
+  HighQMapOptions options;
+  options.cells = a.cells;
+  const HighQMap map =
+      MapHighQ(*policy.agent, reset.observation, reset.achieved_goal, reset.desired_goal, options);
+  std::function<bool(double, double)> free;
+  if (w.world.kind == WorldKind::kMaze) {
+    free = [&w](double x, double y) { return IsFree(w.world, x, y); };
+  }
+  std::printf("%s (step %lld)\n%s", path.c_str(), static_cast<long long>(policy.env_steps),
+              FormatHighQMap(map, free).c_str());
+}
+
+// The positional run directory and --checkpoint of the commands that read a run's checkpoint.
+void AddRunAndCheckpoint(CLI::App* cmd, std::string* run, std::string* checkpoint) {
+  cmd->add_option("run", *run, "run directory")->required();
+  cmd->add_option("--checkpoint", *checkpoint,
+                  "checkpoint file, or best (the best evaluation's; default: the latest)");
+}
+
 }  // namespace
 
 void RegisterTrainCommands(CLI::App& app) {
@@ -206,9 +267,7 @@ void RegisterTrainCommands(CLI::App& app) {
 
   auto e = std::make_shared<EvalArgs>();
   CLI::App* eval = app.add_subcommand("eval", "Evaluate a run's checkpoint and print the metrics");
-  eval->add_option("run", e->run, "run directory")->required();
-  eval->add_option("--checkpoint", e->checkpoint,
-                   "checkpoint file, or best (the best evaluation's; default: the latest)");
+  AddRunAndCheckpoint(eval, &e->run, &e->checkpoint);
   eval->add_option("--episodes", e->episodes, "episodes (default: the run's eval_episodes)")
       ->check(CLI::PositiveNumber);
   eval->add_flag("--json", e->json, "print one JSON object");
@@ -224,6 +283,20 @@ void RegisterTrainCommands(CLI::App& app) {
                    "start every episode at X,Y (m, S is 0,0) instead of at S: a point on a "
                    "maze's floor (does the policy get on from there?)");
   eval->callback([e] { RunEval(*e); });
+
+  auto q = std::make_shared<QMapArgs>();
+  CLI::App* qmap = app.add_subcommand(
+      "qmap",
+      "The high level's critic over a grid of relative subgoals at one state, with the subgoal "
+      "its policy asks for there and the grid's best: does the policy follow its critic, and "
+      "does the critic see the walls? (the state: the first evaluation episode's start)");
+  AddRunAndCheckpoint(qmap, &q->run, &q->checkpoint);
+  qmap->add_option("--goal", q->goals, "the task goal X,Y (default: the world's first)");
+  qmap->add_option("--start", q->start,
+                   "the state: the robot at X,Y (m, S is 0,0) on a maze's floor (default S)");
+  qmap->add_option("--cells", q->cells, "grid points per axis over the subgoal box (default 21)")
+      ->check(CLI::Range(2, 201));
+  qmap->callback([q] { RunQMap(*q); });
 
   auto st = std::make_shared<SubtasksArgs>();
   CLI::App* subtasks = app.add_subcommand(
@@ -245,9 +318,7 @@ void RegisterTrainCommands(CLI::App& app) {
       "Drive a checkpoint's low level alone towards fixed subgoals (each distance, in evenly "
       "spread directions) from every subtask start of its evaluation, and compare how far it "
       "goes with how far it goes under its own high level's subgoals, at the goal and on the way");
-  probe->add_option("run", p->run, "run directory")->required();
-  probe->add_option("--checkpoint", p->checkpoint,
-                    "checkpoint file, or best (the best evaluation's; default: the latest)");
+  AddRunAndCheckpoint(probe, &p->run, &p->checkpoint);
   probe->add_option("--episodes", p->episodes, "episodes (default: the run's eval_episodes)")
       ->check(CLI::PositiveNumber);
   probe

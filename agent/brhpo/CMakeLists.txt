@@ -7,6 +7,7 @@ add_library(brhpo_brhpo STATIC
   checkpoint_eval.cc
   evaluate.cc
   goal_approach.cc
+  high_qmap.cc
   low_probe.cc
   reachability.cc
   reachability_term.cc

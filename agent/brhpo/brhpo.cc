@@ -317,6 +317,25 @@ const Eigen::VectorXf& BrhpoAgent::ActLow(const Eigen::VectorXf& obs,
   return probe_action_;
 }
 
+Eigen::VectorXf BrhpoAgent::HighSubgoal(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
+                                        const Eigen::VectorXf& desired) {
+  if (!hierarchical()) throw Error("HighSubgoal: the flat agent (sac) has no high level");
+  NetObservation(obs, achieved, &probe_obs_);
+  Eigen::VectorXf u(spec_.goal_dim);
+  high_->Act(NetInput(probe_obs_), desired, /*deterministic=*/true, probe_rng_, u);
+  return config_.high_normalized ? Eigen::VectorXf(sub_center_ + sub_half_.cwiseProduct(u)) : u;
+}
+
+float BrhpoAgent::HighQ(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
+                        const Eigen::VectorXf& desired, const Eigen::VectorXf& relative) {
+  if (!hierarchical()) throw Error("HighQ: the flat agent (sac) has no high level");
+  NetObservation(obs, achieved, &probe_obs_);
+  const Eigen::VectorXf u = config_.high_normalized
+                                ? Eigen::VectorXf((relative - sub_center_).cwiseQuotient(sub_half_))
+                                : relative;
+  return high_->QValue(NetInput(probe_obs_), desired, u);
+}
+
 // ---- Rewards of one step ----
 // Low level (Eq. 3): r_l = -D(psi(s_{t+1}), g). High level (Eq. 2): the task rewards, summed
 // over the subtask. Only a real termination (or failed physics) stops the bootstrap; a time

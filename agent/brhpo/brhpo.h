@@ -136,6 +136,14 @@ class BrhpoAgent {
   // The returned reference stays valid until the next ActLow.
   const Eigen::VectorXf& ActLow(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
                                 const Eigen::VectorXf& subgoal);
+  // The high level at the state (obs, psi(s)) for the task goal `desired`, touching nothing of
+  // the episode (high_qmap.h maps them): the relative subgoal g_rel its deterministic policy
+  // asks for (before clip_subgoals), and its critic's min_j Q for a relative subgoal in the
+  // subgoal box. Throw brhpo::Error for the flat agent.
+  Eigen::VectorXf HighSubgoal(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
+                              const Eigen::VectorXf& desired);
+  float HighQ(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
+              const Eigen::VectorXf& desired, const Eigen::VectorXf& relative);
 
   // ---- Learning ----
   // Runs the updates due after env step number env_step (1-based count of training steps):

@@ -24,3 +24,4 @@ brhpo_add_test(agent_brhpo_checkpoint_eval_test SOURCES checkpoint_eval_test.cc
                LIBS brhpo_brhpo nlohmann_json::nlohmann_json)
 # The low-level probe (`brhpo probe`) on analytic environments.
 brhpo_add_test(agent_brhpo_low_probe_test SOURCES low_probe_test.cc LIBS brhpo_brhpo)
+brhpo_add_test(agent_brhpo_high_qmap_test SOURCES high_qmap_test.cc LIBS brhpo_brhpo)

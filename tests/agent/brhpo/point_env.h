@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "common/error.h"
 #include "sim/env.h"
@@ -39,6 +40,7 @@ class PointEnv final : public GoalEnv {
   double control_period() const override { return 0.1; }
   bool counts_falls() const override { return std::isfinite(fall_below_); }
   void set_fall_below(float y) { fall_below_ = y; }
+  void set_subgoal_space(BoxSpace box) { subgoal_ = std::move(box); }
 
   void Reset(Rng& rng, GoalMode mode, ResetResult* out) override {
     for (int i = 0; i < 2; ++i) pos_[i] = static_cast<float>(rng.Uniform(-0.1, 0.1));

@@ -123,6 +123,27 @@ TEST(TrainCli, WritesACompleteRunThatEvalAndResumeRead) {
     EXPECT_NE(bad.output.find(message), std::string::npos) << flags << ": " << bad.output;
   }
 
+  // `brhpo qmap`: the high level's critic over a grid of subgoals at one state, walls marked:
+  // from (8, 3) the maze's outer wall at x >= 10 is the grid's last two columns in every row.
+  const CliRun qmap = Brhpo("qmap " + out + " --start 8,3 --goal 0,8 --cells 7");
+  ASSERT_EQ(qmap.code, 0) << qmap.output;
+  EXPECT_NE(qmap.output.find("for the goal (0, 8): its critic's min Q over 7 x 7 relative "
+                             "subgoals, (-3, -3) to (3, 3), 1 x 1 apart"),
+            std::string::npos)
+      << qmap.output;
+  EXPECT_NE(qmap.output.find("the policy asks for ("), std::string::npos) << qmap.output;
+  size_t rows = 0;
+  for (size_t at = qmap.output.find(" # #\n"); at != std::string::npos;
+       at = qmap.output.find(" # #\n", at + 1)) {
+    ++rows;
+  }
+  EXPECT_EQ(rows, 7u) << qmap.output;
+  EXPECT_NE(qmap.output.find("    +0.0 "), std::string::npos) << qmap.output;
+  EXPECT_NE(qmap.output.find(" R "), std::string::npos) << qmap.output;
+  const CliRun two = Brhpo("qmap " + out + " --goal 0,8 --goal 8,8");
+  EXPECT_EQ(two.code, 1) << two.output;
+  EXPECT_NE(two.output.find("--goal: qmap maps one goal, got 2"), std::string::npos) << two.output;
+
   // `brhpo subtasks`: the recorded evaluation episodes' subtasks, grouped (PointMaze's radius).
   const CliRun subtasks = Brhpo("subtasks " + out + " --from 1000");
   ASSERT_EQ(subtasks.code, 0) << subtasks.output;

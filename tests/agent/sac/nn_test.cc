@@ -313,36 +313,48 @@ TEST(SacPolicyTest, DeterministicActionIsScaledTanhOfMean) {
 // claims the worker's task (sometimes the caller is slower, sometimes the worker). The pair's
 // counters agree with where the worker's tasks really ran.
 TEST(SacParallelPairTest, EachTaskRunsExactlyOnceOnEitherThread) {
+  // One round is 20,000 hand-offs of uneven tasks, about 30 ms. Every round must run each task
+  // exactly once; that the worker takes some of them is judged over up to 20 rounds, since on
+  // a loaded machine (ctest -j beside training runs) it can be kept off the CPU for a whole
+  // round, and the caller then rightly runs every task itself.
   for (int threads : {1, 2}) {
     detail::ParallelPair pair(threads);
-    std::vector<int> a(20000, 0), b(20000, 0);
-    long sum = 0;
-    int64_t on_caller = 0;  // worker tasks that ran on this thread
     const std::thread::id caller = std::this_thread::get_id();
-    for (int i = 0; i < 20000; ++i) {
-      const int spin = (i * 7919) % 300;  // uneven task lengths
-      pair.Run(
-          [&] {
-            volatile int x = 0;
-            for (int s = 0; s < spin; ++s) x = x + 1;
-            ++a[i];
-          },
-          [&] {
-            volatile int x = 0;
-            for (int s = 0; s < 300 - spin; ++s) x = x + 1;
-            ++b[i];
-            if (std::this_thread::get_id() == caller) ++on_caller;  // read after Run returns
-          });
-      sum += a[i] + b[i];  // both visible here
+    int64_t offered = 0, caller_ran = 0;
+    bool worker_ran = false;
+    const int rounds = threads == 2 ? 20 : 1;
+    for (int round = 0; round < rounds && !worker_ran; ++round) {
+      std::vector<int> a(20000, 0), b(20000, 0);
+      long sum = 0;
+      int64_t on_caller = 0;  // worker tasks that ran on this thread
+      for (int i = 0; i < 20000; ++i) {
+        const int spin = (i * 7919) % 300;  // uneven task lengths
+        pair.Run(
+            [&] {
+              volatile int x = 0;
+              for (int s = 0; s < spin; ++s) x = x + 1;
+              ++a[i];
+            },
+            [&] {
+              volatile int x = 0;
+              for (int s = 0; s < 300 - spin; ++s) x = x + 1;
+              ++b[i];
+              if (std::this_thread::get_id() == caller) ++on_caller;  // read after Run returns
+            });
+        sum += a[i] + b[i];  // both visible here
+      }
+      EXPECT_EQ(sum, 40000) << threads;
+      EXPECT_EQ(std::count(a.begin(), a.end(), 1), 20000) << threads;
+      EXPECT_EQ(std::count(b.begin(), b.end(), 1), 20000) << threads;
+      offered += 20000;
+      caller_ran += on_caller;
+      EXPECT_EQ(pair.offered(), threads == 2 ? offered : 0);
+      EXPECT_EQ(pair.caller_ran(), threads == 2 ? caller_ran : 0);
+      if (on_caller < 20000) worker_ran = true;
     }
-    EXPECT_EQ(sum, 40000) << threads;
-    EXPECT_EQ(pair.offered(), threads == 2 ? 20000 : 0);
-    EXPECT_EQ(pair.caller_ran(), threads == 2 ? on_caller : 0);
     if (threads == 2) {
-      EXPECT_LT(on_caller, 20000) << "the worker never ran a task";
+      EXPECT_TRUE(worker_ran) << "the worker never ran a task in 20 rounds";
     }
-    EXPECT_EQ(std::count(a.begin(), a.end(), 1), 20000) << threads;
-    EXPECT_EQ(std::count(b.begin(), b.end(), 1), 20000) << threads;
   }
 }
 

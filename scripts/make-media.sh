@@ -30,7 +30,9 @@
 # flat SAC; media/antpush-curves.png, the same on AntPush; media/antfall-curves.png, AntFall's
 # row against its old defaults' run (bench/results/trials/antfall-olddefaults-s1);
 # media/ablations-curves.png, BrHPO,
-# NoReg, NoBonus and Vanilla on AntMazeSmall, each over the seeds committed). Runs
+# NoReg, NoBonus and Vanilla on AntMazeSmall, each over the seeds committed; k-curves.png,
+# released-curves.png and released-reacher-curves.png, antbigmaze-curves.png and
+# humanoidmaze-curves.png, the other rows). Runs
 # go to runs/media/ (not committed); media/ stays about a megabyte.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -169,6 +171,22 @@ for part in $parts; do
       done
       "$brhpo" plot "${ablations[@]}" -o media/ablations-curves.png --size 900x360 \
         --title "AntMazeSmall: BrHPO and its ablations (mean +- s.e. over the seeds)"
+      # k = 20 under the defaults the k rows ran with (before the egocentric low level).
+      "$brhpo" plot "$results"/AntMazeSmall-brhpo-k=10-s1 bench/results/trials/ams-pre-ego-s1 \
+        "$results"/AntMazeSmall-brhpo-k=50-s1 -o media/k-curves.png --size 900x360 \
+        --right final_distance --title "AntMazeSmall, seed 1: k = 10, 20 and 50"
+      "$brhpo" plot bench/results/trials/ams-pre-ego-s* "$results"/AntMazeSmall-released-s* \
+        -o media/released-curves.png --size 900x360 --right final_distance \
+        --title "AntMazeSmall: the paper's formulas (brhpo) and the released code's"
+      "$brhpo" plot "$results"/Reacher3D-brhpo-s* "$results"/Reacher3D-released-s* \
+        -o media/released-reacher-curves.png --size 900x360 --right final_distance \
+        --title "Reacher3D: the paper's formulas (brhpo) and the released code's"
+      "$brhpo" plot "$results"/AntBigMaze-brhpo-s1 bench/results/trials/abm-starts-s1 \
+        bench/results/trials/abm-starts-hrs01-s1 -o media/antbigmaze-curves.png --size 900x360 \
+        --right final_distance \
+        --title "AntBigMaze, seed 1: starts at S (the row) and anywhere (train_starts: free)"
+      "$brhpo" plot "$results"/HumanoidMaze-brhpo-s1 -o media/humanoidmaze-curves.png \
+        --size 900x360 --right final_distance --title "HumanoidMaze, seed 1"
       ;;
     *)
       echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze, antpush, antpush-damped, antfall, paper-curves)" >&2

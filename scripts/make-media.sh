@@ -25,7 +25,9 @@
 # evaluation episode from above as media/antfall-trained.mp4 and .png); antbigmaze (the
 # AntBigMaze run ABM_RUN, default runs/learning/AntBigMaze-brhpo-s1, at ABM_CHECKPOINT, default
 # its latest: the first evaluation episode that succeeds as media/antbigmaze-near.png and the
-# first that fails as media/antbigmaze-far.png, from above); paper-curves (issue 12's rows from the committed
+# first that fails as media/antbigmaze-far.png, from above); antbigmaze-both (the same
+# episodes as media/antbigmaze-trained.mp4, with media/antbigmaze-far-reached.png when a far-goal
+# episode succeeds); paper-curves (issue 12's rows from the committed
 # small files of bench/results/learning, no training: media/pusher-curves.png, BrHPO against
 # flat SAC; media/antpush-curves.png, the same on AntPush; media/antfall-curves.png, AntFall's
 # row against its old defaults' run (bench/results/trials/antfall-olddefaults-s1);
@@ -146,6 +148,23 @@ for part in $parts; do
       if [[ -n "$won" ]]; then cp "$won" media/antbigmaze-near.png; fi
       if [[ -n "$lost" ]]; then cp "$lost" media/antbigmaze-far.png; fi
       ;;
+    antbigmaze-both)
+      # The same five evaluation episodes of ABM_RUN at ABM_CHECKPOINT as a video,
+      # media/antbigmaze-trained.mp4, and the first far-goal episode (the fourth or fifth) that
+      # succeeds as media/antbigmaze-far-reached.png; nothing is copied if none does.
+      run=${ABM_RUN:-runs/learning/AntBigMaze-brhpo-s1}
+      [[ -d "$run" ]] || { echo "make-media: no AntBigMaze run at $run" >&2; exit 1; }
+      log=$("$brhpo" render "$run" --checkpoint "${ABM_CHECKPOINT:-$run/checkpoints/latest.ckpt}" \
+        --episodes 5 --stride 25 --size 800x400 -o runs/media/antbigmaze-both.mp4)
+      echo "$log"
+      far=$(sed -n 's/^\(runs\/media\/[^ ]*-ep[34]\.png\) (episode [34]: success yes.*/\1/p' <<< "$log" | head -n 1)
+      if [[ -n "$far" ]]; then
+        cp runs/media/antbigmaze-both.mp4 media/antbigmaze-trained.mp4
+        cp "$far" media/antbigmaze-far-reached.png
+      else
+        echo "make-media: no far-goal episode of $run succeeded; media/ unchanged" >&2
+      fi
+      ;;
     paper-curves)
       results=bench/results/learning
       "$brhpo" plot "$results"/Pusher-{brhpo,sac}-s* -o media/pusher-curves.png --size 900x360 \
@@ -189,7 +208,7 @@ for part in $parts; do
         --size 900x360 --right final_distance --title "HumanoidMaze, seed 1"
       ;;
     *)
-      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze, antpush, antpush-damped, antfall, paper-curves)" >&2
+      echo "make-media: unknown part '$part' (previews, quality, ant, pointmaze, antmazesmall, antmaze, antpush, antpush-damped, antfall, antbigmaze, antbigmaze-both, paper-curves)" >&2
       exit 1
       ;;
   esac

@@ -117,8 +117,7 @@ void RunEval(const EvalArgs& a) {
   RunDirectory dir = RunDirectory::Open(a.run);
   const std::string path = ResolveCheckpoint(a.run, a.checkpoint);
   const EvalWorld w = EvalWorldFromFlags(dir.config(), a.goals, a.start);
-  const EnvOptions& env_options = w.options;
-  auto env = MakeEnv(w.world, env_options);
+  auto env = MakeEnv(w.world, w.options);
   env->set_eval_episode(0);
   CheckpointEvalOptions options;
   options.episodes = a.episodes > 0 ? a.episodes : dir.config().eval_episodes;
@@ -127,13 +126,13 @@ void RunEval(const EvalArgs& a) {
   const EvalResult result = EvaluateCheckpoint(path, dir.config(), *env, options);
   if (a.record) dir.WriteTrajectories(result);
   if (a.json) {
-    std::printf("%s\n", EvalJson(result, path, a.stochastic, env_options.eval_start).c_str());
+    std::printf("%s\n", EvalJson(result, path, a.stochastic, w.options.eval_start).c_str());
   } else {
     std::string label = a.stochastic ? "eval (stochastic actions)" : "eval";
-    if (env_options.eval_start) {
+    if (w.options.eval_start) {
       char from[64];
-      std::snprintf(from, sizeof from, " from (%g, %g)", env_options.eval_start->x(),
-                    env_options.eval_start->y());
+      std::snprintf(from, sizeof from, " from (%g, %g)", w.options.eval_start->x(),
+                    w.options.eval_start->y());
       label += from;
     }
     std::printf("%s\n%s\n", path.c_str(), FormatEvalLine(label, result).c_str());

@@ -243,18 +243,10 @@ void BrhpoAgent::BeginSubtask(const Eigen::VectorXf& obs, const Eigen::VectorXf&
   // The high SAC acts in normalized units u (high_normalized) or in the box itself.
   if (mode == ActMode::kRandom) {
     UniformInBox(spec_.subgoal_space, rng, &relative_);
-    if (config_.high_normalized) {
-      high_action_ = (relative_ - sub_center_).cwiseQuotient(sub_half_);
-    } else {
-      high_action_ = relative_;
-    }
+    RelativeToHighAction(relative_, &high_action_);
   } else {
     high_->Act(NetInput(obs), desired_, mode == ActMode::kDeterministic, rng, high_action_);
-    if (config_.high_normalized) {
-      relative_ = sub_center_ + sub_half_.cwiseProduct(high_action_);
-    } else {
-      relative_ = high_action_;
-    }
+    HighActionToRelative(high_action_, &relative_);
   }
   subgoal_ = achieved + relative_;
   last_.clipped = false;
@@ -321,19 +313,35 @@ Eigen::VectorXf BrhpoAgent::HighSubgoal(const Eigen::VectorXf& obs, const Eigen:
                                         const Eigen::VectorXf& desired) {
   if (!hierarchical()) throw Error("HighSubgoal: the flat agent (sac) has no high level");
   NetObservation(obs, achieved, &probe_obs_);
-  Eigen::VectorXf u(spec_.goal_dim);
+  Eigen::VectorXf u(spec_.goal_dim), relative(spec_.goal_dim);
   high_->Act(NetInput(probe_obs_), desired, /*deterministic=*/true, probe_rng_, u);
-  return config_.high_normalized ? Eigen::VectorXf(sub_center_ + sub_half_.cwiseProduct(u)) : u;
+  HighActionToRelative(u, &relative);
+  return relative;
 }
 
 float BrhpoAgent::HighQ(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
                         const Eigen::VectorXf& desired, const Eigen::VectorXf& relative) {
   if (!hierarchical()) throw Error("HighQ: the flat agent (sac) has no high level");
   NetObservation(obs, achieved, &probe_obs_);
-  const Eigen::VectorXf u = config_.high_normalized
-                                ? Eigen::VectorXf((relative - sub_center_).cwiseQuotient(sub_half_))
-                                : relative;
+  Eigen::VectorXf u(spec_.goal_dim);
+  RelativeToHighAction(relative, &u);
   return high_->QValue(NetInput(probe_obs_), desired, u);
+}
+
+void BrhpoAgent::HighActionToRelative(const Eigen::VectorXf& u, Eigen::VectorXf* relative) const {
+  if (config_.high_normalized) {
+    *relative = sub_center_ + sub_half_.cwiseProduct(u);
+  } else {
+    *relative = u;
+  }
+}
+
+void BrhpoAgent::RelativeToHighAction(const Eigen::VectorXf& relative, Eigen::VectorXf* u) const {
+  if (config_.high_normalized) {
+    *u = (relative - sub_center_).cwiseQuotient(sub_half_);
+  } else {
+    *u = relative;
+  }
 }
 
 // ---- Rewards of one step ----

@@ -219,6 +219,10 @@ class BrhpoAgent {
                                ActorExtraTerm* extra, StepProfile::Updates* timing);
   void NetObservation(const Eigen::VectorXf& obs, const Eigen::VectorXf& achieved,
                       Eigen::VectorXf* out) const;
+  // The high SAC's action u and the relative subgoal g_rel, either way: g_rel = center + half * u
+  // with high_normalized, u itself otherwise. Into sized vectors, allocating nothing.
+  void HighActionToRelative(const Eigen::VectorXf& u, Eigen::VectorXf* relative) const;
+  void RelativeToHighAction(const Eigen::VectorXf& relative, Eigen::VectorXf* u) const;
   // The episode's hindsight copies of its subtasks into D_h (high_relabel > 0).
   void RelabelEpisode(Rng& rng);
 

@@ -10,7 +10,7 @@
 namespace brhpo {
 
 Eigen::Vector2f HighQMap::At(int i, int j) const {
-  const Eigen::Vector2f step = (high - low) / static_cast<float>(cells - 1);
+  const Eigen::Vector2f step = Step();
   return {low.x() + j * step.x(), low.y() + i * step.y()};
 }
 
@@ -55,7 +55,7 @@ namespace {
 
 // The grid cell nearest a relative subgoal (clamped into the grid).
 std::pair<int, int> NearestCell(const HighQMap& map, const Eigen::Vector2f& rel) {
-  const Eigen::Vector2f step = (map.high - map.low) / static_cast<float>(map.cells - 1);
+  const Eigen::Vector2f step = map.Step();
   const auto index = [&](float v, float lo, float s) {
     return std::clamp(static_cast<int>(std::lround((v - lo) / s)), 0, map.cells - 1);
   };
@@ -66,7 +66,7 @@ std::pair<int, int> NearestCell(const HighQMap& map, const Eigen::Vector2f& rel)
 
 std::string FormatHighQMap(const HighQMap& map, const std::function<bool(double, double)>& free) {
   const int n = map.cells;
-  const Eigen::Vector2f step = (map.high - map.low) / static_cast<float>(n - 1);
+  const Eigen::Vector2f step = map.Step();
   const Eigen::Vector2f at = map.achieved.head<2>();
   char line[512];
   std::string out;

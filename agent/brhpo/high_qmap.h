@@ -35,7 +35,8 @@ struct HighQMap {
   Eigen::Vector2f best = Eigen::Vector2f::Zero();  // the grid's best relative subgoal
   float best_q = 0;
 
-  // The relative subgoal of grid cell (i, j), dims 0 and 1.
+  // The grid's spacing in x and y, and the relative subgoal of grid cell (i, j), dims 0 and 1.
+  Eigen::Vector2f Step() const { return (high - low) / static_cast<float>(cells - 1); }
   Eigen::Vector2f At(int i, int j) const;
 };
 
